@@ -1,0 +1,3 @@
+from fkmujoco.cli import main
+
+raise SystemExit(main())

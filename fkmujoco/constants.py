@@ -1,0 +1,206 @@
+"""Every physical constant of the study, in SI units, in one place.
+
+Frame (the only one used anywhere in the package): origin at the centre of the
+field, x toward the opponent goal (the goal we attack is at x = +length/2), y to
+the left, z up. Angles in radians, measured from +x toward +y.
+
+Sources are named next to each value; ``../shared/reference/ssl-facts.md``
+collects them. Values that differ between fields or rule sets live in frozen
+dataclasses so that a study can choose another set without editing code.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+# --------------------------------------------------------------------------
+# Control and time
+# --------------------------------------------------------------------------
+CONTROL_HZ = 60
+"""SSL vision and radio rate: skills, defenses and rules run once per frame."""
+CONTROL_DT = 1.0 / CONTROL_HZ
+PHYSICS_SUBSTEPS = 10
+"""Physics steps per control frame. 8 would give 2.08 ms, above the 2 ms at
+which ball impacts start to go wrong; 10 gives 1/600 s."""
+PHYSICS_DT = CONTROL_DT / PHYSICS_SUBSTEPS
+"""1/600 s = 1.67 ms: ball impacts keep their restitution (at 4 ms the contact
+creates energy) and an 8 m/s ball moves 13 mm a step, less than its radius."""
+
+GRAVITY = 9.81
+
+# --------------------------------------------------------------------------
+# Teams
+# --------------------------------------------------------------------------
+ROBOTS_PER_TEAM = 6
+N_ROBOTS = 2 * ROBOTS_PER_TEAM
+TEAMS = ("yellow", "blue")
+"""Index order of robots everywhere: yellow 0..5 (we, the kicking team,
+attacking +x) then blue 0..5 (the defense, guarding the goal at +x)."""
+ATTACK_TEAM = "yellow"
+DEFENSE_TEAM = "blue"
+TEAM_RGBA = {"yellow": (0.95, 0.85, 0.10, 1.0), "blue": (0.10, 0.35, 0.95, 1.0)}
+
+
+@dataclass(frozen=True)
+class FieldGeometry:
+    """Field of play, run-off, goals and defense areas.
+
+    ``defense_area`` is ``"quarter_circles"`` (2015: two quarter circles of
+    ``defense_radius`` centred on the goal line at y = +-defense_stretch/2,
+    joined by a straight segment) or ``"rectangle"`` (current Division B:
+    ``defense_depth`` x ``defense_width``).
+    """
+
+    name: str
+    length: float = 9.0
+    width: float = 6.0
+    runoff: float = 0.7
+    wall_thickness: float = 0.1
+    wall_height: float = 0.16
+    line_width: float = 0.01
+    goal_width: float = 1.0
+    goal_depth: float = 0.18
+    goal_height: float = 0.155
+    goal_wall_height: float = 0.16
+    goal_wall_thickness: float = 0.02
+    center_circle_radius: float = 0.5
+    defense_area: str = "quarter_circles"
+    defense_radius: float = 1.0
+    defense_stretch: float = 0.5
+    defense_depth: float = 1.0
+    defense_width: float = 2.0
+
+    @property
+    def half_length(self) -> float:
+        return self.length / 2
+
+    @property
+    def half_width(self) -> float:
+        return self.width / 2
+
+    @property
+    def defense_reach(self) -> float:
+        """How far the defense area reaches into the field from the goal line."""
+        return self.defense_radius if self.defense_area == "quarter_circles" else self.defense_depth
+
+
+FIELD_2015 = FieldGeometry(name="2015")
+"""The paper's field (RoboCup 2015 rules, ssl-rules-legacy robocup2015-2)."""
+FIELD_DIV_B = FieldGeometry(
+    name="divb",
+    runoff=0.3,
+    defense_area="rectangle",
+    defense_depth=1.0,
+    defense_width=2.0,
+)
+"""Current Division B: 0.3 m run-off, 2 m x 1 m rectangular defense area."""
+FIELDS = {"2015": FIELD_2015, "divb": FIELD_DIV_B}
+
+
+# --------------------------------------------------------------------------
+# Rules (2015)
+# --------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Rules:
+    defender_ball_distance: float = 0.5
+    """Opponents keep at least this far from the ball until it is kicked."""
+    free_kick_defense_distance: float = 0.7
+    """A free kick closer than this to the defense area is moved out to it."""
+    attacker_defense_area_margin: float = 0.2
+    """Attackers stay this far outside the opponent defense area at the kick."""
+    kick_time_limit: float = 10.0
+    """The ball must be put in play within this time."""
+    max_ball_speed: float = 8.0
+    """Maximum legal ball speed (2015; 6.5 m/s today)."""
+    reward_window: float = 10.0
+    """t_FK: a goal within this time after the kick is credited to the plan."""
+    kicked_distance: float = 0.05
+    """The ball counts as kicked (in play) once it has moved this far."""
+
+
+RULES = Rules()
+
+
+# --------------------------------------------------------------------------
+# Robot
+# --------------------------------------------------------------------------
+@dataclass(frozen=True)
+class RobotParams:
+    """One SSL robot. Geometry from the rules; drive from grSim/rSim/ER-Force.
+
+    The wheel force limit is the smaller of the motor's stall force at the
+    wheel rim (``motor_torque / wheel_radius``) and traction
+    (``traction_mu`` x the weight on one wheel); it sets the acceleration.
+    ``wheel_speed_max`` is the rim speed at the motor's top speed; it sets the
+    top speed, which therefore depends on the direction of travel.
+    """
+
+    radius: float = 0.09
+    height: float = 0.15
+    mass: float = 2.4
+    mouth_half_width: float = 0.035
+    """Half the width of the flat front (chord at cos(angle)*radius)."""
+    wheel_angles_deg: tuple[float, ...] = (60.0, 135.0, 225.0, 300.0)
+    wheel_radius: float = 0.027
+    wheel_mount_radius: float = 0.078
+    motor_torque: float = 0.1
+    """Peak wheel torque after the gear, N m (continuous-duty EC-45-class motor)."""
+    traction_mu: float = 0.6
+    wheel_speed_max: float = 3.3
+    """Rim speed at the motor's maximum speed, m/s."""
+    wheel_kv: float = 40.0
+    """Velocity-servo gain of one wheel, N per (m/s) of rim-speed error."""
+    yaw_damping: float = 0.002
+    linear_damping: float = 0.6
+    """Rolling resistance of the omni wheels, N per (m/s)."""
+    kick_speed_max: float = 8.0
+    kick_recharge: float = 0.5
+    """Capacitor recharge time between kicks, s."""
+    dribbler_speed: float = 300.0
+    """Dribbler roller speed, rad/s (backspin on the ball)."""
+
+    @property
+    def mouth_distance(self) -> float:
+        """Distance from the robot centre to the flat front."""
+        return math.sqrt(self.radius**2 - self.mouth_half_width**2)
+
+    @property
+    def wheel_force_max(self) -> float:
+        weight_per_wheel = self.mass * GRAVITY / len(self.wheel_angles_deg)
+        return min(self.motor_torque / self.wheel_radius, self.traction_mu * weight_per_wheel)
+
+
+ROBOT = RobotParams()
+
+
+# --------------------------------------------------------------------------
+# Ball
+# --------------------------------------------------------------------------
+@dataclass(frozen=True)
+class BallParams:
+    """Golf ball and its contact with the carpet.
+
+    The two-phase roll-out is not coded anywhere: it emerges from MuJoCo's
+    condim-6 elliptic-cone contact. ``sliding_friction`` sets the sliding
+    deceleration (mu*g), ``rolling_friction`` (a length, m) the rolling
+    deceleration, and ``inertia_factor`` the switch to rolling at
+    1/(1+k) of the kick speed.
+    """
+
+    radius: float = 0.0215
+    mass: float = 0.046
+    inertia_factor: float = 0.5
+    """I = k m r^2. A solid sphere has 0.4; 0.5 reproduces the switch at ~0.66 of
+    the kick speed measured on SSL carpet (TIGERs 0.64, ER-Force 0.69)."""
+    sliding_friction: float = 0.306
+    """mu: sliding deceleration mu*g = 3.0 m/s^2 (TIGERs -3.0)."""
+    torsional_friction: float = 0.005
+    rolling_friction: float = 8.55e-4
+    """Rolling-resistance length: deceleration ~ g*c/((1+k) r) = 0.26 m/s^2."""
+    floor_solimp: tuple[float, float, float] = (0.01, 0.95, 0.002)
+    solref: tuple[float, float] = (0.01, 0.3)
+    """Stiffer than MuJoCo's default so the ball does not sink 40 mm into a robot."""
+
+
+BALL = BallParams()
