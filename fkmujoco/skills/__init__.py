@@ -1,0 +1,1 @@
+"""Robot skills: ball prediction, interception, defensive targets (pure numpy)."""
