@@ -39,6 +39,12 @@ BLOCKER_BALL_DISTANCE = RULES.defender_ball_distance + ROBOT.radius + 0.10
 does not jostle the interceptor standing at the minimum."""
 MARK_DISTANCE = 0.30
 """Centre-to-centre gap of a marker goal-side of its opponent: a body width between."""
+BLOCKER_CLEARANCE = 2 * ROBOT.radius + 0.02
+"""Centre distance a blocker keeps from defenders already placed (no pile-ups)."""
+BLOCKER_STEP = 0.05
+"""m: a blocker that would overlap another defender steps back along its ray by this."""
+BLOCKER_MAX_DISTANCE = 2.0
+"""m: no further from the ball than this, however crowded the ray is."""
 SHOT_GOAL_MARGIN = 0.15
 """A ball heading this far outside a post still counts as a shot (bounces, noise)."""
 SHOT_MIN_SPEED = 0.5
@@ -250,7 +256,8 @@ def blocker_target(
 
     ``obstacles`` are the defenders already placed (their targets). The
     blocker stands on the ray from the ball to the middle of the widest
-    open interval, ``distance`` from the ball. Returns (pose, width of that
+    open interval, ``distance`` from the ball, or further along the ray if
+    that spot overlaps a defender already placed. Returns (pose, width of that
     interval in rad before blocking; 0 if the goal is already covered, in
     which case it covers the goal centre).
     """
@@ -268,7 +275,13 @@ def blocker_target(
         aim, width = goal_center(field, side), 0.0
     u = aim - b
     u = u / max(float(np.hypot(*u)), 1e-9)
-    p = legalize(b + u * distance, b, kicked, False, field, side, rules)
+    r = distance
+    p = legalize(b + u * r, b, kicked, False, field, side, rules)
+    while r < BLOCKER_MAX_DISTANCE and len(obs):
+        if float(np.min(np.hypot(*(obs - p).T))) >= BLOCKER_CLEARANCE:
+            break
+        r += BLOCKER_STEP
+        p = legalize(b + u * r, b, kicked, False, field, side, rules)
     return _pose(p, b), width
 
 

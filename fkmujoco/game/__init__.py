@@ -1,0 +1,1 @@
+"""Free-kick game logic: defenses, plans, receiver choice, rules (pure numpy)."""
