@@ -1,0 +1,268 @@
+"""Two-Step Free Kick Plans: data file, validation, and points for a ball.
+
+Schema of a plans file (TOML, read with :mod:`tomllib`)::
+
+    schema = 1                      # optional; only 1 is known
+    [[plan]]                        # one table per plan, order = arm order
+    id = "fk1"                      # unique, non-empty string
+    name = "near post"              # string
+    description = "..."             # string, optional
+    receivers = [                   # exactly RECEIVERS tables
+      { setup = [2.5, 1.2], target = [3.4, 1.6] },
+      ...
+    ]
+
+Points are metres in the field frame for a ball with y >= 0 and are mirrored
+(y -> -y) for a ball with y < 0, the symmetry the learner assumes too.
+Receivers are numbered from 1 in messages and from 0 in arrays.
+
+Validation at load time (errors name the file, the plan, the receiver and
+the field): every point two finite numbers inside the field of play, and
+not inside either defense area (a plan that puts a robot there is a
+mistake, not something to repair). Repairs at :meth:`Plan.for_ball`, where
+they depend on the ball: a setup point closer than ``SETUP_BALL_DISTANCE``
+to the ball is pushed out radially to it, and any point closer than
+``DEFENSE_AREA_CLEARANCE`` to the opponent defense area is pushed straight
+out to it (so that attackers are legal at the kick); every repair is listed
+in ``ConcretePlan.adjustments``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from fkmujoco.constants import FIELD_2015, ROBOT, RULES, FieldGeometry
+from fkmujoco.errors import UserError
+from fkmujoco.geometry import distance_to_defense_area, mirror_y
+
+try:  # Python >= 3.11
+    import tomllib
+except ModuleNotFoundError:  # pragma: no cover - 3.10
+    tomllib = None  # type: ignore[assignment]
+
+RECEIVERS = 4
+"""Receivers per plan: six robots minus the kicker and the goalie."""
+SETUP_BALL_DISTANCE = 0.6
+"""m: setup points are pushed out to this distance from the ball (free-kick-plans.md)."""
+DEFENSE_AREA_CLEARANCE = RULES.attacker_defense_area_margin + ROBOT.radius + 0.02
+"""m from the defense area to a receiver's centre: the 0.2 m rule measured from the body,
+plus 2 cm for tracking error."""
+FIELD_MARGIN = ROBOT.radius
+"""Concrete points keep the whole robot inside the field lines."""
+SCHEMA = 1
+
+
+@dataclass(frozen=True)
+class ConcretePlan:
+    """A plan's points for one ball position, ready to drive to."""
+
+    plan_id: str
+    ball: np.ndarray
+    mirrored: bool
+    setups: np.ndarray
+    """(RECEIVERS, 2)"""
+    targets: np.ndarray
+    """(RECEIVERS, 2)"""
+    adjustments: list[str] = field(default_factory=list)
+
+    def as_trace_points(self) -> dict[int, dict[str, tuple[float, float]]]:
+        """Receiver index -> {"setup", "target"}, the EpisodeTrace.plan_points form."""
+        return {
+            k: {
+                "setup": (float(self.setups[k, 0]), float(self.setups[k, 1])),
+                "target": (float(self.targets[k, 0]), float(self.targets[k, 1])),
+            }
+            for k in range(len(self.setups))
+        }
+
+
+@dataclass(frozen=True)
+class Plan:
+    id: str
+    name: str
+    description: str
+    setups: np.ndarray
+    """(RECEIVERS, 2), for a ball with y >= 0."""
+    targets: np.ndarray
+
+    def for_ball(self, ball_xy: np.ndarray, field: FieldGeometry = FIELD_2015) -> ConcretePlan:
+        """Mirror for y < 0 and repair points that the ball position makes illegal."""
+        b = np.asarray(ball_xy, dtype=float)[:2]
+        mirrored = bool(b[1] < 0)
+        setups = mirror_y(self.setups) if mirrored else self.setups.copy()
+        targets = mirror_y(self.targets) if mirrored else self.targets.copy()
+        notes: list[str] = []
+        for k in range(len(setups)):
+            setups[k] = _repair(setups[k], b, True, field, notes, f"receiver {k + 1} setup")
+            targets[k] = _repair(targets[k], b, False, field, notes, f"receiver {k + 1} target")
+        return ConcretePlan(self.id, b.copy(), mirrored, setups, targets, notes)
+
+
+def _push_from_area(p: np.ndarray, field: FieldGeometry) -> np.ndarray:
+    q = p.copy()
+    for _ in range(4):
+        d = distance_to_defense_area(q, field, 1)
+        if d >= DEFENSE_AREA_CLEARANCE - 1e-9:
+            break
+        h = 1e-4
+        g = np.array(
+            [
+                distance_to_defense_area(q + [h, 0], field)
+                - distance_to_defense_area(q - [h, 0], field),
+                distance_to_defense_area(q + [0, h], field)
+                - distance_to_defense_area(q - [0, h], field),
+            ]
+        )
+        n = float(np.hypot(*g))
+        g = g / n if n > 1e-12 else np.array([-1.0, 0.0])
+        q = q + g * (DEFENSE_AREA_CLEARANCE - d)
+    return q
+
+
+def _repair(
+    p: np.ndarray,
+    ball: np.ndarray,
+    is_setup: bool,
+    field: FieldGeometry,
+    notes: list[str],
+    what: str,
+) -> np.ndarray:
+    q = np.asarray(p, dtype=float).copy()
+    for _ in range(4):
+        q = _push_from_area(q, field)
+        if is_setup:
+            d = q - ball
+            n = float(np.hypot(*d))
+            if n < SETUP_BALL_DISTANCE - 1e-9:
+                u = d / n if n > 1e-9 else np.array([-1.0, 0.0])
+                q = ball + u * SETUP_BALL_DISTANCE
+        hx, hy = field.half_length - FIELD_MARGIN, field.half_width - FIELD_MARGIN
+        q = np.array([np.clip(q[0], -hx, hx), np.clip(q[1], -hy, hy)])
+    if float(np.hypot(*(q - p))) > 1e-6:
+        notes.append(f"{what} moved from ({p[0]:.2f}, {p[1]:.2f}) to ({q[0]:.2f}, {q[1]:.2f})")
+    return q
+
+
+# ----------------------------------------------------------------------
+# loading
+# ----------------------------------------------------------------------
+def default_plans_path() -> Path:
+    return Path(str(resources.files("fkmujoco") / "data" / "plans.toml"))
+
+
+def _point(value: object, where: str) -> np.ndarray:
+    ok = (
+        isinstance(value, list)
+        and len(value) == 2
+        and all(isinstance(c, (int, float)) and not isinstance(c, bool) for c in value)
+    )
+    if not ok or not all(math.isfinite(float(c)) for c in value):  # type: ignore[union-attr]
+        raise UserError(f"{where}: expected [x, y] numbers, got {value!r}")
+    return np.array([float(c) for c in value], dtype=float)  # type: ignore[union-attr]
+
+
+def _check_point(p: np.ndarray, where: str, field: FieldGeometry) -> None:
+    if abs(p[0]) > field.half_length or abs(p[1]) > field.half_width:
+        raise UserError(
+            f"{where}: ({p[0]:g}, {p[1]:g}) is off the field "
+            f"(|x| <= {field.half_length:g}, |y| <= {field.half_width:g})"
+        )
+    for side, which in ((1, "opponent"), (-1, "own")):
+        if distance_to_defense_area(p, field, side) < 0:
+            raise UserError(f"{where}: ({p[0]:g}, {p[1]:g}) is inside the {which} defense area")
+
+
+def _string(table: dict, key: str, where: str, required: bool = True) -> str:
+    if key not in table:
+        if required:
+            raise UserError(f"{where}: missing '{key}'")
+        return ""
+    v = table[key]
+    if not isinstance(v, str) or (required and not v.strip()):
+        raise UserError(f"{where} '{key}': expected a non-empty string, got {v!r}")
+    return v
+
+
+def parse_plans(data: dict, source: str, field: FieldGeometry = FIELD_2015) -> list[Plan]:
+    """Plans from already-parsed TOML ``data``; ``source`` names it in errors."""
+    schema = data.get("schema", SCHEMA)
+    if schema != SCHEMA:
+        raise UserError(f"{source}: 'schema': expected {SCHEMA}, got {schema!r}")
+    unknown = sorted(set(data) - {"schema", "plan"})
+    if unknown:
+        raise UserError(f"{source}: unknown key(s) {', '.join(unknown)} (expected schema, plan)")
+    tables = data.get("plan")
+    if not isinstance(tables, list) or not tables:
+        raise UserError(f"{source}: expected at least one [[plan]] table")
+    plans: list[Plan] = []
+    seen: set[str] = set()
+    for n, t in enumerate(tables, start=1):
+        if not isinstance(t, dict):
+            raise UserError(f"{source}: plan #{n}: expected a table, got {t!r}")
+        pid = _string(t, "id", f"{source}: plan #{n}")
+        where = f"{source}: plan '{pid}'"
+        if pid in seen:
+            raise UserError(f"{where}: duplicate id")
+        seen.add(pid)
+        extra = sorted(set(t) - {"id", "name", "description", "receivers"})
+        if extra:
+            raise UserError(f"{where}: unknown key(s) {', '.join(extra)}")
+        name = _string(t, "name", where)
+        desc = _string(t, "description", where, required=False)
+        recs = t.get("receivers")
+        if not isinstance(recs, list) or len(recs) != RECEIVERS:
+            got = len(recs) if isinstance(recs, list) else repr(recs)
+            raise UserError(f"{where} 'receivers': expected {RECEIVERS} receivers, got {got}")
+        setups, targets = [], []
+        for k, r in enumerate(recs, start=1):
+            rw = f"{where} receiver {k}"
+            if not isinstance(r, dict):
+                raise UserError(f"{rw}: expected a table with setup and target, got {r!r}")
+            bad = sorted(set(r) - {"setup", "target"})
+            if bad:
+                raise UserError(f"{rw}: unknown key(s) {', '.join(bad)}")
+            pts = []
+            for key in ("setup", "target"):
+                if key not in r:
+                    raise UserError(f"{rw}: missing '{key}'")
+                p = _point(r[key], f"{rw} '{key}'")
+                _check_point(p, f"{rw} '{key}'", field)
+                pts.append(p)
+            setups.append(pts[0])
+            targets.append(pts[1])
+        plans.append(Plan(pid, name, desc, np.array(setups), np.array(targets)))
+    return plans
+
+
+def load_plans(path: str | Path | None = None, field: FieldGeometry = FIELD_2015) -> list[Plan]:
+    """The plans of a TOML file (default: the package's plans.toml), in file order."""
+    p = default_plans_path() if path is None else Path(path)
+    source = p.name if path is None else str(path)
+    if tomllib is None:  # pragma: no cover
+        raise UserError("reading plans needs Python 3.11 or newer (tomllib)")
+    try:
+        raw = p.read_bytes()
+    except OSError as exc:
+        raise UserError(f"{source}: cannot read plans file ({exc.strerror or exc})") from None
+    try:
+        data = tomllib.loads(raw.decode("utf-8"))
+    except (UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
+        raise UserError(f"{source}: not a valid TOML file ({exc})") from None
+    return parse_plans(data, source, field)
+
+
+def plans_by_id(plans: list[Plan]) -> dict[str, Plan]:
+    return {p.id: p for p in plans}
+
+
+def get_plan(plans: list[Plan], plan_id: str) -> Plan:
+    """The plan named ``plan_id``; UserError naming the choices otherwise."""
+    for p in plans:
+        if p.id == plan_id:
+            return p
+    raise UserError(f"unknown plan {plan_id!r} (choose from {', '.join(p.id for p in plans)})")
