@@ -39,7 +39,7 @@ from fkmujoco.learning.gp_bank import (
 )
 from fkmujoco.learning.reward_map import RewardMap
 
-DEFAULT_BETA = 1.5
+DEFAULT_BETA = 1.0
 """Exploration weight of Eq. 1 for gp-ucb (see docs/learning.md for the sweep)."""
 DEFAULT_EPSILON = 0.1
 DEFAULT_DELTA = 0.1

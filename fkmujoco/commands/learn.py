@@ -1,0 +1,523 @@
+"""``fkmujoco learn``: R online-learning runs of K free kicks, regret against a true map.
+
+Every option can also come from ``--config FILE.toml`` (keys mirror the long
+flags, ``-`` or ``_``); the command line overrides the file. A ``[sim]`` table
+of the file is passed as keyword arguments to the simulator source.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import importlib
+import json
+import math
+import sys
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from fkmujoco.constants import FIELDS, RULES
+from fkmujoco.errors import UserError
+from fkmujoco.geometry import forward_left_grid
+from fkmujoco.learning.gp_bank import (
+    DEFAULT_AMPLITUDE,
+    DEFAULT_LENGTH_SCALE,
+    DEFAULT_NOISE,
+    DEFAULT_PRIOR_MEAN,
+)
+from fkmujoco.learning.loop import (
+    FIELDS as RECORD_FIELDS,
+)
+from fkmujoco.learning.loop import (
+    ContinuousSpots,
+    GridSpots,
+    KickRecord,
+    run_experiment,
+)
+from fkmujoco.learning.policies import (
+    DEFAULT_BETA,
+    DEFAULT_DELTA,
+    DEFAULT_EPSILON,
+    DEFAULT_GPC_BETA,
+    DEFAULT_LINUCB_ALPHA,
+    DEFAULT_PLAN_CORRELATION,
+    POLICIES,
+    GPSettings,
+    PolicyConfig,
+    make_policy,
+)
+from fkmujoco.learning.reward_map import RewardMap, load_reward_map
+from fkmujoco.learning.sources import SurrogateSource
+from fkmujoco.learning.synthetic import synthetic_map
+
+BUILTIN_TRUTH = "builtin:synthetic"
+
+
+def _pos_int(text: Any) -> int:
+    try:
+        v = int(text)
+        if isinstance(text, float) and v != text:
+            raise ValueError
+    except (TypeError, ValueError):
+        raise UserError(f"{text!r} is not an integer") from None
+    return v
+
+
+def _float(text: Any) -> float:
+    if isinstance(text, bool):
+        raise UserError(f"{text!r} is not a number")
+    try:
+        v = float(text)
+    except (TypeError, ValueError):
+        raise UserError(f"{text!r} is not a number") from None
+    if not math.isfinite(v):
+        raise UserError(f"{text!r} is not a finite number")
+    return v
+
+
+def _str(text: Any) -> str:
+    if not isinstance(text, str):
+        raise UserError(f"{text!r} is not a string")
+    return text
+
+
+def _bool(v: Any) -> bool:
+    if not isinstance(v, bool):
+        raise UserError(f"{v!r} is not true or false")
+    return v
+
+
+@dataclass(frozen=True)
+class Opt:
+    flag: str
+    conv: Callable[[Any], Any]
+    default: Any
+    help: str
+    metavar: str | None = None
+    choices: tuple[str, ...] | None = None
+    switch: bool = False  # store_true on the command line, a boolean in the file
+
+    @property
+    def dest(self) -> str:
+        return self.flag.lstrip("-").replace("-", "_")
+
+
+OPTIONS = (
+    Opt(
+        "--truth",
+        _str,
+        None,
+        "true reward map, CSV x,y,plan,reward (default: the built-in "
+        "synthetic 6-plan map on the 32-point forward-left grid)",
+        "MAP",
+    ),
+    Opt(
+        "--source",
+        _str,
+        "surrogate",
+        "reward source: Bernoulli(rbar) from the map, or the MuJoCo simulator (needs --defense)",
+        choices=("surrogate", "sim"),
+    ),
+    Opt("--defense", _str, None, "defense team for --source sim", "D"),
+    Opt("--policy", _str, "gp-ucb", "policy: " + ", ".join(POLICIES), "P", tuple(POLICIES)),
+    Opt(
+        "--beta",
+        _float,
+        None,
+        f"exploration weight (gp-ucb, cgp-ucb: {DEFAULT_BETA}; gpc-ucb: "
+        f"{DEFAULT_GPC_BETA}; linucb alpha: {DEFAULT_LINUCB_ALPHA}; gp-ucb-schedule: scale of "
+        "Srinivas beta_t, 1); must be >= 0",
+        "B",
+    ),
+    Opt("--length-scale", _float, DEFAULT_LENGTH_SCALE, "GP RBF length scale, m", "L"),
+    Opt("--amplitude", _float, DEFAULT_AMPLITUDE, "GP prior standard deviation of rbar", "A"),
+    Opt("--noise", _float, DEFAULT_NOISE, "GP noise variance of one 0/1 reward", "V"),
+    Opt(
+        "--prior-mean",
+        _float,
+        None,
+        f"GP prior mean r0, a constant (default {DEFAULT_PRIOR_MEAN})",
+        "M",
+    ),
+    Opt(
+        "--prior-map",
+        _str,
+        None,
+        "informative prior: r0(s, a) = this reward map interpolated",
+        "FILE",
+    ),
+    Opt(
+        "--fit-hyperparameters",
+        _bool,
+        False,
+        "fit the GP kernel by marginal likelihood after every kick (slower)",
+        switch=True,
+    ),
+    Opt("--epsilon", _float, DEFAULT_EPSILON, "exploration probability of eps-greedy", "E"),
+    Opt("--delta", _float, DEFAULT_DELTA, "confidence delta of gp-ucb-schedule", "D"),
+    Opt(
+        "--plan-correlation",
+        _float,
+        DEFAULT_PLAN_CORRELATION,
+        "cgp-ucb: prior correlation of two plans at one spot",
+        "RHO",
+    ),
+    Opt("--runs", _pos_int, 20, "independent runs", "R"),
+    Opt("--kicks", _pos_int, 50, "free kicks per run", "K"),
+    Opt("--seed", _pos_int, 0, "seed of everything (same seed, same results)", "S"),
+    Opt(
+        "--spots",
+        _str,
+        "grid",
+        "draw spots from the map's points (exact regret) or "
+        "uniformly inside them (interpolated rbar)",
+        choices=("grid", "continuous"),
+    ),
+    Opt("--field", _str, "2015", "field geometry for spot legality", choices=tuple(FIELDS)),
+    Opt("--plans", _str, None, "comma-separated plan ids for --source sim without --truth", "IDS"),
+    Opt("--json", _bool, False, "print the results as JSON", switch=True),
+    Opt("--out", _str, None, "write results.json, per_kick.csv and records.csv here", "DIR"),
+    Opt("--resume", _bool, False, "continue the runs saved in --out DIR/records.csv", switch=True),
+)
+PATH_KEYS = ("truth", "prior_map", "out")
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "learn",
+        help="online learning of free-kick plans (GP-UCB and baselines) against a reward map",
+        description="Run R independent online-learning runs of K free kicks from uniformly "
+        "drawn legal spots of a true reward map and report the regret (Eq. 2) per kick, "
+        "mean and 95% CI over runs. Reward-map CSV: header x,y,plan,reward (rbar of each "
+        "plan at each grid point, field frame, metres). Options may come from --config "
+        "FILE.toml (same names); the command line wins. See docs/learning.md.",
+    )
+    p.add_argument("--config", metavar="FILE.toml", help="TOML file of options")
+    for o in OPTIONS:
+        help_ = o.help if o.default is None or o.switch else f"{o.help} (default {o.default})"
+        if o.switch:
+            p.add_argument(o.flag, action="store_true", default=None, help=help_)
+        else:
+            p.add_argument(o.flag, default=None, metavar=o.metavar, help=help_, choices=o.choices)
+    p.set_defaults(func=run)
+
+
+# ---------------------------------------------------------------- options
+def resolve(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, Any]]:
+    """Options from defaults < config file < command line, converted and checked."""
+    conf: dict[str, Any] = {}
+    sim_kw: dict[str, Any] = {}
+    base = Path(".")
+    if getattr(args, "config", None):
+        conf, sim_kw = _read_config(Path(args.config))
+        base = Path(args.config).parent
+    known = {o.dest: o for o in OPTIONS}
+    out: dict[str, Any] = {}
+    for dest, o in known.items():
+        cli = getattr(args, dest, None)
+        if cli is not None:
+            value, origin = cli, "cli"
+        elif dest in conf:
+            value, origin = conf[dest], "config"
+        else:
+            out[dest] = o.default
+            continue
+        try:
+            v = o.conv(value)
+        except UserError as exc:
+            raise UserError(f"{o.flag}: {exc}") from None
+        if o.choices and v not in o.choices:
+            what = "policy" if dest == "policy" else o.flag
+            raise UserError(f"unknown {what} {v!r} (choose from {', '.join(o.choices)})")
+        if origin == "config" and dest in PATH_KEYS and v is not None:
+            v = _config_path(base, v)
+        out[dest] = v
+    return out, sim_kw
+
+
+def _read_config(path: Path) -> tuple[dict[str, Any], dict[str, Any]]:
+    try:
+        import tomllib  # Python 3.11+
+    except ModuleNotFoundError:  # pragma: no cover - Python 3.10
+        raise UserError("--config needs Python 3.11 or newer (tomllib)") from None
+    try:
+        data = tomllib.loads(path.read_text())
+    except FileNotFoundError:
+        raise UserError(f"config file {str(path)!r} does not exist") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise UserError(f"config file {str(path)!r} cannot be read: {exc}") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise UserError(f"config file {path}: not valid TOML ({exc})") from None
+    sim_kw = data.pop("sim", {})
+    if not isinstance(sim_kw, dict):
+        raise UserError(f"config file {path}: [sim] must be a table")
+    known = {o.dest for o in OPTIONS}
+    conf = {}
+    for key, value in data.items():
+        dest = key.replace("-", "_")
+        if dest not in known:
+            raise UserError(f"config file {path}: unknown key {key!r}")
+        conf[dest] = value
+    return conf, sim_kw
+
+
+def _config_path(base: Path, value: str) -> str:
+    """A relative path in a config file: next to the file if it exists there, else cwd."""
+    p = Path(value)
+    if p.is_absolute() or not (base / p).exists():
+        return value
+    return str(base / p)
+
+
+# ---------------------------------------------------------------- building the run
+def _make_source(o: dict[str, Any], sim_kw: dict[str, Any]):
+    if o["source"] == "surrogate":
+        return None
+    if not o["defense"]:
+        raise UserError("--source sim needs --defense D")
+    try:
+        mod = importlib.import_module("fkmujoco.experiments.sim_source")
+    except ModuleNotFoundError as exc:
+        if exc.name not in ("fkmujoco.experiments", "fkmujoco.experiments.sim_source"):
+            raise
+        raise UserError("--source sim needs the simulator, not available yet") from None
+    return mod.make_sim_source(o["defense"], o["seed"], **sim_kw)
+
+
+def build(o: dict[str, Any], sim_kw: dict[str, Any] | None = None) -> dict[str, Any]:
+    """Truth, source, spots, plans and the policy factory for resolved options."""
+    field = FIELDS[o["field"]]
+    if o["policy"] not in POLICIES:
+        raise UserError(f"unknown policy {o['policy']!r} (choose from {', '.join(POLICIES)})")
+    truth: RewardMap | None
+    if o["truth"]:
+        truth = load_reward_map(o["truth"], field, RULES)
+    elif o["source"] == "surrogate":
+        truth = synthetic_map()
+    else:
+        truth = None
+    sim = _make_source(o, sim_kw or {})
+    source = sim if sim is not None else SurrogateSource(truth)
+    if truth is not None:
+        plans = truth.plans
+    elif o["plans"]:
+        plans = tuple(p.strip() for p in o["plans"].split(",") if p.strip())
+    else:
+        plans = tuple(getattr(source, "plans", ()))
+    if not plans:
+        raise UserError("no plan ids: give --truth MAP or --plans fk1,fk2,...")
+    if truth is not None:
+        spots = GridSpots(truth.points) if o["spots"] == "grid" else ContinuousSpots(truth, field)
+    else:
+        if o["spots"] == "continuous":
+            raise UserError("--spots continuous needs a --truth map to draw inside")
+        spots = GridSpots(forward_left_grid(field=field))
+    if o["prior_map"] is not None and o["prior_mean"] is not None:
+        raise UserError("give --prior-mean or --prior-map, not both")
+    prior: Any = DEFAULT_PRIOR_MEAN if o["prior_mean"] is None else o["prior_mean"]
+    if o["prior_map"] is not None:
+        prior = load_reward_map(o["prior_map"], field, RULES, check_spots=False)
+    for key, flag in (
+        ("length_scale", "--length-scale"),
+        ("amplitude", "--amplitude"),
+        ("noise", "--noise"),
+    ):
+        if not o[key] > 0:
+            raise UserError(f"{flag} {o[key]!r} must be > 0")
+    if o["beta"] is not None and o["beta"] < 0:
+        raise UserError(f"--beta {o['beta']!r} must be >= 0")
+    gp = GPSettings(o["length_scale"], o["amplitude"], o["noise"], prior, o["fit_hyperparameters"])
+    n_spots = len(getattr(spots, "points", [])) or 32
+    cfg = PolicyConfig(o["beta"], gp, o["epsilon"], o["delta"], o["plan_correlation"], n_spots)
+
+    def factory():
+        return make_policy(o["policy"], plans, cfg, truth=truth, field=field)
+
+    factory()  # bad values fail now, with one line, not in run 1 kick 1
+    return {"truth": truth, "source": source, "spots": spots, "plans": plans, "factory": factory}
+
+
+def effective_beta(o: dict[str, Any]) -> float | None:
+    defaults = {
+        "gp-ucb": DEFAULT_BETA,
+        "cgp-ucb": DEFAULT_BETA,
+        "gpc-ucb": DEFAULT_GPC_BETA,
+        "linucb": DEFAULT_LINUCB_ALPHA,
+        "gp-ucb-schedule": 1.0,
+    }
+    if o["policy"] not in defaults:
+        return None
+    return defaults[o["policy"]] if o["beta"] is None else o["beta"]
+
+
+def describe(o: dict[str, Any], plans) -> dict[str, Any]:
+    """The configuration part of results.json (and of the resume check)."""
+    return {
+        "policy": o["policy"],
+        "source": o["source"],
+        "defense": o["defense"],
+        "truth": o["truth"] or (BUILTIN_TRUTH if o["source"] == "surrogate" else None),
+        "runs": o["runs"],
+        "kicks": o["kicks"],
+        "seed": o["seed"],
+        "spots": o["spots"],
+        "field": o["field"],
+        "plans": list(plans),
+        "settings": {
+            "beta": effective_beta(o),
+            "length_scale": o["length_scale"],
+            "amplitude": o["amplitude"],
+            "noise": o["noise"],
+            "prior_mean": DEFAULT_PRIOR_MEAN if o["prior_mean"] is None else o["prior_mean"],
+            "prior_map": o["prior_map"],
+            "fit_hyperparameters": o["fit_hyperparameters"],
+            "epsilon": o["epsilon"],
+            "delta": o["delta"],
+            "plan_correlation": o["plan_correlation"],
+        },
+    }
+
+
+# ---------------------------------------------------------------- files
+def _opt_float(text: str | None) -> float | None:
+    return None if text in ("", None) else float(text)
+
+
+def _load_records(path: Path) -> dict[int, list[KickRecord]]:
+    out: dict[int, list[KickRecord]] = {}
+    if not path.exists():
+        return out
+    with open(path, newline="") as fh:
+        for row in csv.DictReader(fh):
+            rec = KickRecord(
+                int(row["run"]),
+                int(row["kick"]),
+                float(row["x"]),
+                float(row["y"]),
+                row["plan"],
+                int(row["reward"]),
+                _opt_float(row["regret"]),
+                _opt_float(row["rbar_optimal"]),
+                _opt_float(row["rbar_chosen"]),
+                row["optimal_plan"] or None,
+            )
+            out.setdefault(rec.run, []).append(rec)
+    return out
+
+
+class _RecordWriter:
+    """Appends each kick to records.csv as it happens, so a crash loses at most one kick."""
+
+    def __init__(self, path: Path, append: bool) -> None:
+        new = not (append and path.exists())
+        self.fh = open(path, "a" if not new else "w", newline="")
+        self.w = csv.writer(self.fh)
+        if new:
+            self.w.writerow(RECORD_FIELDS)
+
+    def __call__(self, rec: KickRecord) -> None:
+        self.w.writerow(
+            [
+                "" if v is None else (f"{v:.6g}" if isinstance(v, float) else v)
+                for v in rec.as_dict().values()
+            ]
+        )
+        self.fh.flush()
+
+    def close(self) -> None:
+        self.fh.close()
+
+
+def _write_per_kick(path: Path, result: dict[str, Any]) -> None:
+    cols = [k for k in result if k.endswith(("_mean", "_ci95")) and isinstance(result[k], list)]
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["kick", *cols])
+        for i in range(result["kicks"]):
+            w.writerow([i + 1, *("" if result[c][i] is None else result[c][i] for c in cols)])
+
+
+def _table(result: dict[str, Any]) -> str:
+    K = result["kicks"]
+    shown, k = [], 1
+    for k in (1, 5, 10, 20):
+        if k <= K:
+            shown.append(k)
+    k = 40
+    while k < K:
+        shown.append(k)
+        k *= 2
+    if shown[-1] != K:
+        shown.append(K)
+    lines = [
+        f"{result['policy']} on {result['truth'] or result['source']}: "
+        f"{result['runs']} runs x {K} kicks, seed {result['seed']}",
+        f"{'kick':>5}  {'regret (mean +- ci95)':>22}  {'reward':>7}  {'optimal':>7}  {'chosen':>7}",
+    ]
+
+    def f(x):
+        return "    n/a" if x is None else f"{x:7.3f}"
+
+    for k in shown:
+        i = k - 1
+        reg = result["regret_mean"][i]
+        regs = "n/a" if reg is None else f"{reg:.3f} +- {result['regret_ci95'][i]:.3f}"
+        lines.append(
+            f"{k:>5}  {regs:>22}  {f(result['reward_mean'][i])}  "
+            f"{f(result['optimal_mean'][i])}  {f(result['chosen_mean'][i])}"
+        )
+    return "\n".join(lines)
+
+
+# ---------------------------------------------------------------- main
+def run(args: argparse.Namespace) -> int:
+    o, sim_kw = resolve(args)
+    b = build(o, sim_kw)
+    config = describe(o, b["plans"])
+    out_dir = Path(o["out"]) if o["out"] else None
+    history: dict[int, list[KickRecord]] = {}
+    writer = None
+    if o["resume"] and out_dir is None:
+        raise UserError("--resume needs --out DIR")
+    if out_dir is not None:
+        try:
+            out_dir.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise UserError(f"--out {str(out_dir)!r}: cannot create it ({exc})") from None
+        run_json = out_dir / "run.json"
+        if o["resume"]:
+            if run_json.exists() and json.loads(run_json.read_text()) != config:
+                raise UserError(f"--resume: {run_json} was written with other options")
+            history = _load_records(out_dir / "records.csv")
+        run_json.write_text(json.dumps(config, indent=2) + "\n")
+        writer = _RecordWriter(out_dir / "records.csv", append=o["resume"])
+    try:
+        exp = run_experiment(
+            b["factory"],
+            b["source"],
+            b["spots"],
+            runs=o["runs"],
+            kicks=o["kicks"],
+            seed=o["seed"],
+            truth=b["truth"],
+            on_kick=writer,
+            history=history,
+            policy_name=o["policy"],
+        )
+    finally:
+        if writer is not None:
+            writer.close()
+    result = {**config, **exp.summary()}
+    text = json.dumps(result, indent=2)
+    if out_dir is not None:
+        (out_dir / "results.json").write_text(text + "\n")
+        _write_per_kick(out_dir / "per_kick.csv", result)
+    if o["json"]:
+        print(text)
+    else:
+        print(_table(result))
+        if out_dir is not None:
+            print(f"wrote {out_dir}/results.json, per_kick.csv, records.csv", file=sys.stderr)
+    return 0
