@@ -1,0 +1,341 @@
+"""Referee for one free kick: violations, the kick, and the episode outcome.
+
+Fed one :class:`~fkmujoco.state.Snapshot` per 60 Hz frame. The outcome is
+one of :data:`OUTCOMES` and, once decided, is **latched**: later frames are
+ignored. The reward (1 for "goal", else 0) is therefore a function of the
+frames up to ``outcome_time`` only, and an episode that stops at the first
+frame where :attr:`RuleMonitor.done` is true gets exactly the reward it
+would have got by running on. What decides early:
+
+* **goal**: the whole ball is past the goal line (centre beyond
+  ``half_length + ball radius``) between the posts and under the crossbar,
+  at most ``RULES.reward_window`` after the kick. A ball partly over the
+  line is not a goal.
+* **out**: the whole ball past a touch or goal line outside the goal, or
+  into the other (x = -4.5) goal; play stops by rule.
+* **violation**, by the kicking team (play stops by rule, reward 0):
+  double touch, or an attacker closer than 0.2 m (robot body) to the
+  opponent defense area when the ball is kicked.
+* **possession** by a defender (in contact with, or holding a slow ball at,
+  its body for ``POSSESSION_FRAMES`` frames): the defense has cleared the
+  free kick, our modelling choice of "end of play" (the defenders here have
+  no attacking behaviour, so nothing after it is credited to the plan).
+* **timeout**: no kick within ``RULES.kick_time_limit``, or no goal within
+  ``RULES.reward_window`` after the kick.
+
+Outcomes other than goal and violation are labelled by the last robot to
+touch the ball after the kick: the goalie -> "saved", another defender ->
+"intercepted", else "out" or "timeout".
+
+Defender violations (inside 0.5 m of the ball before the kick) are
+recorded with robot and closest distance but do not decide the outcome:
+they are the defense's foul and a measure of the defense code, not of the
+plan. Distances robot-to-ball are from the robot's body (centre minus
+``ROBOT.radius``) to the ball centre, the referee's convention.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from fkmujoco.constants import (
+    BALL,
+    FIELD_2015,
+    N_ROBOTS,
+    ROBOT,
+    ROBOTS_PER_TEAM,
+    RULES,
+    FieldGeometry,
+    Rules,
+)
+from fkmujoco.geometry import distance_to_defense_area, goal_center
+from fkmujoco.state import Event, Snapshot
+
+OUTCOMES = ("goal", "saved", "intercepted", "out", "timeout", "violation")
+EVENT_OF = {
+    "goal": "goal",
+    "saved": "save",
+    "intercepted": "intercepted",
+    "out": "out",
+    "timeout": "timeout",
+    "violation": "violation",
+}
+KICK_MOVING_SPEED = 0.1
+"""m/s: a ball touched by the kicker and faster than this is kicked (vision noise is below)."""
+POSSESSION_FRAMES = 6
+"""Frames (0.1 s) of continuous control that make a defender's possession, not a deflection."""
+CONTROL_DISTANCE = ROBOT.radius + BALL.radius + 0.02
+"""m, centre to centre: a ball this close to a robot is at its body."""
+CONTROL_REL_SPEED = 0.3
+"""m/s: a ball at a robot's body moving slower than this relative to it is held."""
+
+BLUE = range(ROBOTS_PER_TEAM, N_ROBOTS)
+YELLOW = range(ROBOTS_PER_TEAM)
+
+
+@dataclass
+class Violation:
+    t: float
+    kind: str
+    """defender_distance, double_touch, attacker_defense_area"""
+    robot: int
+    text: str
+    distance: float | None = None
+    """closest distance (m) for distance violations, updated while it lasts"""
+
+
+class RuleMonitor:
+    """One free kick's referee; create a new one per episode.
+
+    ``kicker``: the yellow robot taking the kick if known; otherwise the
+    yellow robot touching the ball (or the closest one) when it is kicked.
+    """
+
+    def __init__(
+        self,
+        kicker: int | None = None,
+        field: FieldGeometry = FIELD_2015,
+        rules: Rules = RULES,
+    ) -> None:
+        self.field = field
+        self.rules = rules
+        self.kicker = kicker
+        self.t0: float | None = None
+        self.spot: np.ndarray | None = None
+        self.kicked = False
+        self.kick_time: float | None = None
+        self.outcome: str | None = None
+        self.outcome_time: float | None = None
+        self.reason = ""
+        self.events: list[Event] = []
+        self.violations: list[Violation] = []
+        self._distance_violation: dict[int, Violation] = {}
+        self._max_travel = 0.0
+        self._kicker_released = False
+        self._others_touched = False
+        self._last_toucher: int | None = None
+        self._last_toucher_goalie = False
+        self._hold = np.zeros(N_ROBOTS, dtype=int)
+        self._goalie: int | None = None
+
+    # ------------------------------------------------------------------
+    @property
+    def done(self) -> bool:
+        return self.outcome is not None
+
+    @property
+    def reward(self) -> int | None:
+        """1 for a goal, 0 for any other outcome, None while undecided."""
+        return None if self.outcome is None else int(self.outcome == "goal")
+
+    def result(self) -> dict:
+        """JSON-ready summary for the episode's info."""
+        return {
+            "outcome": self.outcome,
+            "reward": self.reward,
+            "reason": self.reason,
+            "outcome_time": self.outcome_time,
+            "kick_time": self.kick_time,
+            "kicker": self.kicker,
+            "violations": [
+                {"t": v.t, "kind": v.kind, "robot": v.robot, "text": v.text, "distance": v.distance}
+                for v in self.violations
+            ],
+        }
+
+    # ------------------------------------------------------------------
+    def _event(self, t: float, kind: str, text: str, robot: int | None = None) -> Event:
+        e = Event(t, kind, text, robot)
+        self.events.append(e)
+        self._new.append(e)
+        return e
+
+    def _decide(self, t: float, outcome: str, reason: str, robot: int | None = None) -> None:
+        assert outcome in OUTCOMES
+        self.outcome, self.outcome_time, self.reason = outcome, t, reason
+        self._event(t, EVENT_OF[outcome], reason, robot)
+
+    def _decide_by_last_touch(self, t: float, default: str, reason: str) -> None:
+        r = self._last_toucher
+        if r is not None and r in BLUE:
+            outcome = "saved" if self._last_toucher_goalie else "intercepted"
+            self._decide(t, outcome, f"{reason}; last touched by blue robot {r}", r)
+        else:
+            self._decide(t, default, reason, r)
+
+    def _violation(self, t: float, kind: str, robot: int, text: str, dist: float | None = None):
+        v = Violation(t, kind, robot, text, dist)
+        self.violations.append(v)
+        self._event(t, "violation", text, robot)
+        return v
+
+    # ------------------------------------------------------------------
+    def update(self, snap: Snapshot, goalie: int | None = None) -> list[Event]:
+        """Process one frame; returns the events it produced.
+
+        ``goalie``: the blue goalie this frame (from the defense); default
+        the blue robot closest to its goal centre.
+        """
+        self._new: list[Event] = []
+        if self.done:
+            return self._new
+        t = float(snap.t)
+        ball = np.asarray(snap.ball_pos, dtype=float)
+        bxy = ball[:2]
+        if self.t0 is None:
+            self.t0, self.spot = t, bxy.copy()
+        assert self.spot is not None
+        pose = np.asarray(snap.robot_pose, dtype=float)
+        contact = np.asarray(snap.ball_contact, dtype=bool)
+        if goalie is None:
+            gc = goal_center(self.field, 1)
+            goalie = min(BLUE, key=lambda i: float(np.hypot(*(pose[i, :2] - gc))))
+        self._goalie = goalie
+        self._max_travel = max(self._max_travel, float(np.hypot(*(bxy - self.spot))))
+
+        if not self.kicked:
+            self._check_defender_distance(t, pose, bxy)
+            if self._detect_kick(snap, pose, contact, bxy):
+                self.kicked, self.kick_time = True, t
+                self._event(t, "kick", f"ball kicked by yellow robot {self.kicker}", self.kicker)
+                self._last_toucher = self.kicker
+                self._check_attackers(t, pose)
+                if self.done:
+                    return self._new
+            elif t - self.t0 > self.rules.kick_time_limit:
+                self._decide(t, "timeout", f"no kick within {self.rules.kick_time_limit:g} s")
+                return self._new
+            else:
+                return self._new
+
+        self._track_touches(t, snap, pose, contact)
+        if self.done:
+            return self._new
+        self._check_ball_position(t, ball)
+        if self.done:
+            return self._new
+        assert self.kick_time is not None
+        if t - self.kick_time > self.rules.reward_window:
+            self._decide_by_last_touch(
+                t, "timeout", f"no goal within {self.rules.reward_window:g} s of the kick"
+            )
+        return self._new
+
+    # ------------------------------------------------------------------
+    def _check_defender_distance(self, t: float, pose: np.ndarray, bxy: np.ndarray) -> None:
+        for i in BLUE:
+            d = float(np.hypot(*(pose[i, :2] - bxy))) - ROBOT.radius
+            if d < self.rules.defender_ball_distance:
+                v = self._distance_violation.get(i)
+                if v is None:
+                    self._distance_violation[i] = self._violation(
+                        t,
+                        "defender_distance",
+                        i,
+                        f"blue robot {i} is {d:.3f} m from the ball before the kick "
+                        f"(minimum {self.rules.defender_ball_distance:g} m)",
+                        d,
+                    )
+                elif v.distance is not None and d < v.distance:
+                    v.distance = d
+
+    def _detect_kick(
+        self, snap: Snapshot, pose: np.ndarray, contact: np.ndarray, bxy: np.ndarray
+    ) -> bool:
+        speed = float(np.hypot(*np.asarray(snap.ball_vel, dtype=float)[:2]))
+        touching = [i for i in YELLOW if contact[i]]
+        if self.kicker is not None:
+            by_kicker = bool(contact[self.kicker]) and speed > KICK_MOVING_SPEED
+        else:
+            by_kicker = bool(touching) and speed > KICK_MOVING_SPEED
+        if not (self._max_travel >= self.rules.kicked_distance or by_kicker):
+            return False
+        if self.kicker is None:
+            if touching:
+                self.kicker = touching[0]
+            else:
+                self.kicker = min(YELLOW, key=lambda i: float(np.hypot(*(pose[i, :2] - bxy))))
+        return True
+
+    def _check_attackers(self, t: float, pose: np.ndarray) -> None:
+        margin = self.rules.attacker_defense_area_margin
+        for i in YELLOW:
+            d = distance_to_defense_area(pose[i, :2], self.field, 1) - ROBOT.radius
+            if d < margin:
+                self._violation(
+                    t,
+                    "attacker_defense_area",
+                    i,
+                    f"yellow robot {i} is {d:.3f} m from the opponent defense area at the kick "
+                    f"(minimum {margin:g} m)",
+                    d,
+                )
+        bad = [v for v in self.violations if v.kind == "attacker_defense_area"]
+        if bad:
+            self._decide(t, "violation", bad[0].text, bad[0].robot)
+
+    def _track_touches(
+        self, t: float, snap: Snapshot, pose: np.ndarray, contact: np.ndarray
+    ) -> None:
+        k = self.kicker
+        assert k is not None
+        if not contact[k]:
+            self._kicker_released = True
+        for i in np.nonzero(contact)[0]:
+            i = int(i)
+            if i == k:
+                continue
+            self._others_touched = True
+            if self._last_toucher != i:
+                team = "blue" if i in BLUE else "yellow"
+                self._event(t, "touch", f"{team} robot {i} touches the ball", i)
+            self._last_toucher = i
+            self._last_toucher_goalie = i == self._goalie
+        if (
+            contact[k]
+            and self._kicker_released
+            and not self._others_touched
+            and self._max_travel >= self.rules.kicked_distance
+        ):
+            v = self._violation(
+                t,
+                "double_touch",
+                k,
+                f"kicker (yellow robot {k}) touched the ball again before another robot",
+            )
+            self._decide(t, "violation", v.text, k)
+            return
+        if contact[k] and self._last_toucher != k:
+            self._event(t, "touch", f"yellow robot {k} touches the ball", k)
+            self._last_toucher, self._last_toucher_goalie = k, False
+        # defender possession
+        bv = np.asarray(snap.ball_vel, dtype=float)[:2]
+        bxy = np.asarray(snap.ball_pos, dtype=float)[:2]
+        vel = np.asarray(snap.robot_vel, dtype=float)
+        for i in BLUE:
+            near = float(np.hypot(*(pose[i, :2] - bxy))) <= CONTROL_DISTANCE
+            slow = float(np.hypot(*(bv - vel[i, :2]))) < CONTROL_REL_SPEED
+            held = bool(contact[i]) or (near and slow)
+            self._hold[i] = self._hold[i] + 1 if held else 0
+            if self._hold[i] >= POSSESSION_FRAMES:
+                outcome = "saved" if i == self._goalie else "intercepted"
+                who = "goalie" if outcome == "saved" else "defender"
+                self._decide(t, outcome, f"blue {who} (robot {i}) has the ball", i)
+                return
+
+    def _check_ball_position(self, t: float, ball: np.ndarray) -> None:
+        f, r = self.field, BALL.radius
+        x, y = float(ball[0]), float(ball[1])
+        z = float(ball[2]) if len(ball) > 2 else r
+        past_goal_line = abs(x) > f.half_length + r
+        in_mouth = abs(y) < f.goal_width / 2 and z < f.goal_height
+        if past_goal_line and in_mouth:
+            if x > 0:
+                self._decide(t, "goal", "the whole ball crossed the goal line between the posts")
+            else:
+                self._decide(t, "out", "ball entered the other (x < 0) goal")
+            return
+        if past_goal_line or abs(y) > f.half_width + r:
+            self._decide_by_last_touch(t, "out", f"ball out of the field at ({x:.2f}, {y:.2f})")
