@@ -204,3 +204,27 @@ class BallParams:
 
 
 BALL = BallParams()
+
+
+# --------------------------------------------------------------------------
+# Kicker calibration
+# --------------------------------------------------------------------------
+@dataclass(frozen=True)
+class KickerCalibration:
+    """Force pulse that gives a requested ball speed.
+
+    The plate (``plate_mass``) is pushed for ``pulse_steps`` physics steps by
+    F = (gain * v + offset + dribbling_offset * dribbling) * (plate + ball mass) / T.
+    The coefficients are a least-squares fit measured by
+    ``fkmujoco physics`` (kick calibration study); refit them if the
+    contact, the timestep or the masses change.
+    """
+
+    pulse_steps: int = 2
+    plate_mass: float = 0.1
+    gain: float = 1.0
+    offset: float = 0.0
+    dribbling_offset: float = 0.0
+
+
+KICKER = KickerCalibration()

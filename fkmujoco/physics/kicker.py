@@ -1,0 +1,48 @@
+"""The kicker's firmware: when a kick may fire, and how hard to push the plate."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from fkmujoco.constants import KICKER, KickerCalibration
+
+# The ball centre, in the robot frame, when it rests against the mouth; a kick
+# fires only when it is within this window (a real robot's break-beam).
+_MOUTH_SLACK_BACK = 0.004
+_MOUTH_SLACK_FRONT = 0.012
+
+
+@dataclass(frozen=True)
+class KickerModel:
+    calibration: KickerCalibration
+    timestep: float
+    ball_mass: float
+    mouth_min: float
+    mouth_max: float
+    mouth_half_width: float
+
+    @classmethod
+    def for_options(cls, options, timestep: float) -> KickerModel:
+        rest = options.robot.mouth_distance + options.ball.radius
+        return cls(
+            calibration=KICKER,
+            timestep=timestep,
+            ball_mass=options.ball.mass,
+            mouth_min=rest - _MOUTH_SLACK_BACK,
+            mouth_max=rest + _MOUTH_SLACK_FRONT,
+            mouth_half_width=options.robot.mouth_half_width - 0.005,
+        )
+
+    @property
+    def pulse_steps(self) -> int:
+        return self.calibration.pulse_steps
+
+    @property
+    def pulse_duration(self) -> float:
+        return self.calibration.pulse_steps * self.timestep
+
+    def force_for(self, speed: float, dribbling: bool = False) -> float:
+        """Plate force (N) for a ball ``speed`` (m/s); linear in speed (measured)."""
+        c = self.calibration
+        v = c.gain * speed + c.offset + (c.dribbling_offset if dribbling else 0.0)
+        return max(0.0, v) * (c.plate_mass + self.ball_mass) / self.pulse_duration

@@ -1,0 +1,308 @@
+"""Compose the MuJoCo scene: field, goals, walls, ball and 6 + 6 robots.
+
+The split follows dm_control's soccer (pitch, ball, players): the robot is
+one hand-written Menagerie-style file (``models/ssl_robot.xml``) attached
+twelve times with PyMJCF; the field is generated from
+:class:`fkmujoco.constants.FieldGeometry` so that the 2015 field and the
+current Division B field come from the same code; ``models/ssl_field.xml``
+is the composed 2015 scene written by ``fkmujoco scene`` (a test keeps it in
+step with this builder).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+from dm_control import mjcf
+
+from fkmujoco.constants import (
+    BALL,
+    FIELD_2015,
+    PHYSICS_DT,
+    ROBOT,
+    ROBOTS_PER_TEAM,
+    TEAM_RGBA,
+    TEAMS,
+    BallParams,
+    FieldGeometry,
+    RobotParams,
+)
+
+MODELS_DIR = Path(__file__).resolve().parents[2] / "models"
+ROBOT_XML = MODELS_DIR / "ssl_robot.xml"
+SCENE_XML = MODELS_DIR / "ssl_field.xml"
+
+# Contact bits (see models/ssl_robot.xml): 1 static world, 2 ball-facing robot
+# parts, 4 ball, 8 robot hull against robots and walls.
+_WORLD, _ROBOT_BALL, _BALL, _ROBOT_HULL = 1, 2, 4, 8
+
+_LINE_RGBA = (1.0, 1.0, 1.0, 1.0)
+_WALL_RGBA = (0.1, 0.1, 0.1, 1.0)
+_GOAL_RGBA = (0.85, 0.85, 0.85, 1.0)
+_LINE_Z = 0.0005
+# Patterns of four id dots (green = 1, magenta = 0) as on SSL robots, by id.
+_ID_BITS = (
+    (1, 0, 0, 0),
+    (0, 1, 0, 0),
+    (1, 1, 0, 0),
+    (0, 0, 1, 0),
+    (1, 0, 1, 0),
+    (0, 1, 1, 0),
+)
+
+
+@dataclass(frozen=True)
+class SceneOptions:
+    field: FieldGeometry = FIELD_2015
+    robot: RobotParams = ROBOT
+    ball: BallParams = BALL
+    timestep: float = PHYSICS_DT
+    robots_per_team: int = ROBOTS_PER_TEAM
+    solver: str = "PGS"
+    """PGS: with at most a few contacts active, the dual solver is 20% cheaper
+    than Newton's dense 66-dof factorisation; the physics report validates it."""
+
+
+def robot_name(team: str, index: int) -> str:
+    """Namespace of robot ``index`` of ``team`` in the composed model."""
+    return f"{team}{index}"
+
+
+def _add_segment(body, name, p0, p1, width, z=_LINE_Z, rgba=_LINE_RGBA, height=0.0005):
+    """A line on the carpet from ``p0`` to ``p1``.
+
+    A site, not a geom: sites never enter collision detection, and 150 line
+    geoms cost a quarter of a physics step in the broad phase.
+    """
+    (x0, y0), (x1, y1) = p0, p1
+    length = math.hypot(x1 - x0, y1 - y0)
+    yaw = math.atan2(y1 - y0, x1 - x0)
+    body.add(
+        "site",
+        name=name,
+        type="box",
+        size=[length / 2 + width / 2, width / 2, height],
+        pos=[(x0 + x1) / 2, (y0 + y1) / 2, z],
+        euler=[0, 0, math.degrees(yaw)],
+        group=2,
+        rgba=rgba,
+    )
+
+
+def _polyline(body, prefix, points, width):
+    for i in range(len(points) - 1):
+        _add_segment(body, f"{prefix}{i}", points[i], points[i + 1], width)
+
+
+def _defense_area_outline(f: FieldGeometry, side: int) -> list[tuple[float, float]]:
+    gx = side * f.half_length
+    if f.defense_area == "quarter_circles":
+        r, half = f.defense_radius, f.defense_stretch / 2
+        pts = []
+        n = 12
+        for i in range(n + 1):  # left arc from the goal line to the front
+            a = math.pi / 2 * (1 - i / n)
+            pts.append((gx - side * r * math.cos(a), half + r * math.sin(a)))
+        for i in range(n + 1):
+            a = math.pi / 2 * i / n
+            pts.append((gx - side * r * math.cos(a), -half - r * math.sin(a)))
+        return pts
+    d, hw = f.defense_depth, f.defense_width / 2
+    return [(gx, hw), (gx - side * d, hw), (gx - side * d, -hw), (gx, -hw)]
+
+
+def _build_field(root: mjcf.RootElement, f: FieldGeometry, ball: BallParams) -> None:
+    wb = root.worldbody
+    outer_x = f.half_length + f.runoff
+    outer_y = f.half_width + f.runoff
+    root.asset.add(
+        "texture",
+        name="carpet",
+        type="2d",
+        builtin="flat",
+        rgb1=[0.16, 0.42, 0.16],
+        width=64,
+        height=64,
+    )
+    root.asset.add("material", name="carpet", texture="carpet")
+    floor = wb.add(
+        "geom",
+        name="floor",
+        type="plane",
+        size=[outer_x, outer_y, 0.05],
+        material="carpet",
+        contype=0,
+        conaffinity=0,
+        group=0,
+    )
+    # field lines
+    w = f.line_width
+    hx, hy = f.half_length, f.half_width
+    _polyline(wb, "line_boundary", [(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy), (-hx, -hy)], w)
+    _add_segment(wb, "line_half", (0, -hy), (0, hy), w)
+    n = 32
+    circle = [
+        (
+            f.center_circle_radius * math.cos(2 * math.pi * i / n),
+            f.center_circle_radius * math.sin(2 * math.pi * i / n),
+        )
+        for i in range(n + 1)
+    ]
+    _polyline(wb, "line_centre", circle, w)
+    for side, tag in ((1, "right"), (-1, "left")):
+        _polyline(wb, f"line_defense_{tag}", _defense_area_outline(f, side), w)
+
+    # boundary walls
+    t, h = f.wall_thickness, f.wall_height
+    for name, pos, size in (
+        ("wall_north", (0, outer_y + t / 2), (outer_x + t, t / 2)),
+        ("wall_south", (0, -outer_y - t / 2), (outer_x + t, t / 2)),
+        ("wall_east", (outer_x + t / 2, 0), (t / 2, outer_y)),
+        ("wall_west", (-outer_x - t / 2, 0), (t / 2, outer_y)),
+    ):
+        wb.add(
+            "geom",
+            name=name,
+            type="box",
+            size=[size[0], size[1], h / 2],
+            pos=[pos[0], pos[1], h / 2],
+            contype=_WORLD,
+            conaffinity=0,
+            rgba=_WALL_RGBA,
+            group=1,
+        )
+
+    # goals: side walls (their front ends are the posts), back wall, crossbar
+    gt, gd, gh = f.goal_wall_thickness, f.goal_depth, f.goal_wall_height
+    gw = f.goal_width / 2
+    for side, tag in ((1, "right"), (-1, "left")):
+        gx = side * f.half_length
+        depth_c = gx + side * (gd + gt) / 2
+        for s, lr in ((1, "l"), (-1, "r")):
+            wb.add(
+                "geom",
+                name=f"goal_{tag}_side_{lr}",
+                type="box",
+                size=[(gd + gt) / 2, gt / 2, gh / 2],
+                pos=[depth_c, s * (gw + gt / 2), gh / 2],
+                contype=_WORLD,
+                conaffinity=0,
+                rgba=_GOAL_RGBA,
+                group=1,
+            )
+        wb.add(
+            "geom",
+            name=f"goal_{tag}_back",
+            type="box",
+            size=[gt / 2, gw + gt, gh / 2],
+            pos=[gx + side * (gd + gt / 2), 0, gh / 2],
+            contype=_WORLD,
+            conaffinity=0,
+            rgba=_GOAL_RGBA,
+            group=1,
+        )
+        wb.add(
+            "geom",
+            name=f"goal_{tag}_crossbar",
+            type="box",
+            size=[gt / 2, gw + gt, 0.005],
+            pos=[gx + side * gt / 2, 0, f.goal_height + 0.005],
+            contype=_WORLD,
+            conaffinity=0,
+            rgba=_GOAL_RGBA,
+            group=1,
+        )
+
+    # the ball: a free body; its carpet contact is an explicit condim-6 pair
+    ball_body = wb.add("body", name="ball", pos=[0, 0, ball.radius])
+    ball_body.add("freejoint", name="ball")
+    inertia = ball.inertia_factor * ball.mass * ball.radius**2
+    ball_body.add("inertial", pos=[0, 0, 0], mass=ball.mass, diaginertia=[inertia] * 3)
+    ball_geom = ball_body.add(
+        "geom",
+        name="ball",
+        type="sphere",
+        size=[ball.radius],
+        rgba=[1.0, 0.45, 0.0, 1.0],
+        contype=_BALL,
+        conaffinity=_WORLD | _ROBOT_BALL,
+        condim=3,
+        friction=[0.3, 0.005, 0.0001],
+        solref=list(ball.solref),
+        density=0,
+    )
+    root.contact.add(
+        "pair",
+        name="ball_floor",
+        geom1=ball_geom,
+        geom2=floor,
+        condim=6,
+        friction=[
+            ball.sliding_friction,
+            ball.sliding_friction,
+            ball.torsional_friction,
+            ball.rolling_friction,
+            ball.rolling_friction,
+        ],
+        solimp=list(ball.floor_solimp),
+    )
+
+
+def _robot_model(team: str, index: int, robot: RobotParams) -> mjcf.RootElement:
+    model = mjcf.from_path(str(ROBOT_XML))
+    model.model = robot_name(team, index)
+    # actuator limits come from constants, so the limits live in one place
+    force = robot.wheel_force_max
+    for i in range(1, len(robot.wheel_angles_deg) + 1):
+        act = model.find("actuator", f"wheel{i}")
+        act.kv = robot.wheel_kv
+        act.forcerange = [-force, force]
+        act.ctrlrange = [-robot.wheel_speed_max, robot.wheel_speed_max]
+    model.find("geom", "team_dot").rgba = TEAM_RGBA[team]
+    base = model.find("body", "base")
+    for j, bit in enumerate(_ID_BITS[index % len(_ID_BITS)]):
+        a = math.radians(45 + 90 * j)
+        base.add(
+            "geom",
+            name=f"id_dot{j}",
+            type="cylinder",
+            size=[0.012, 0.001],
+            pos=[0.05 * math.cos(a) - 0.01, 0.05 * math.sin(a), 0.149],
+            rgba=[0.1, 0.9, 0.2, 1] if bit else [0.9, 0.1, 0.8, 1],
+            contype=0,
+            conaffinity=0,
+            group=2,
+        )
+    return model
+
+
+def build_scene(options: SceneOptions | None = None) -> mjcf.RootElement:
+    """The whole world as a PyMJCF tree (call ``.to_xml_string()`` or compile)."""
+    o = options or SceneOptions()
+    root = mjcf.RootElement(model=f"ssl_field_{o.field.name}")
+    root.compiler.angle = "degree"  # as in ssl_robot.xml; PyMJCF needs one convention
+    root.option.timestep = o.timestep
+    root.option.integrator = "implicitfast"
+    root.option.cone = "elliptic"
+    root.option.solver = o.solver
+    root.option.iterations = 20
+    root.option.ls_iterations = 10
+    root.visual.headlight.ambient = [0.5, 0.5, 0.5]
+    root.visual.__getattr__("global").offwidth = 1280
+    root.visual.__getattr__("global").offheight = 720
+    root.worldbody.add("light", name="sun", pos=[0, 0, 6], dir=[0, 0, -1], directional=True)
+    root.worldbody.add(
+        "camera", name="overview", pos=[0, -7.5, 7.0], xyaxes=[1, 0, 0, 0, 0.68, 0.73]
+    )
+    _build_field(root, o.field, o.ball)
+    for team in TEAMS:
+        for i in range(o.robots_per_team):
+            root.attach(_robot_model(team, i, o.robot))
+    return root
+
+
+def scene_xml(options: SceneOptions | None = None) -> str:
+    """The composed scene as one self-contained MJCF string (mesh inlined)."""
+    return build_scene(options).to_xml_string(precision=6, zero_threshold=1e-12)

@@ -1,0 +1,269 @@
+"""The simulator: 60 Hz control frames over MuJoCo physics substeps.
+
+Everything that moves is moved by an actuator or a contact: wheel servos
+drive the robots, the kicker plate hits the ball, the dribbler roller spins
+it. The simulator only translates radio-style commands into actuator
+controls (the robot's firmware: wheel inverse kinematics, kick pulse,
+dribbler speed) and reads the state back; after :meth:`Simulator.reset` it
+never writes a position or a velocity.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from fkmujoco.constants import (
+    CONTROL_DT,
+    N_ROBOTS,
+    TEAMS,
+)
+from fkmujoco.errors import SimulationError, UserError
+from fkmujoco.physics.kicker import KickerModel
+from fkmujoco.physics.scene import SceneOptions, robot_name, scene_xml
+from fkmujoco.state import Commands, Snapshot
+
+
+@functools.lru_cache(maxsize=4)
+def compiled_model(options: SceneOptions) -> mujoco.MjModel:
+    """Compile once per option set; every simulator in a process shares it."""
+    return mujoco.MjModel.from_xml_string(scene_xml(options))
+
+
+@dataclass(frozen=True)
+class _Index:
+    """Addresses into qpos/qvel/ctrl, gathered once so that stepping is vectorised."""
+
+    pose_qpos: np.ndarray  # (12, 3) x, y, yaw
+    pose_qvel: np.ndarray  # (12, 3)
+    kicker_qpos: np.ndarray  # (12,)
+    wheel_ctrl: np.ndarray  # (12, 4)
+    kicker_ctrl: np.ndarray  # (12,)
+    dribbler_ctrl: np.ndarray  # (12,)
+    ball_qpos: int
+    ball_qvel: int
+    ball_geom: int
+    geom_robot: np.ndarray  # geom id -> robot index, -1 for non-robot geoms
+
+    @classmethod
+    def of(cls, m: mujoco.MjModel) -> _Index:
+        def jq(name):
+            return m.jnt_qposadr[m.joint(name).id]
+
+        def jv(name):
+            return m.jnt_dofadr[m.joint(name).id]
+
+        names = [robot_name(t, i) for t in TEAMS for i in range(N_ROBOTS // 2)]
+        geom_robot = np.full(m.ngeom, -1, dtype=np.int64)
+        for r, n in enumerate(names):
+            body_ids = {m.body(f"{n}/{b}").id for b in ("base", "kicker", "dribbler")}
+            for g in range(m.ngeom):
+                if m.geom_bodyid[g] in body_ids:
+                    geom_robot[g] = r
+        ball_j = m.joint("ball").id
+        return cls(
+            pose_qpos=np.array([[jq(f"{n}/{j}") for j in ("x", "y", "yaw")] for n in names]),
+            pose_qvel=np.array([[jv(f"{n}/{j}") for j in ("x", "y", "yaw")] for n in names]),
+            kicker_qpos=np.array([jq(f"{n}/kicker") for n in names]),
+            wheel_ctrl=np.array(
+                [[m.actuator(f"{n}/wheel{k}").id for k in range(1, 5)] for n in names]
+            ),
+            kicker_ctrl=np.array([m.actuator(f"{n}/kicker").id for n in names]),
+            dribbler_ctrl=np.array([m.actuator(f"{n}/dribbler").id for n in names]),
+            ball_qpos=int(m.jnt_qposadr[ball_j]),
+            ball_qvel=int(m.jnt_dofadr[ball_j]),
+            ball_geom=int(m.geom("ball").id),
+            geom_robot=geom_robot,
+        )
+
+
+def wheel_matrix(options: SceneOptions) -> np.ndarray:
+    """(4, 3) map from body velocity (forward, left, yaw rate) to wheel rim speeds.
+
+    A wheel at angle theta from the front, at mount radius R, rolls along
+    (-sin theta, cos theta): rim speed = -sin(theta) vx + cos(theta) vy + R w.
+    """
+    r = options.robot
+    th = np.radians(r.wheel_angles_deg)
+    return np.stack([-np.sin(th), np.cos(th), np.full_like(th, r.wheel_mount_radius)], axis=1)
+
+
+class Simulator:
+    """The 12-robot scene, stepped at the 60 Hz control rate.
+
+    ``step(commands)`` runs ``substeps`` physics steps and returns a
+    :class:`Snapshot`. Touches of the ball by each robot are collected at
+    every substep (the rules need them: a 2 ms rebound falls between frames).
+    """
+
+    def __init__(self, options: SceneOptions | None = None, seed: int = 0):
+        self.options = options or SceneOptions()
+        self.model = compiled_model(self.options)
+        self.data = mujoco.MjData(self.model)
+        self.idx = _Index.of(self.model)
+        self.substeps = max(1, round(CONTROL_DT / self.model.opt.timestep))
+        self.kicker = KickerModel.for_options(self.options, self.model.opt.timestep)
+        self._wheels = wheel_matrix(self.options)
+        self._wheels_t = self._wheels.T.copy()
+        self.rng = np.random.default_rng(seed)
+        self._last_kick = np.full(N_ROBOTS, -np.inf)
+        self._touch = np.zeros(N_ROBOTS, dtype=bool)
+        self.frame = 0
+        self.kicks: list[tuple[float, int, float]] = []  # (t, robot, commanded speed)
+
+    # ------------------------------------------------------------------ reset
+    def reset(
+        self,
+        robot_pose: np.ndarray,
+        ball_xy: tuple[float, float] | np.ndarray,
+        ball_vel: tuple[float, float] = (0.0, 0.0),
+    ) -> Snapshot:
+        """Place everything at rest (the only place positions are written)."""
+        pose = np.asarray(robot_pose, dtype=float)
+        if pose.shape != (N_ROBOTS, 3):
+            raise UserError(f"robot placement must be {N_ROBOTS} x 3 (x, y, yaw), got {pose.shape}")
+        f = self.options.field
+        lim_x = f.half_length + f.runoff - self.options.robot.radius
+        lim_y = f.half_width + f.runoff - self.options.robot.radius
+        for i, (x, y, yaw) in enumerate(pose):
+            if not all(math.isfinite(v) for v in (x, y, yaw)):
+                raise UserError(f"robot {i} placement ({x}, {y}, {yaw}) is not finite")
+            if abs(x) > lim_x or abs(y) > lim_y:
+                raise UserError(f"robot {i} placement ({x:g}, {y:g}) is off the field")
+        bx, by = (float(v) for v in ball_xy)
+        if not (math.isfinite(bx) and math.isfinite(by)):
+            raise UserError(f"ball placement ({bx}, {by}) is not finite")
+        r_ball = self.options.ball.radius
+        if (
+            abs(bx) > f.half_length + f.runoff - r_ball
+            or abs(by) > f.half_width + f.runoff - r_ball
+        ):
+            raise UserError(f"ball placement ({bx:g}, {by:g}) is off the field")
+        m, d, ix = self.model, self.data, self.idx
+        mujoco.mj_resetData(m, d)
+        d.qpos[ix.pose_qpos] = pose
+        d.qpos[ix.ball_qpos : ix.ball_qpos + 3] = (bx, by, r_ball)
+        d.qpos[ix.ball_qpos + 3 : ix.ball_qpos + 7] = (1, 0, 0, 0)
+        d.qvel[ix.ball_qvel : ix.ball_qvel + 2] = ball_vel
+        # a ball set moving is set rolling, not sliding
+        speed = math.hypot(*ball_vel)
+        if speed > 0:
+            d.qvel[ix.ball_qvel + 3 : ix.ball_qvel + 5] = (
+                -ball_vel[1] / r_ball,
+                ball_vel[0] / r_ball,
+            )
+        mujoco.mj_forward(m, d)
+        self._last_kick[:] = -np.inf
+        self._touch[:] = False
+        self.frame = 0
+        self.kicks = []
+        return self.snapshot()
+
+    # ------------------------------------------------------------------ state
+    @property
+    def time(self) -> float:
+        return float(self.data.time)
+
+    def ball_in_mouth(self) -> np.ndarray:
+        """(12,) whether the ball sits in each robot's mouth (kickable)."""
+        d, ix = self.data, self.idx
+        pose = d.qpos[ix.pose_qpos]
+        ball = d.qpos[ix.ball_qpos : ix.ball_qpos + 3]
+        dx, dy = ball[0] - pose[:, 0], ball[1] - pose[:, 1]
+        c, s = np.cos(pose[:, 2]), np.sin(pose[:, 2])
+        fwd = c * dx + s * dy
+        side = -s * dx + c * dy
+        k = self.kicker
+        return (
+            (fwd > k.mouth_min)
+            & (fwd < k.mouth_max)
+            & (np.abs(side) < k.mouth_half_width)
+            & (ball[2] < 0.05)
+        )
+
+    def snapshot(self) -> Snapshot:
+        d, ix = self.data, self.idx
+        return Snapshot(
+            t=float(d.time),
+            robot_pose=d.qpos[ix.pose_qpos].copy(),
+            robot_vel=d.qvel[ix.pose_qvel].copy(),
+            ball_pos=d.qpos[ix.ball_qpos : ix.ball_qpos + 3].copy(),
+            ball_vel=d.qvel[ix.ball_qvel : ix.ball_qvel + 3].copy(),
+            kicker_ready=(d.time - self._last_kick) >= self.options.robot.kick_recharge,
+            ball_contact=self._touch.copy(),
+        )
+
+    # ------------------------------------------------------------------- step
+    def wheel_speeds(self, body_vel: np.ndarray) -> np.ndarray:
+        """Firmware inverse kinematics: (12, 3) body velocities -> (12, 4) rim speeds.
+
+        Commands beyond the motors' speed are scaled down as a whole, so the
+        robot keeps its direction and slows instead of curving.
+        """
+        w = body_vel @ self._wheels_t
+        peak = np.abs(w).max(axis=1)
+        vmax = self.options.robot.wheel_speed_max
+        scale = np.where(peak > vmax, vmax / np.maximum(peak, 1e-12), 1.0)
+        return w * scale[:, None]
+
+    def step(self, commands: Commands) -> Snapshot:
+        """Apply one frame of commands, run the physics substeps, return the state."""
+        body_vel = np.asarray(commands.body_vel, dtype=float)
+        kick = np.asarray(commands.kick_speed, dtype=float)
+        if not (np.isfinite(body_vel).all() and np.isfinite(kick).all()):
+            bad = np.argwhere(~np.isfinite(np.c_[body_vel, kick]))[0]
+            raise UserError(f"command for robot {bad[0]} is not finite")
+        vmax = self.options.robot.kick_speed_max
+        if (kick > vmax + 1e-9).any() or (kick < 0).any():
+            i = int(np.argmax((kick > vmax + 1e-9) | (kick < 0)))
+            raise UserError(f"kick speed {kick[i]:g} m/s for robot {i} is outside 0..{vmax:g}")
+        m, d, ix = self.model, self.data, self.idx
+        d.ctrl[ix.wheel_ctrl] = self.wheel_speeds(body_vel)
+        dribble = np.asarray(commands.dribble, dtype=bool)
+        d.ctrl[ix.dribbler_ctrl] = np.where(dribble, self.options.robot.dribbler_speed, 0.0)
+
+        fire = (kick > 0) & ((d.time - self._last_kick) >= self.options.robot.kick_recharge)
+        if fire.any():
+            fire &= self.ball_in_mouth()
+        self._touch[:] = False
+        pulse = 0
+        if fire.any():
+            pulse = self.kicker.pulse_steps
+            for i in np.flatnonzero(fire):
+                d.ctrl[ix.kicker_ctrl[i]] = self.kicker.force_for(kick[i], bool(dribble[i]))
+                self._last_kick[i] = d.time
+                self.kicks.append((float(d.time), int(i), float(kick[i])))
+        for k in range(self.substeps):
+            if k == pulse and pulse:
+                d.ctrl[ix.kicker_ctrl] = 0.0
+            mujoco.mj_step(m, d)
+            self._collect_touches()
+        self._check_stable()
+        self.frame += 1
+        return self.snapshot()
+
+    def _collect_touches(self) -> None:
+        n = self.data.ncon
+        if n == 0:
+            return
+        g = self.data.contact.geom[:n]
+        ball = self.idx.ball_geom
+        hit = (g[:, 0] == ball) | (g[:, 1] == ball)
+        if hit.any():
+            other = np.where(g[hit, 0] == ball, g[hit, 1], g[hit, 0])
+            robots = self.idx.geom_robot[other]
+            self._touch[robots[robots >= 0]] = True
+
+    def _check_stable(self) -> None:
+        d = self.data
+        if not np.isfinite(d.qpos).all() or not np.isfinite(d.qvel).all():
+            raise SimulationError(f"state became non-finite at t = {d.time:.3f} s")
+        for w in (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS):
+            if d.warning[w].number > 0:
+                raise SimulationError(
+                    f"MuJoCo warning {mujoco.mjtWarning(w).name} at t = {d.time:.3f} s"
+                )
