@@ -9,10 +9,11 @@ Rules, re-applied every frame (60 Hz) to the blue team guarding x = +4.5:
    predicted path and may touch the ball.
 3. **Blockers** ("one or two, as needed"): the first remaining robot always
    blocks the widest open goal interval seen from the free-kick spot x^b,
-   given the goalie and the interceptor's waiting spot; a second one blocks
-   too if the widest interval still open after the first is wider than
-   ``SECOND_BLOCKER_ANGLE``. Blocking is from x^b (the paper's wording),
-   which makes the blockers' targets constant for the whole episode.
+   given the goalie; a second one blocks too if the widest interval still
+   open after the first is wider than ``SECOND_BLOCKER_ANGLE``. The
+   interceptor's shadow is not counted (it leaves at the kick), but blockers
+   keep clear of its waiting spot. Blocking is from x^b (the paper's
+   wording), which makes the blockers' targets constant for the episode.
 4. **Markers**: the rest mark the most threatening opponents, goal-side
    (:func:`fkmujoco.skills.defend.marker_target`). The kicker (the yellow
    robot at the ball, latched at the kick) is never marked. Threat ranking:
@@ -68,8 +69,9 @@ PHI_MAX = math.radians(10.0)
 three times what the goalie covers (reach 0.11 m + ~0.1 m of travel) in the 0.25 s of an
 8 m/s shot, so above it every opponent can score and the quickest one matters most."""
 SECOND_BLOCKER_ANGLE = math.radians(5.0)
-"""A second blocker is needed if the goalie, interceptor and first blocker leave a gap wider
-than this from x^b: 5 deg is ~0.2 m at 2.5 m, about four ball diameters."""
+"""A second blocker is needed if the goalie and the first blocker leave a gap wider than this
+from x^b: 5 deg is ~0.2 m at 2.5 m, about four ball diameters. On the 32-spot study grid this
+gives two blockers for central spots (x >= 1.5, y <= 1.5) and one elsewhere."""
 ROLE_HYSTERESIS = 0.3
 """m: an incumbent keeps its role unless another robot is this much closer (1/100 s of
 flicker costs more than 0.3 m of worse coverage)."""
@@ -288,15 +290,13 @@ class Defense:
         )
 
         # 3. blockers, from the free-kick spot (constant through the episode)
-        obstacles = [
-            defend.goalie_target(spot, np.zeros(2), gc, None, f, side, self.model)[:2],
-            defend.interceptor_wait_target(spot, f, side, self.rules)[:2],
-        ]
+        obstacles = [defend.goalie_target(spot, np.zeros(2), gc, None, f, side, self.model)[:2]]
+        avoid = obstacles + [defend.interceptor_wait_target(spot, f, side, self.rules)[:2]]
         prev_n = self._n_blockers
         n_blockers = 0
         while free and n_blockers < 2:
             target, gap = defend.blocker_target(
-                spot, np.array(obstacles), False, field=f, side=side
+                spot, np.array(obstacles), False, np.array(avoid), field=f, side=side
             )
             if n_blockers == 1:
                 need = SECOND_BLOCKER_ANGLE * (0.5 if prev_n >= 2 else 1.0)
@@ -307,6 +307,7 @@ class Defense:
             free.remove(b)
             out[b] = RoleAssignment(b, BLOCKER, target)
             obstacles.append(target[:2])
+            avoid.append(target[:2])
             n_blockers += 1
         self._n_blockers = max(n_blockers, 1)
 
@@ -329,10 +330,13 @@ class Defense:
             )
         for i in free:
             if i not in pairs:  # nobody left to mark: block what is left
-                target, _ = defend.blocker_target(spot, np.array(obstacles), False, field=f)
+                target, _ = defend.blocker_target(
+                    spot, np.array(obstacles), False, np.array(avoid), field=f
+                )
                 target = self._legal_after_kick(target, ball, kicked)
                 out[i] = RoleAssignment(i, BLOCKER, target)
                 obstacles.append(target[:2])
+                avoid.append(target[:2])
         return self._finish(out, ranking, times, angles)
 
     def _legal_after_kick(self, target: np.ndarray, ball: np.ndarray, kicked: bool) -> np.ndarray:

@@ -247,6 +247,7 @@ def blocker_target(
     ball_xy: np.ndarray,
     obstacles: np.ndarray,
     kicked: bool = False,
+    avoid: np.ndarray | None = None,
     distance: float = BLOCKER_BALL_DISTANCE,
     field: FieldGeometry = FIELD_2015,
     side: int = 1,
@@ -254,8 +255,10 @@ def blocker_target(
 ) -> tuple[np.ndarray, float]:
     """Block the widest open goal interval seen from the ball.
 
-    ``obstacles`` are the defenders already placed (their targets). The
-    blocker stands on the ray from the ball to the middle of the widest
+    ``obstacles`` are the defenders already placed (their targets) that cast
+    a shadow; ``avoid`` (default: the obstacles) are the spots the blocker
+    must not overlap, which may include robots that will leave (the
+    interceptor). The blocker stands on the ray from the ball to the middle of the widest
     open interval, ``distance`` from the ball, or further along the ray if
     that spot overlaps a defender already placed. Returns (pose, width of that
     interval in rad before blocking; 0 if the goal is already covered, in
@@ -275,10 +278,11 @@ def blocker_target(
         aim, width = goal_center(field, side), 0.0
     u = aim - b
     u = u / max(float(np.hypot(*u)), 1e-9)
+    keep_clear = obs if avoid is None else np.asarray(avoid, dtype=float).reshape(-1, 2)
     r = distance
     p = legalize(b + u * r, b, kicked, False, field, side, rules)
-    while r < BLOCKER_MAX_DISTANCE and len(obs):
-        if float(np.min(np.hypot(*(obs - p).T))) >= BLOCKER_CLEARANCE:
+    while r < BLOCKER_MAX_DISTANCE and len(keep_clear):
+        if float(np.min(np.hypot(*(keep_clear - p).T))) >= BLOCKER_CLEARANCE:
             break
         r += BLOCKER_STEP
         p = legalize(b + u * r, b, kicked, False, field, side, rules)
