@@ -386,11 +386,13 @@ def _opt_float(text: str | None) -> float | None:
 
 
 def _load_records(path: Path) -> dict[int, list[KickRecord]]:
+    """Saved kicks by run; a torn last line (the crash) is dropped, other damage named."""
     out: dict[int, list[KickRecord]] = {}
     if not path.exists():
         return out
-    with open(path, newline="") as fh:
-        for row in csv.DictReader(fh):
+    rows = list(csv.DictReader(open(path, newline="")))
+    for i, row in enumerate(rows):
+        try:
             rec = KickRecord(
                 int(row["run"]),
                 int(row["kick"]),
@@ -403,24 +405,33 @@ def _load_records(path: Path) -> dict[int, list[KickRecord]]:
                 _opt_float(row["rbar_chosen"]),
                 row["optimal_plan"] or None,
             )
-            out.setdefault(rec.run, []).append(rec)
+        except (KeyError, TypeError, ValueError):
+            if i == len(rows) - 1:
+                break
+            raise UserError(f"--resume: {path}:{i + 2} is not a kick record") from None
+        out.setdefault(rec.run, []).append(rec)
     return out
 
 
 class _RecordWriter:
-    """Appends each kick to records.csv as it happens, so a crash loses at most one kick."""
+    """Writes each kick to records.csv as it happens, so a crash loses at most one kick.
 
-    def __init__(self, path: Path, append: bool) -> None:
-        new = not (append and path.exists())
-        self.fh = open(path, "a" if not new else "w", newline="")
+    On resume the saved kicks are written again first: the file is rebuilt
+    clean even if the interrupted run left half a line at its end.
+    """
+
+    def __init__(self, path: Path, history: dict[int, list[KickRecord]]) -> None:
+        self.fh = open(path, "w", newline="")
         self.w = csv.writer(self.fh)
-        if new:
-            self.w.writerow(RECORD_FIELDS)
+        self.w.writerow(RECORD_FIELDS)
+        for run in sorted(history):
+            for rec in history[run]:
+                self(rec)
 
     def __call__(self, rec: KickRecord) -> None:
         self.w.writerow(
             [
-                "" if v is None else (f"{v:.6g}" if isinstance(v, float) else v)
+                "" if v is None else (repr(v) if isinstance(v, float) else v)
                 for v in rec.as_dict().values()
             ]
         )
@@ -492,7 +503,7 @@ def run(args: argparse.Namespace) -> int:
                 raise UserError(f"--resume: {run_json} was written with other options")
             history = _load_records(out_dir / "records.csv")
         run_json.write_text(json.dumps(config, indent=2) + "\n")
-        writer = _RecordWriter(out_dir / "records.csv", append=o["resume"])
+        writer = _RecordWriter(out_dir / "records.csv", history)
     try:
         exp = run_experiment(
             b["factory"],

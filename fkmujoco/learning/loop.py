@@ -115,6 +115,8 @@ def run_online(
     policy first; only the remaining kicks are played and passed to ``on_kick``.
     """
     records = list(history)
+    if len(records) > kicks:
+        raise UserError(f"resume history of run {run} has {len(records)} kicks, more than {kicks}")
     for i, rec in enumerate(records):
         if rec.kick != i or rec.run != run:
             raise UserError(f"resume history of run {run} has kick {rec.kick} at position {i}")
