@@ -1,0 +1,438 @@
+"""One finished episode as a Rerun recording (``.rrd``) a user opens offline.
+
+Everything time-varying goes through ``send_columns``, one call per entity,
+because per-frame ``rr.log`` costs tens of milliseconds for a 600-frame
+episode, more than the 5 % of an episode's wall time that recording may
+take (see :mod:`fkmujoco.recording.bench`). Things that do not change
+(field, colours, sizes, the plan, the outcome document) are logged once,
+statically.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import math
+import uuid
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import rerun as rr
+import rerun.blueprint as rrb
+
+from fkmujoco.constants import (
+    BALL,
+    FIELD_2015,
+    ROBOT,
+    ROBOTS_PER_TEAM,
+    TEAM_RGBA,
+    FieldGeometry,
+)
+from fkmujoco.errors import UserError
+from fkmujoco.recording import layout as L
+from fkmujoco.recording.field import log_field, rgba8
+from fkmujoco.state import EpisodeTrace
+
+TRAIL_FRAMES = 30
+"""Half a second of ball trail: enough to see a pass's direction and curve."""
+BALL_RGBA = (255, 120, 0, 255)
+ROLE_RGBA = {
+    "goalie": (150, 60, 200, 255),
+    "interceptor": (220, 40, 40, 255),
+    "blocker": (255, 150, 40, 255),
+    "marker": (40, 200, 220, 255),
+    "kicker": (255, 255, 255, 255),
+    "receiver": (255, 60, 200, 255),
+    "shooter": (255, 60, 200, 255),
+}
+OTHER_ROLE_RGBA = (150, 150, 150, 255)
+EVENT_LEVEL = {
+    "save": "WARN",
+    "intercepted": "WARN",
+    "out": "WARN",
+    "timeout": "WARN",
+    "violation": "ERROR",
+}
+KICK_KINDS = ("kick", "pass", "shot")
+
+
+def robot_name(i: int) -> str:
+    """ "Y0".."Y5" for yellow, "B0".."B5" for blue: the ids SSL vision reports."""
+    return f"Y{i}" if i < ROBOTS_PER_TEAM else f"B{i - ROBOTS_PER_TEAM}"
+
+
+def robot_colors(n: int) -> np.ndarray:
+    """(n, 4) uint8 team colours in index order (yellow first)."""
+    y, b = rgba8(TEAM_RGBA["yellow"]), rgba8(TEAM_RGBA["blue"])
+    return np.array([y if i < ROBOTS_PER_TEAM else b for i in range(n)], dtype=np.uint8)
+
+
+def role_color(role: str) -> tuple[int, int, int, int]:
+    return ROLE_RGBA.get(role.split("#")[0], OTHER_ROLE_RGBA)
+
+
+def to_jsonable(obj: Any) -> Any:
+    """numpy scalars/arrays and tuples as plain JSON, so ``info`` round-trips."""
+    if isinstance(obj, dict):
+        return {str(k): to_jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [to_jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return to_jsonable(obj.tolist())
+    if isinstance(obj, np.generic):
+        return obj.item()
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    return obj
+
+
+def info_document(kind: str, payload: dict) -> str:
+    """The JSON that ``inspect`` reads back (pretty, so it also reads well in the viewer)."""
+    return json.dumps({"kind": kind, "format": L.FORMAT_VERSION, **payload}, indent=2)
+
+
+def open_recording(path: str | Path, application_id: str, blueprint: rrb.Blueprint):
+    """A stream saving to ``path``; a bad path is the user's error, not a traceback."""
+    path = Path(path)
+    if not path.parent.exists():
+        raise UserError(f"cannot write recording {path}: folder {path.parent} does not exist")
+    if path.is_dir():
+        raise UserError(f"cannot write recording {path}: it is a folder")
+    rec = rr.RecordingStream(application_id, recording_id=uuid.uuid4())
+    # wall-clock timelines would only clutter the time panel: sim_time/frame/kick say it all
+    rec.set_log_tick_enabled(False)
+    rec.set_log_time_enabled(False)
+    rec.save(path, default_blueprint=blueprint)
+    return rec
+
+
+@functools.cache
+def episode_blueprint(playback_speed: float | None = None) -> rrb.Blueprint:
+    """3D field beside the plots, the event log and the outcome.
+
+    The camera looks at the attacking half, where a free kick happens.
+    """
+    return rrb.Blueprint(
+        rrb.Horizontal(
+            rrb.Spatial3DView(
+                origin=L.WORLD,
+                name="field",
+                line_grid=rrb.LineGrid3D(visible=False),
+                eye_controls=rrb.EyeControls3D(
+                    position=(0.8, -4.2, 4.6), look_target=(2.9, 0.4, 0.0), eye_up=(0, 0, 1)
+                ),
+            ),
+            rrb.Vertical(
+                rrb.TimeSeriesView(origin="/plots/ball", name="ball speed (m/s)"),
+                rrb.TimeSeriesView(origin="/plots/robots", name="robot speeds (m/s)"),
+                rrb.TextLogView(origin=L.EVENTS, name="events"),
+                rrb.TextDocumentView(origin="/episode", name="outcome"),
+                row_shares=[3, 3, 3, 2],
+            ),
+            column_shares=[3, 2],
+        ),
+        rrb.TimePanel(timeline=L.SIM_TIME, playback_speed=playback_speed),
+        collapse_panels=True,
+    )
+
+
+def _role_changes(roles: list[dict[int, str]]) -> list[int]:
+    """Frames where any role differs from the frame before (always frame 0)."""
+    out = [0]
+    for k in range(1, len(roles)):
+        if roles[k] != roles[k - 1]:
+            out.append(k)
+    return out
+
+
+def _frame_of(t: np.ndarray, when: float) -> int:
+    return min(int(np.searchsorted(t, when - 1e-9)), len(t) - 1)
+
+
+def _log_plan(rec: rr.RecordingStream, trace: EpisodeTrace) -> None:
+    """Setup and target points, the moves between them, and the pass line (static)."""
+    points = trace.plan_points or {int(k): v for k, v in trace.info.get("plan_points", {}).items()}
+    if not points:
+        return
+    ids = sorted(points)
+    z = 0.01
+    setup = np.array([(*points[i]["setup"], z) for i in ids], dtype=float)
+    target = np.array([(*points[i]["target"], z) for i in ids], dtype=float)
+    names = [robot_name(i) for i in ids]
+    yellow = rgba8(TEAM_RGBA["yellow"])
+    rec.log(
+        f"{L.PLAN}/setup",
+        rr.Points3D(
+            setup,
+            radii=0.04,
+            colors=(255, 255, 255, 200),
+            labels=[f"setup {n}" for n in names],
+            show_labels=False,
+        ),
+        static=True,
+    )
+    rec.log(
+        f"{L.PLAN}/target",
+        rr.Points3D(
+            target,
+            radii=0.05,
+            colors=yellow,
+            labels=[f"target {n}" for n in names],
+            show_labels=False,
+        ),
+        static=True,
+    )
+    rec.log(
+        f"{L.PLAN}/moves",
+        rr.LineStrips3D(
+            np.stack([setup, target], axis=1), radii=0.008, colors=(255, 255, 255, 160)
+        ),
+        static=True,
+    )
+    receiver = trace.info.get("receiver")
+    ball = trace.info.get("ball")
+    if receiver is not None and int(receiver) in points and ball is not None:
+        tgt = points[int(receiver)]["target"]
+        rec.log(
+            f"{L.PLAN}/pass",
+            rr.LineStrips3D(
+                [[(ball[0], ball[1], z), (tgt[0], tgt[1], z)]],
+                radii=0.015,
+                colors=ROLE_RGBA["receiver"],
+                labels=[f"pass to {robot_name(int(receiver))}"],
+            ),
+            static=True,
+        )
+
+
+@functools.cache
+def _static_archetypes(n: int) -> tuple[tuple[str, object], ...]:
+    """Sizes, colours and series styles that never change, built once per robot count."""
+    colors = robot_colors(n).astype(float)
+    shade = np.array(
+        [0.55 + 0.45 * (i % ROBOTS_PER_TEAM) / (ROBOTS_PER_TEAM - 1) for i in range(n)]
+    )
+    return (
+        (L.WORLD, rr.ViewCoordinates.RIGHT_HAND_Z_UP),
+        (
+            L.ROBOTS,
+            rr.Cylinders3D(
+                lengths=np.full(n, ROBOT.height),
+                radii=np.full(n, ROBOT.radius),
+                colors=robot_colors(n),
+                fill_mode="solid",
+                show_labels=True,
+            ),
+        ),
+        (L.HEADING, rr.Arrows3D.from_fields(colors=(20, 20, 20, 255), radii=0.012)),
+        (L.BALL, rr.Points3D.from_fields(radii=BALL.radius, colors=BALL_RGBA)),
+        (L.TRAIL, rr.LineStrips3D.from_fields(radii=0.006, colors=(255, 160, 60, 200))),
+        (
+            L.ROLES,
+            rr.Cylinders3D.from_fields(lengths=0.004, radii=ROBOT.radius + 0.05, fill_mode="solid"),
+        ),
+        (L.PLOT_BALL_SPEED, rr.SeriesLines(names="ball", colors=BALL_RGBA)),
+        (
+            L.PLOT_KICKS,
+            rr.SeriesPoints(
+                names="kick", colors=(220, 40, 40, 255), markers="diamond", marker_sizes=6
+            ),
+        ),
+        (
+            L.PLOT_ROBOT_SPEED,
+            rr.SeriesLines(
+                names=[robot_name(i) for i in range(n)],
+                colors=np.column_stack([colors[:, :3] * shade[:, None], colors[:, 3]]).astype(
+                    np.uint8
+                ),
+            ),
+        ),
+    )
+
+
+def _log_static(rec: rr.RecordingStream, trace: EpisodeTrace, field: FieldGeometry) -> None:
+    log_field(rec, field, L.FIELD)
+    for entity, arch in _static_archetypes(trace.robot_pose.shape[1]):
+        rec.log(entity, arch, static=True)
+    _log_plan(rec, trace)
+
+
+def _log_frames(rec: rr.RecordingStream, trace: EpisodeTrace) -> None:
+    """All time-varying data, one ``send_columns`` per entity."""
+    t = np.asarray(trace.t, dtype=float)
+    n_t = len(t)
+    pose = np.asarray(trace.robot_pose, dtype=float)
+    n = pose.shape[1]
+    frames = np.arange(n_t)
+    times = [rr.TimeColumn(L.SIM_TIME, duration=t), rr.TimeColumn(L.FRAME, sequence=frames)]
+    per_frame = np.full(n_t, n)
+
+    centers = np.empty((n_t, n, 3))
+    centers[..., :2] = pose[..., :2]
+    centers[..., 2] = ROBOT.height / 2
+    rec.send_columns(
+        L.ROBOTS, times, rr.Cylinders3D.columns(centers=centers.reshape(-1, 3)).partition(per_frame)
+    )
+
+    yaw = pose[..., 2]
+    origins = centers.copy()
+    origins[..., 2] = ROBOT.height + 0.01
+    vectors = np.zeros_like(origins)
+    vectors[..., 0] = 1.4 * ROBOT.radius * np.cos(yaw)
+    vectors[..., 1] = 1.4 * ROBOT.radius * np.sin(yaw)
+    rec.send_columns(
+        L.HEADING,
+        times,
+        rr.Arrows3D.columns(
+            origins=origins.reshape(-1, 3), vectors=vectors.reshape(-1, 3)
+        ).partition(per_frame),
+    )
+
+    ball = np.asarray(trace.ball_pos, dtype=float)
+    rec.send_columns(L.BALL, times, rr.Points3D.columns(positions=ball))
+
+    # fixed-length strips (early frames padded with the first position) take
+    # rerun's numpy fast path; a list of ragged strips costs ~20 ms
+    idx = np.maximum(frames[:, None] + np.arange(-TRAIL_FRAMES + 1, 1)[None], 0)
+    rec.send_columns(L.TRAIL, times, rr.LineStrips3D.columns(strips=ball[idx]))
+
+    ball_speed = np.linalg.norm(np.asarray(trace.ball_vel, dtype=float)[:, :2], axis=1)
+    rec.send_columns(L.PLOT_BALL_SPEED, times, rr.Scalars.columns(scalars=ball_speed))
+    robot_speed = np.hypot(trace.robot_vel[..., 0], trace.robot_vel[..., 1])
+    rec.send_columns(
+        L.PLOT_ROBOT_SPEED,
+        times,
+        rr.Scalars.columns(scalars=robot_speed.reshape(-1)).partition(per_frame),
+    )
+
+    _log_roles(rec, trace, t, centers)
+    _log_events(rec, trace, t, ball_speed)
+
+
+def _log_roles(
+    rec: rr.RecordingStream, trace: EpisodeTrace, t: np.ndarray, centers: np.ndarray
+) -> None:
+    """Role discs under robots every frame; role labels only when roles change."""
+    n_t, n = centers.shape[:2]
+    roles = list(trace.roles) + [{}] * max(0, n_t - len(trace.roles))
+    roles = roles[:n_t]
+    changes = _role_changes(roles)
+    # roles hold still for long stretches: build each stretch once and repeat it
+    bounds = [*changes, n_t]
+    rows, cols, colors, counts = [], [], [], np.zeros(n_t, dtype=int)
+    for k0, k1 in zip(bounds[:-1], bounds[1:], strict=True):
+        ids = sorted(roles[k0])
+        counts[k0:k1] = len(ids)
+        if ids:
+            rows.append(np.repeat(np.arange(k0, k1), len(ids)))
+            cols.append(np.tile(ids, k1 - k0))
+            colors.append(np.tile(np.array([role_color(roles[k0][i]) for i in ids]), (k1 - k0, 1)))
+    if rows:
+        disc = centers[np.concatenate(rows), np.concatenate(cols)]
+        disc[:, 2] = 0.003
+        rec.send_columns(
+            L.ROLES,
+            [
+                rr.TimeColumn(L.SIM_TIME, duration=t),
+                rr.TimeColumn(L.FRAME, sequence=np.arange(n_t)),
+            ],
+            rr.Cylinders3D.columns(
+                centers=disc, colors=np.concatenate(colors).astype(np.uint8)
+            ).partition(counts),
+        )
+    labels = [
+        f"{robot_name(i)} {roles[k][i]}" if i in roles[k] else robot_name(i)
+        for k in changes
+        for i in range(n)
+    ]
+    rec.send_columns(
+        L.ROBOTS,
+        [
+            rr.TimeColumn(L.SIM_TIME, duration=t[changes]),
+            rr.TimeColumn(L.FRAME, sequence=np.array(changes)),
+        ],
+        rr.Cylinders3D.columns(labels=labels).partition(np.full(len(changes), n)),
+    )
+
+
+def _log_events(
+    rec: rr.RecordingStream, trace: EpisodeTrace, t: np.ndarray, ball_speed: np.ndarray
+) -> None:
+    if not trace.events:
+        return
+    ev = trace.events
+    ev_t = np.array([float(e.t) for e in ev])
+    ev_f = np.array([_frame_of(t, e.t) for e in ev])
+    texts = [
+        f"[{e.kind}] {e.text}" + (f" ({robot_name(e.robot)})" if e.robot is not None else "")
+        for e in ev
+    ]
+    rec.send_columns(
+        L.EVENTS,
+        [rr.TimeColumn(L.SIM_TIME, duration=ev_t), rr.TimeColumn(L.FRAME, sequence=ev_f)],
+        rr.TextLog.columns(text=texts, level=[EVENT_LEVEL.get(e.kind, "INFO") for e in ev]),
+    )
+    kicks = [k for k, e in enumerate(ev) if e.kind in KICK_KINDS]
+    if kicks:
+        # the speed just after the kick: at the kick frame the ball is still at rest
+        speed = [float(ball_speed[ev_f[k] : ev_f[k] + 7].max()) for k in kicks]
+        rec.send_columns(
+            L.PLOT_KICKS,
+            [
+                rr.TimeColumn(L.SIM_TIME, duration=ev_t[kicks]),
+                rr.TimeColumn(L.FRAME, sequence=ev_f[kicks]),
+            ],
+            rr.Scalars.columns(scalars=speed),
+        )
+
+
+def episode_payload(trace: EpisodeTrace, field: FieldGeometry) -> dict:
+    t = np.asarray(trace.t, dtype=float)
+    return {
+        "duration": float(t[-1] - t[0]) if len(t) else 0.0,
+        "frames": int(len(t)),
+        "robots": int(trace.robot_pose.shape[1]),
+        "field": field.name,
+        "events": [
+            {"t": float(e.t), "kind": e.kind, "text": e.text, "robot": e.robot}
+            for e in trace.events
+        ],
+        "info": to_jsonable(trace.info),
+    }
+
+
+def write_episode_recording(
+    trace: EpisodeTrace,
+    path: str | Path,
+    *,
+    field: FieldGeometry = FIELD_2015,
+    application_id: str = "fkmujoco",
+    blueprint: rrb.Blueprint | None = None,
+) -> None:
+    """Write a finished episode to ``path`` (a ``.rrd`` file), with its default blueprint.
+
+    Returns once the file is complete (footer written), so it can be opened
+    or read back immediately. ``blueprint`` replaces the default layout
+    (:func:`episode_blueprint`).
+    """
+    if len(trace.t) == 0:
+        raise UserError(f"cannot write recording {path}: the episode has no frames")
+    rec = open_recording(path, application_id, blueprint or episode_blueprint())
+    try:
+        info = trace.info
+        ball = info.get("ball")
+        where = f" at ({ball[0]:g}, {ball[1]:g})" if ball is not None else ""
+        rec.send_recording_name(
+            f"episode {info.get('plan', '?')} vs {info.get('defense', '?')}{where}"
+        )
+        rec.log(
+            L.EPISODE_INFO,
+            rr.TextDocument(info_document("episode", episode_payload(trace, field))),
+            static=True,
+        )
+        _log_static(rec, trace, field)
+        _log_frames(rec, trace)
+    finally:
+        rec.flush()
+        rec.disconnect()
