@@ -250,7 +250,7 @@ class RuleMonitor:
             by_kicker = bool(contact[self.kicker]) and speed > KICK_MOVING_SPEED
         else:
             by_kicker = bool(touching) and speed > KICK_MOVING_SPEED
-        if not (self._max_travel >= self.rules.kicked_distance or by_kicker):
+        if not (self._max_travel >= self.rules.kicked_distance - 1e-9 or by_kicker):
             return False
         if self.kicker is None:
             if touching:
@@ -297,7 +297,7 @@ class RuleMonitor:
             contact[k]
             and self._kicker_released
             and not self._others_touched
-            and self._max_travel >= self.rules.kicked_distance
+            and self._max_travel >= self.rules.kicked_distance - 1e-9
         ):
             v = self._violation(
                 t,
