@@ -188,3 +188,27 @@ def test_unknown_defense_names_choices():
     with pytest.raises(UserError, match=r"'zonal'.*time, angle, combined, none"):
         make_defense("zonal")
     assert isinstance(make_defense(" Combined "), Defense)
+
+
+def test_goalie_on_arc_and_on_shot_line():
+    from fkmujoco.skills.defend import GOALIE_RADIUS, goalie_target
+
+    g = goalie_target(BALL, np.zeros(2), [4.3, 0.0])
+    assert np.hypot(*(g[:2] - goal_center())) == pytest.approx(GOALIE_RADIUS)
+    u, w = BALL - goal_center(), g[:2] - goal_center()
+    assert abs(u[0] * w[1] - u[1] * w[0]) < 1e-9  # between ball and goal centre
+    # a shot at the far post: the goalie goes onto the shot line, in front of the goal
+    ball, vel = np.array([3.0, 0.0]), np.array([6.0, -1.6])
+    g = goalie_target(ball, vel, [4.2, 0.1])
+    off_line = abs(vel[0] * (g[1] - ball[1]) - vel[1] * (g[0] - ball[0])) / np.hypot(*vel)
+    assert off_line < 1e-6 and g[0] < 4.5
+
+
+def test_assign_is_fast():
+    import time
+
+    defense = make_defense("combined")
+    t0 = time.perf_counter()
+    for k in range(30):
+        defense.assign(snap(t=k / 60, ball_vel=(2.0, -1.0) if k > 10 else (0, 0)), k > 10)
+    assert (time.perf_counter() - t0) / 30 < 0.02
