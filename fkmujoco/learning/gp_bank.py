@@ -14,9 +14,11 @@ halves share their data.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
+from sklearn.exceptions import ConvergenceWarning
 from sklearn.gaussian_process import GaussianProcessRegressor
 from sklearn.gaussian_process.kernels import RBF, ConstantKernel, Kernel, WhiteKernel
 
@@ -206,7 +208,11 @@ class GPBank:
             normalize_y=False,
             copy_X_train=False,
         )
-        gp.fit(X, y)
+        with warnings.catch_warnings():
+            # with a few 0/1 rewards the likelihood optimum often sits on a bound:
+            # expected, and the bounds keep the kernel sane
+            warnings.simplefilter("ignore", ConvergenceWarning)
+            gp.fit(X, y)
         self._gps[j] = gp
         self._dirty[j] = False
 

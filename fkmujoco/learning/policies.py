@@ -7,9 +7,11 @@ given, so a run is a pure function of its seed.
 
 The non-GP baselines (UCB1, Beta-Bernoulli Thompson sampling, LinUCB) are
 written here rather than taken from mabwiser or contextualbandits: each is a
-dozen lines, mabwiser pulls in pandas and seaborn and draws from a legacy
-``RandomState`` (not the seeded ``Generator`` every run here is derived from),
-and contextualbandits needs a Cython build; see ``docs/learning.md``.
+dozen lines; mabwiser pulls in pandas and seaborn and draws from one generator
+it seeds itself at construction, so it cannot take the per-kick generator the
+loop hands out (which makes runs resumable and gives every policy the same
+random numbers); contextualbandits needs pandas and a Cython build. See
+``docs/learning.md``.
 """
 
 from __future__ import annotations
