@@ -135,3 +135,20 @@ def test_prior_map_and_continuous_spots(tmp_path, capsys):
     assert sum(out["regret_mean"]) / 10 < 0.05
     out = learn_json(capsys, "--spots", "continuous", "--runs", "1", "--kicks", "4")
     assert len(out["regret_mean"]) == 4
+
+
+def test_config_paths_are_next_to_the_file(tmp_path, monkeypatch, capsys):
+    from fkmujoco.learning.synthetic import synthetic_map
+
+    d = tmp_path / "runs"
+    d.mkdir()
+    synthetic_map(n_plans=3).to_csv(d / "truth.csv")
+    (d / "learn.toml").write_text(
+        'truth = "truth.csv"\npolicy = "gp-ucb"\nprior-mean = 0.2\nruns = 1\nkicks = 3\n'
+    )
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)
+    out = learn_json(capsys, "--config", str(d / "learn.toml"))
+    assert out["plans"] == ["fk1", "fk2", "fk3"]
+    assert out["settings"]["prior_mean"] == 0.2

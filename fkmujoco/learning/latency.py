@@ -18,7 +18,7 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from fkmujoco.geometry import forward_left_grid
-from fkmujoco.learning.policies import PolicyConfig, make_policy
+from fkmujoco.learning.policies import GPSettings, PolicyConfig, make_policy
 
 
 def measure_decision_latency(
@@ -27,13 +27,15 @@ def measure_decision_latency(
     repeats: int = 200,
     policy: str = "gp-ucb",
     seed: int = 0,
+    fit_hyperparameters: bool = False,
 ) -> dict:
     """Median and 95th-percentile milliseconds per decision, single BLAS thread."""
     rng = np.random.default_rng(seed)
     spots = forward_left_grid()
     plans = [f"fk{j + 1}" for j in range(n_plans)]
     with threadpool_limits(1):
-        pol = make_policy(policy, plans, PolicyConfig())
+        gp = GPSettings(fit_hyperparameters=fit_hyperparameters)
+        pol = make_policy(policy, plans, PolicyConfig(gp=gp))
         for _ in range(n_past):
             s = spots[rng.integers(len(spots))]
             pol.update(s, plans[rng.integers(n_plans)], int(rng.random() < 0.3))
@@ -53,6 +55,7 @@ def measure_decision_latency(
     ms = 1e3
     return {
         "policy": policy,
+        "fit_hyperparameters": fit_hyperparameters,
         "n_plans": n_plans,
         "n_past": n_past,
         "n_past_end": n_past + repeats,
@@ -70,9 +73,12 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--past", type=int, default=200)
     p.add_argument("--repeats", type=int, default=200)
     p.add_argument("--policy", default="gp-ucb")
+    p.add_argument("--fit-hyperparameters", action="store_true")
     p.add_argument("--json", action="store_true")
     a = p.parse_args(argv)
-    r = measure_decision_latency(a.plans, a.past, a.repeats, a.policy)
+    r = measure_decision_latency(
+        a.plans, a.past, a.repeats, a.policy, fit_hyperparameters=a.fit_hyperparameters
+    )
     if a.json:
         print(json.dumps(r, indent=2))
         return 0
