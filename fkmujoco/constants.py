@@ -129,11 +129,12 @@ RULES = Rules()
 class RobotParams:
     """One SSL robot. Geometry from the rules; drive from grSim/rSim/ER-Force.
 
-    The wheel force limit is the smaller of the motor's stall force at the
-    wheel rim (``motor_torque / wheel_radius``) and traction
+    The wheel force limit is the smaller of the motor's current-limited force
+    at the wheel rim (``motor_torque / wheel_radius``) and traction
     (``traction_mu`` x the weight on one wheel); it sets the acceleration.
-    ``wheel_speed_max`` is the rim speed at the motor's top speed; it sets the
-    top speed, which therefore depends on the direction of travel.
+    ``wheel_speed_max`` is the rim speed at the motor's no-load speed; it sets
+    the top speed. Both act per wheel, so the robot's acceleration and top
+    speed depend on the direction of travel.
     """
 
     radius: float = 0.09
@@ -147,8 +148,9 @@ class RobotParams:
     motor_torque: float = 0.1
     """Peak wheel torque after the gear, N m (continuous-duty EC-45-class motor)."""
     traction_mu: float = 0.6
-    wheel_speed_max: float = 3.3
-    """Rim speed at the motor's maximum speed, m/s."""
+    wheel_speed_max: float = 4.2
+    """No-load rim speed (motor top speed x gear x wheel radius), m/s: the
+    available force falls linearly to zero there (back-EMF)."""
     wheel_kv: float = 40.0
     """Velocity-servo gain of one wheel, N per (m/s) of rim-speed error."""
     yaw_damping: float = 0.002
@@ -190,17 +192,24 @@ class BallParams:
 
     radius: float = 0.0215
     mass: float = 0.046
-    inertia_factor: float = 0.5
-    """I = k m r^2. A solid sphere has 0.4; 0.5 reproduces the switch at ~0.66 of
-    the kick speed measured on SSL carpet (TIGERs 0.64, ER-Force 0.69)."""
+    inertia_factor: float = 0.6
+    """I = k m r^2. A solid sphere has 0.4 (switch at 5/7 = 0.71 of the kick
+    speed); the soft carpet contact adds compliance, and k = 0.6 puts the
+    measured switch at 0.665, between TIGERs' 0.64 and ER-Force's 0.69."""
     sliding_friction: float = 0.306
     """mu: sliding deceleration mu*g = 3.0 m/s^2 (TIGERs -3.0)."""
     torsional_friction: float = 0.005
-    rolling_friction: float = 8.55e-4
-    """Rolling-resistance length: deceleration ~ g*c/((1+k) r) = 0.26 m/s^2."""
+    rolling_friction: float = 9.6e-4
+    """Rolling-resistance length: deceleration ~ g*c/((1+k) r) = 0.27 m/s^2
+    (TIGERs 0.26, ER-Force 0.35-0.49)."""
     floor_solimp: tuple[float, float, float] = (0.01, 0.95, 0.002)
-    solref: tuple[float, float] = (0.01, 0.3)
-    """Stiffer than MuJoCo's default so the ball does not sink 40 mm into a robot."""
+    solref: tuple[float, float] = (0.005, 0.3)
+    """Ball against walls, posts and robot hulls: much stiffer than MuJoCo's
+    default (0.02, 1), with which a fast ball sinks 40 mm into a robot and
+    rebounds at e = 0.06; a time constant of 3 physics steps is the stiffest
+    that stays stable. Restitution is measured in the physics report."""
+    solmix: float = 1000.0
+    """Makes the ball's solref win when mixed with a wall's or a hull's."""
 
 
 BALL = BallParams()
@@ -214,17 +223,19 @@ class KickerCalibration:
     """Force pulse that gives a requested ball speed.
 
     The plate (``plate_mass``) is pushed for ``pulse_steps`` physics steps by
-    F = (gain * v + offset + dribbling_offset * dribbling) * (plate + ball mass) / T.
-    The coefficients are a least-squares fit measured by
-    ``fkmujoco physics`` (kick calibration study); refit them if the
-    contact, the timestep or the masses change.
+    F = u(v) * (plate + ball mass) / T, where u is read off a table by linear
+    interpolation: ``plain`` for a ball resting in the mouth, ``dribbling``
+    for a ball held by the spinning roller (it leaves with backspin and
+    loses more to the roller). The tables are measured by
+    ``fkmujoco physics --calibrate`` (fixed-point iteration on the kick
+    study); refit them whenever the contact, the timestep or a mass changes.
     """
 
     pulse_steps: int = 2
     plate_mass: float = 0.1
-    gain: float = 1.0
-    offset: float = 0.0
-    dribbling_offset: float = 0.0
+    speeds: tuple[float, ...] = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0)
+    plain: tuple[float, ...] = (1.0601, 2.1813, 3.2465, 4.2972, 5.3779, 6.3934, 7.363, 8.3543)
+    dribbling: tuple[float, ...] = (1.1663, 2.1856, 3.2537, 4.3241, 5.2557, 6.3057, 7.3792, 8.4895)
 
 
 KICKER = KickerCalibration()

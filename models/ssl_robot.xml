@@ -26,8 +26,11 @@
       </default>
       <default class="collision">
         <geom group="3" density="0" condim="3" friction="0.3 0.005 0.0001"/>
+        <!-- what the ball touches: plastic cover, dribbler bar, damping foam in the
+             mouth. Critically damped and given priority over the ball's own
+             (bouncy) contact parameters, so a pass arriving at 4 m/s is absorbed -->
         <default class="hull_ball">
-          <geom contype="2" conaffinity="0"/>
+          <geom contype="2" conaffinity="0" priority="1" solref="0.004 1" solimp="0.95 0.99 0.001"/>
         </default>
         <default class="hull_robot">
           <geom contype="8" conaffinity="9"/>
@@ -35,7 +38,7 @@
       </default>
       <default class="wheel">
         <site type="box" size="0.012 0.004 0.027" group="4"/>
-        <velocity kv="40" ctrlrange="-3.3 3.3" forcerange="-3.53 3.53" gear="1 0 0 0 0 0"/>
+        <velocity kv="40" ctrlrange="-8.4 8.4" forcerange="-5.3 5.3" gear="1 0 0 0 0 0"/>
       </default>
     </default>
   </default>
@@ -57,8 +60,8 @@
       <geom name="hull_ball" class="hull_ball" type="mesh" mesh="hull"/>
       <geom name="hull_robot" class="hull_robot" type="cylinder" size="0.09 0.07" pos="0 0 0.075"/>
       <!-- side guards keep a dribbled ball from rolling sideways out of the mouth -->
-      <geom name="guard_left" class="hull_ball" type="box" size="0.006 0.003 0.012" pos="0.0889 0.0285 0.014"/>
-      <geom name="guard_right" class="hull_ball" type="box" size="0.006 0.003 0.012" pos="0.0889 -0.0285 0.014"/>
+      <geom name="guard_left" class="hull_ball" type="box" size="0.0106 0.003 0.012" pos="0.0935 0.0285 0.014"/>
+      <geom name="guard_right" class="hull_ball" type="box" size="0.0106 0.003 0.012" pos="0.0935 -0.0285 0.014"/>
 
       <!-- visual -->
       <geom name="shell" class="visual" type="mesh" mesh="hull" rgba="0.15 0.15 0.15 1"/>
@@ -91,7 +94,8 @@
         <joint name="dribbler" type="hinge" axis="0 1 0" damping="1e-5"/>
         <inertial pos="0 0 0" mass="0.02" diaginertia="1e-6 1e-6 1e-6"/>
         <geom name="dribbler_roller" class="hull_ball" type="capsule" size="0.01 0.03"
-              euler="90 0 0" friction="1 0.005 0.0001" priority="1" margin="0.001"/>
+              euler="90 0 0" friction="1 0.005 0.0001" margin="0.001" priority="1" solref="0.02 1"
+              solimp="0.9 0.95 0.001"/>
       </body>
     </body>
   </worldbody>

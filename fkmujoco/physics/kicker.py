@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+
+import numpy as np
 
 from fkmujoco.constants import KICKER, KickerCalibration
 
@@ -33,6 +35,9 @@ class KickerModel:
             mouth_half_width=options.robot.mouth_half_width - 0.005,
         )
 
+    def with_calibration(self, calibration: KickerCalibration) -> KickerModel:
+        return replace(self, calibration=calibration)
+
     @property
     def pulse_steps(self) -> int:
         return self.calibration.pulse_steps
@@ -42,7 +47,12 @@ class KickerModel:
         return self.calibration.pulse_steps * self.timestep
 
     def force_for(self, speed: float, dribbling: bool = False) -> float:
-        """Plate force (N) for a ball ``speed`` (m/s); linear in speed (measured)."""
+        """Plate force (N) for a ball ``speed`` (m/s), from the calibration table."""
         c = self.calibration
-        v = c.gain * speed + c.offset + (c.dribbling_offset if dribbling else 0.0)
-        return max(0.0, v) * (c.plate_mass + self.ball_mass) / self.pulse_duration
+        table = c.dribbling if dribbling else c.plain
+        # linear inside the table; proportional below its first entry
+        if speed < c.speeds[0]:
+            u = speed * table[0] / c.speeds[0]
+        else:
+            u = float(np.interp(speed, c.speeds, table))
+        return max(0.0, u) * (c.plate_mass + self.ball_mass) / self.pulse_duration

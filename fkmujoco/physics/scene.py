@@ -231,6 +231,7 @@ def _build_field(root: mjcf.RootElement, f: FieldGeometry, ball: BallParams) -> 
         condim=3,
         friction=[0.3, 0.005, 0.0001],
         solref=list(ball.solref),
+        solmix=ball.solmix,
         density=0,
     )
     root.contact.add(
@@ -258,8 +259,9 @@ def _robot_model(team: str, index: int, robot: RobotParams) -> mjcf.RootElement:
     for i in range(1, len(robot.wheel_angles_deg) + 1):
         act = model.find("actuator", f"wheel{i}")
         act.kv = robot.wheel_kv
-        act.forcerange = [-force, force]
-        act.ctrlrange = [-robot.wheel_speed_max, robot.wheel_speed_max]
+        # the firmware enforces the motor limits; these bounds only catch a runaway
+        act.forcerange = [-1.5 * force, 1.5 * force]
+        act.ctrlrange = [-2 * robot.wheel_speed_max, 2 * robot.wheel_speed_max]
     model.find("geom", "team_dot").rgba = TEAM_RGBA[team]
     base = model.find("body", "base")
     for j, bit in enumerate(_ID_BITS[index % len(_ID_BITS)]):

@@ -23,6 +23,7 @@ from fkmujoco.constants import (
     TEAMS,
 )
 from fkmujoco.errors import SimulationError, UserError
+from fkmujoco.physics.firmware import WheelFirmware
 from fkmujoco.physics.kicker import KickerModel
 from fkmujoco.physics.scene import SceneOptions, robot_name, scene_xml
 from fkmujoco.state import Commands, Snapshot
@@ -81,17 +82,6 @@ class _Index:
         )
 
 
-def wheel_matrix(options: SceneOptions) -> np.ndarray:
-    """(4, 3) map from body velocity (forward, left, yaw rate) to wheel rim speeds.
-
-    A wheel at angle theta from the front, at mount radius R, rolls along
-    (-sin theta, cos theta): rim speed = -sin(theta) vx + cos(theta) vy + R w.
-    """
-    r = options.robot
-    th = np.radians(r.wheel_angles_deg)
-    return np.stack([-np.sin(th), np.cos(th), np.full_like(th, r.wheel_mount_radius)], axis=1)
-
-
 class Simulator:
     """The 12-robot scene, stepped at the 60 Hz control rate.
 
@@ -107,8 +97,7 @@ class Simulator:
         self.idx = _Index.of(self.model)
         self.substeps = max(1, round(CONTROL_DT / self.model.opt.timestep))
         self.kicker = KickerModel.for_options(self.options, self.model.opt.timestep)
-        self._wheels = wheel_matrix(self.options)
-        self._wheels_t = self._wheels.T.copy()
+        self.firmware = WheelFirmware(self.options.robot, N_ROBOTS)
         self.rng = np.random.default_rng(seed)
         self._last_kick = np.full(N_ROBOTS, -np.inf)
         self._touch = np.zeros(N_ROBOTS, dtype=bool)
@@ -159,6 +148,7 @@ class Simulator:
         mujoco.mj_forward(m, d)
         self._last_kick[:] = -np.inf
         self._touch[:] = False
+        self.firmware.reset()
         self.frame = 0
         self.kicks = []
         return self.snapshot()
@@ -198,18 +188,6 @@ class Simulator:
         )
 
     # ------------------------------------------------------------------- step
-    def wheel_speeds(self, body_vel: np.ndarray) -> np.ndarray:
-        """Firmware inverse kinematics: (12, 3) body velocities -> (12, 4) rim speeds.
-
-        Commands beyond the motors' speed are scaled down as a whole, so the
-        robot keeps its direction and slows instead of curving.
-        """
-        w = body_vel @ self._wheels_t
-        peak = np.abs(w).max(axis=1)
-        vmax = self.options.robot.wheel_speed_max
-        scale = np.where(peak > vmax, vmax / np.maximum(peak, 1e-12), 1.0)
-        return w * scale[:, None]
-
     def step(self, commands: Commands) -> Snapshot:
         """Apply one frame of commands, run the physics substeps, return the state."""
         body_vel = np.asarray(commands.body_vel, dtype=float)
@@ -222,7 +200,9 @@ class Simulator:
             i = int(np.argmax((kick > vmax + 1e-9) | (kick < 0)))
             raise UserError(f"kick speed {kick[i]:g} m/s for robot {i} is outside 0..{vmax:g}")
         m, d, ix = self.model, self.data, self.idx
-        d.ctrl[ix.wheel_ctrl] = self.wheel_speeds(body_vel)
+        d.ctrl[ix.wheel_ctrl] = self.firmware.setpoints(
+            body_vel, d.actuator_velocity[ix.wheel_ctrl]
+        )
         dribble = np.asarray(commands.dribble, dtype=bool)
         d.ctrl[ix.dribbler_ctrl] = np.where(dribble, self.options.robot.dribbler_speed, 0.0)
 
