@@ -20,12 +20,14 @@ from dataclasses import dataclass
 CONTROL_HZ = 60
 """SSL vision and radio rate: skills, defenses and rules run once per frame."""
 CONTROL_DT = 1.0 / CONTROL_HZ
-PHYSICS_SUBSTEPS = 10
-"""Physics steps per control frame. 8 would give 2.08 ms, above the 2 ms at
-which ball impacts start to go wrong; 10 gives 1/600 s."""
+PHYSICS_SUBSTEPS = 9
+"""Physics steps per control frame: the fewest that keep the step at or below
+2 ms (8 would give 2.08 ms)."""
 PHYSICS_DT = CONTROL_DT / PHYSICS_SUBSTEPS
-"""1/600 s = 1.67 ms: ball impacts keep their restitution (at 4 ms the contact
-creates energy) and an 8 m/s ball moves 13 mm a step, less than its radius."""
+"""1/540 s = 1.85 ms: at or below 2 ms ball impacts keep their restitution (at
+4 ms the contact creates energy), an 8 m/s ball moves 15 mm a step (less than
+its 21.5 mm radius), and the stiffest contacts (time constant 4-5 ms) stay
+above MuJoCo's 2-step stability floor."""
 
 GRAVITY = 9.81
 
@@ -234,8 +236,8 @@ class KickerCalibration:
     pulse_steps: int = 2
     plate_mass: float = 0.1
     speeds: tuple[float, ...] = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0)
-    plain: tuple[float, ...] = (1.0601, 2.1813, 3.2465, 4.2972, 5.3779, 6.3934, 7.363, 8.3543)
-    dribbling: tuple[float, ...] = (1.1663, 2.1856, 3.2537, 4.3241, 5.2557, 6.3057, 7.3792, 8.4895)
+    plain: tuple[float, ...] = (1.0681, 2.187, 3.2402, 4.3125, 5.3548, 6.328, 7.3185, 8.291)
+    dribbling: tuple[float, ...] = (1.1789, 2.189, 3.2597, 4.3328, 5.2645, 6.3381, 7.4311, 8.5168)
 
 
 KICKER = KickerCalibration()

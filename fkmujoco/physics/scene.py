@@ -42,15 +42,6 @@ _LINE_RGBA = (1.0, 1.0, 1.0, 1.0)
 _WALL_RGBA = (0.1, 0.1, 0.1, 1.0)
 _GOAL_RGBA = (0.85, 0.85, 0.85, 1.0)
 _LINE_Z = 0.0005
-# Patterns of four id dots (green = 1, magenta = 0) as on SSL robots, by id.
-_ID_BITS = (
-    (1, 0, 0, 0),
-    (0, 1, 0, 0),
-    (1, 1, 0, 0),
-    (0, 0, 1, 0),
-    (1, 0, 1, 0),
-    (0, 1, 1, 0),
-)
 
 
 @dataclass(frozen=True)
@@ -101,7 +92,7 @@ def _defense_area_outline(f: FieldGeometry, side: int) -> list[tuple[float, floa
     if f.defense_area == "quarter_circles":
         r, half = f.defense_radius, f.defense_stretch / 2
         pts = []
-        n = 12
+        n = 8
         for i in range(n + 1):  # left arc from the goal line to the front
             a = math.pi / 2 * (1 - i / n)
             pts.append((gx - side * r * math.cos(a), half + r * math.sin(a)))
@@ -142,7 +133,7 @@ def _build_field(root: mjcf.RootElement, f: FieldGeometry, ball: BallParams) -> 
     hx, hy = f.half_length, f.half_width
     _polyline(wb, "line_boundary", [(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy), (-hx, -hy)], w)
     _add_segment(wb, "line_half", (0, -hy), (0, hy), w)
-    n = 32
+    n = 24
     circle = [
         (
             f.center_circle_radius * math.cos(2 * math.pi * i / n),
@@ -263,20 +254,6 @@ def _robot_model(team: str, index: int, robot: RobotParams) -> mjcf.RootElement:
         act.forcerange = [-1.5 * force, 1.5 * force]
         act.ctrlrange = [-2 * robot.wheel_speed_max, 2 * robot.wheel_speed_max]
     model.find("geom", "team_dot").rgba = TEAM_RGBA[team]
-    base = model.find("body", "base")
-    for j, bit in enumerate(_ID_BITS[index % len(_ID_BITS)]):
-        a = math.radians(45 + 90 * j)
-        base.add(
-            "geom",
-            name=f"id_dot{j}",
-            type="cylinder",
-            size=[0.012, 0.001],
-            pos=[0.05 * math.cos(a) - 0.01, 0.05 * math.sin(a), 0.149],
-            rgba=[0.1, 0.9, 0.2, 1] if bit else [0.9, 0.1, 0.8, 1],
-            contype=0,
-            conaffinity=0,
-            group=2,
-        )
     return model
 
 
@@ -299,9 +276,22 @@ def build_scene(options: SceneOptions | None = None) -> mjcf.RootElement:
         "camera", name="overview", pos=[0, -7.5, 7.0], xyaxes=[1, 0, 0, 0, 0.68, 0.73]
     )
     _build_field(root, o.field, o.ball)
+    ball = root.find("geom", "ball")
     for team in TEAMS:
         for i in range(o.robots_per_team):
-            root.attach(_robot_model(team, i, o.robot))
+            robot = _robot_model(team, i, o.robot)
+            root.attach(robot)
+            # who touches the ball, evaluated in C at every physics step: a
+            # 2 ms rebound falls between two 60 Hz frames, and scanning
+            # mjData.contact from Python every substep costs a third of a step
+            root.sensor.add(
+                "contact",
+                name=f"touch_{robot_name(team, i)}",
+                subtree1=robot.find("body", "base"),
+                geom2=ball,
+                data="found",
+                num=1,
+            )
     return root
 
 

@@ -28,6 +28,14 @@ from fkmujoco.physics.kicker import KickerModel
 from fkmujoco.physics.scene import SceneOptions, robot_name, scene_xml
 from fkmujoco.state import Commands, Snapshot
 
+_INSTABILITY = (
+    mujoco.mjtWarning.mjWARN_BADQACC,
+    mujoco.mjtWarning.mjWARN_BADQVEL,
+    mujoco.mjtWarning.mjWARN_BADQPOS,
+    mujoco.mjtWarning.mjWARN_CONTACTFULL,
+    mujoco.mjtWarning.mjWARN_CNSTRFULL,
+)
+
 
 @functools.lru_cache(maxsize=4)
 def compiled_model(options: SceneOptions) -> mujoco.MjModel:
@@ -47,8 +55,7 @@ class _Index:
     dribbler_ctrl: np.ndarray  # (12,)
     ball_qpos: int
     ball_qvel: int
-    ball_geom: int
-    geom_robot: np.ndarray  # geom id -> robot index, -1 for non-robot geoms
+    touch_sensor: int  # sensordata address of the first of 12 consecutive touch sensors
 
     @classmethod
     def of(cls, m: mujoco.MjModel) -> _Index:
@@ -59,12 +66,9 @@ class _Index:
             return m.jnt_dofadr[m.joint(name).id]
 
         names = [robot_name(t, i) for t in TEAMS for i in range(N_ROBOTS // 2)]
-        geom_robot = np.full(m.ngeom, -1, dtype=np.int64)
-        for r, n in enumerate(names):
-            body_ids = {m.body(f"{n}/{b}").id for b in ("base", "kicker", "dribbler")}
-            for g in range(m.ngeom):
-                if m.geom_bodyid[g] in body_ids:
-                    geom_robot[g] = r
+        touch = [int(m.sensor_adr[m.sensor(f"touch_{n}").id]) for n in names]
+        if touch != list(range(touch[0], touch[0] + N_ROBOTS)):
+            raise RuntimeError("touch sensors must be consecutive, in robot order")
         ball_j = m.joint("ball").id
         return cls(
             pose_qpos=np.array([[jq(f"{n}/{j}") for j in ("x", "y", "yaw")] for n in names]),
@@ -77,8 +81,7 @@ class _Index:
             dribbler_ctrl=np.array([m.actuator(f"{n}/dribbler").id for n in names]),
             ball_qpos=int(m.jnt_qposadr[ball_j]),
             ball_qvel=int(m.jnt_dofadr[ball_j]),
-            ball_geom=int(m.geom("ball").id),
-            geom_robot=geom_robot,
+            touch_sensor=touch[0],
         )
 
 
@@ -101,6 +104,9 @@ class Simulator:
         self.rng = np.random.default_rng(seed)
         self._last_kick = np.full(N_ROBOTS, -np.inf)
         self._touch = np.zeros(N_ROBOTS, dtype=bool)
+        a = self.idx.touch_sensor
+        self._touch_now = self.data.sensordata[a : a + N_ROBOTS]  # a view, read every substep
+        self._found = np.zeros(N_ROBOTS)
         self.frame = 0
         self.kicks: list[tuple[float, int, float]] = []  # (t, robot, commanded speed)
 
@@ -192,58 +198,52 @@ class Simulator:
         """Apply one frame of commands, run the physics substeps, return the state."""
         body_vel = np.asarray(commands.body_vel, dtype=float)
         kick = np.asarray(commands.kick_speed, dtype=float)
-        if not (np.isfinite(body_vel).all() and np.isfinite(kick).all()):
+        lo, hi = min(body_vel.min(), kick.min()), max(body_vel.max(), kick.max())
+        if not (math.isfinite(lo) and math.isfinite(hi)):
             bad = np.argwhere(~np.isfinite(np.c_[body_vel, kick]))[0]
             raise UserError(f"command for robot {bad[0]} is not finite")
-        vmax = self.options.robot.kick_speed_max
-        if (kick > vmax + 1e-9).any() or (kick < 0).any():
-            i = int(np.argmax((kick > vmax + 1e-9) | (kick < 0)))
-            raise UserError(f"kick speed {kick[i]:g} m/s for robot {i} is outside 0..{vmax:g}")
         m, d, ix = self.model, self.data, self.idx
         d.ctrl[ix.wheel_ctrl] = self.firmware.setpoints(
             body_vel, d.actuator_velocity[ix.wheel_ctrl]
         )
         dribble = np.asarray(commands.dribble, dtype=bool)
-        d.ctrl[ix.dribbler_ctrl] = np.where(dribble, self.options.robot.dribbler_speed, 0.0)
-
-        fire = (kick > 0) & ((d.time - self._last_kick) >= self.options.robot.kick_recharge)
-        if fire.any():
-            fire &= self.ball_in_mouth()
-        self._touch[:] = False
-        pulse = 0
-        if fire.any():
-            pulse = self.kicker.pulse_steps
-            for i in np.flatnonzero(fire):
-                d.ctrl[ix.kicker_ctrl[i]] = self.kicker.force_for(kick[i], bool(dribble[i]))
-                self._last_kick[i] = d.time
-                self.kicks.append((float(d.time), int(i), float(kick[i])))
+        d.ctrl[ix.dribbler_ctrl] = dribble * self.options.robot.dribbler_speed
+        pulse = self._fire_kickers(kick, dribble) if kick.max() > 0 or kick.min() < 0 else 0
+        found, touch_now = self._found, self._touch_now
+        found[:] = 0.0
         for k in range(self.substeps):
             if k == pulse and pulse:
                 d.ctrl[ix.kicker_ctrl] = 0.0
             mujoco.mj_step(m, d)
-            self._collect_touches()
+            np.add(found, touch_now, out=found)
+        np.greater(found, 0.0, out=self._touch)
         self._check_stable()
         self.frame += 1
         return self.snapshot()
 
-    def _collect_touches(self) -> None:
-        n = self.data.ncon
-        if n == 0:
-            return
-        g = self.data.contact.geom[:n]
-        ball = self.idx.ball_geom
-        hit = (g[:, 0] == ball) | (g[:, 1] == ball)
-        if hit.any():
-            other = np.where(g[hit, 0] == ball, g[hit, 1], g[hit, 0])
-            robots = self.idx.geom_robot[other]
-            self._touch[robots[robots >= 0]] = True
+    def _fire_kickers(self, kick: np.ndarray, dribble: np.ndarray) -> int:
+        """Start the plate pulse of every charged kicker holding the ball; its length."""
+        vmax = self.options.robot.kick_speed_max
+        if (kick > vmax + 1e-9).any() or (kick < 0).any():
+            i = int(np.argmax((kick > vmax + 1e-9) | (kick < 0)))
+            raise UserError(f"kick speed {kick[i]:g} m/s for robot {i} is outside 0..{vmax:g}")
+        d, ix = self.data, self.idx
+        fire = (kick > 0) & ((d.time - self._last_kick) >= self.options.robot.kick_recharge)
+        if fire.any():
+            fire &= self.ball_in_mouth()
+        if not fire.any():
+            return 0
+        for i in np.flatnonzero(fire):
+            d.ctrl[ix.kicker_ctrl[i]] = self.kicker.force_for(kick[i], bool(dribble[i]))
+            self._last_kick[i] = d.time
+            self.kicks.append((float(d.time), int(i), float(kick[i])))
+        return self.kicker.pulse_steps
 
     def _check_stable(self) -> None:
-        d = self.data
-        if not np.isfinite(d.qpos).all() or not np.isfinite(d.qvel).all():
-            raise SimulationError(f"state became non-finite at t = {d.time:.3f} s")
-        for w in (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS):
-            if d.warning[w].number > 0:
+        """MuJoCo flags non-finite or exploding states (and resets them): raise instead."""
+        w = self.data.warning
+        for kind in _INSTABILITY:
+            if w[kind].number > 0:
                 raise SimulationError(
-                    f"MuJoCo warning {mujoco.mjtWarning(w).name} at t = {d.time:.3f} s"
+                    f"MuJoCo warning {mujoco.mjtWarning(kind).name} at t = {self.data.time:.3f} s"
                 )

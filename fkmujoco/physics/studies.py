@@ -397,7 +397,7 @@ def study_dribbler(options: SceneOptions | None = None) -> StudyResult:
             "<= 0.10",
             final <= 0.10,
             "m",
-            f"ball distance from the mouth 1.5 s after arriving at {arrive or float('nan'):.2f} m/s",
+            f"ball distance from the mouth 1.5 s after arrival at {arrive or float('nan'):.2f} m/s",
         )
     )
     return StudyResult(items)
