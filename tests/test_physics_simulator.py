@@ -1,0 +1,116 @@
+"""Simulator contract: seeded, validated input, raises on instability, no teleporting."""
+
+import math
+
+import numpy as np
+import pytest
+
+from fkmujoco.errors import SimulationError, UserError
+from fkmujoco.physics.simulator import Simulator
+from fkmujoco.physics.studies import hold_distance, parked_pose
+from fkmujoco.state import Commands
+
+
+@pytest.fixture(scope="module")
+def sim():
+    return Simulator()
+
+
+def _drive(sim, frames=60):
+    pose = parked_pose()
+    pose[0] = (0.0, 0.0, 0.3)
+    sim.reset(pose, (1.0, 0.5), ball_vel=(-1.0, 0.2))
+    cmd = Commands()
+    cmd.body_vel[:, 0] = 1.0
+    cmd.body_vel[:, 2] = 0.5
+    out = []
+    for _ in range(frames):
+        s = sim.step(cmd)
+        out.append(np.r_[s.robot_pose.ravel(), s.ball_pos])
+    return np.array(out)
+
+
+def test_same_commands_give_the_same_trajectory(sim):
+    a = _drive(sim)
+    b = _drive(Simulator(seed=5))
+    assert np.array_equal(a, b)
+
+
+def test_snapshot_shapes_and_time(sim):
+    sim.reset(parked_pose(), (0.0, 0.0))
+    s = sim.step(Commands())
+    assert s.robot_pose.shape == (12, 3) and s.robot_vel.shape == (12, 3)
+    assert s.ball_pos.shape == (3,) and s.ball_contact.shape == (12,)
+    assert s.t == pytest.approx(1 / 60, rel=1e-3)
+
+
+def test_robots_stay_upright_and_on_the_floor(sim):
+    pose = parked_pose()
+    pose[0] = (0.0, 0.0, 0.0)
+    sim.reset(pose, (2.0, 2.0))
+    cmd = Commands()
+    cmd.body_vel[0] = (3.0, 1.0, 4.0)
+    for _ in range(60):
+        s = sim.step(cmd)
+    base = sim.model.body("yellow0/base").id
+    assert sim.data.xpos[base][2] == pytest.approx(0.0)
+    assert np.allclose(sim.data.xmat[base].reshape(3, 3)[2], (0, 0, 1))
+    assert np.hypot(*s.robot_vel[0, :2]) > 1.0
+
+
+def test_ball_contact_reports_the_toucher(sim):
+    pose = parked_pose()
+    pose[3] = (1.0, 0.0, math.pi)
+    sim.reset(pose, (0.5, 0.0), ball_vel=(2.0, 0.0))
+    touched = np.zeros(12, dtype=bool)
+    for _ in range(30):
+        touched |= sim.step(Commands()).ball_contact
+    assert touched[3] and touched.sum() == 1
+
+
+@pytest.mark.parametrize(
+    "pose_row, ball, word",
+    [((9.0, 0.0, 0.0), (0.0, 0.0), "robot 0"), ((0.0, 0.0, 0.0), (0.0, 7.0), "ball")],
+)
+def test_off_field_placement_is_refused(sim, pose_row, ball, word):
+    pose = parked_pose()
+    pose[0] = pose_row
+    with pytest.raises(UserError, match=word):
+        sim.reset(pose, ball)
+
+
+def test_non_finite_command_is_refused(sim):
+    sim.reset(parked_pose(), (0.0, 0.0))
+    cmd = Commands()
+    cmd.body_vel[4, 1] = float("nan")
+    with pytest.raises(UserError, match="robot 4"):
+        sim.step(cmd)
+
+
+def test_kick_above_cap_is_refused(sim):
+    sim.reset(parked_pose(), (0.0, 0.0))
+    cmd = Commands()
+    cmd.kick_speed[2] = 9.0
+    with pytest.raises(UserError, match="9 m/s"):
+        sim.step(cmd)
+
+
+def test_instability_raises_instead_of_returning_garbage(sim):
+    sim.reset(parked_pose(), (0.0, 0.0), ball_vel=(1e30, 0.0))
+    with pytest.raises(SimulationError):
+        for _ in range(10):
+            sim.step(Commands())
+
+
+def test_kicker_only_moves_the_ball_by_contact(sim):
+    # a kick command with the ball held: the ball's speed appears over the
+    # physics steps of the frame (plate contact), it is never written
+    pose = parked_pose()
+    pose[0] = (0.0, 0.0, 0.0)
+    sim.reset(pose, (hold_distance(sim), 0.0))
+    cmd = Commands()
+    cmd.kick_speed[0] = 4.0
+    s = sim.step(cmd)
+    assert sim.kicks and sim.kicks[0][1] == 0
+    assert s.ball_contact[0]
+    assert s.ball_vel[0] == pytest.approx(4.0, rel=0.05)
