@@ -16,7 +16,7 @@ def test_study_meets_its_targets(study):
 
 
 def test_physics_json_items(capsys):
-    assert main(["physics", "--json", "--study", "kick"]) == 0
+    assert main(["physics", "--json", "--study", "kick", "--study", "bounce"]) == 0
     items = json.loads(capsys.readouterr().out)
     assert items and all({"name", "value", "target", "pass"} <= set(i) for i in items)
 

@@ -32,6 +32,11 @@ class StudyItem:
     unit: str = ""
     detail: str = ""
 
+    def __post_init__(self) -> None:
+        # numpy scalars leak in from the measurements; the report is plain JSON
+        self.value = float(self.value)
+        self.passed = bool(self.passed)
+
     def as_json(self) -> dict:
         d = asdict(self)
         d["pass"] = d.pop("passed")
