@@ -1,0 +1,101 @@
+"""``fkmujoco kick``: one offensive free kick in the simulation."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from pathlib import Path
+
+from fkmujoco.errors import UserError
+
+
+def _number(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not math.isfinite(v):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a finite number")
+    return v
+
+
+def _seed(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"seed {text!r} is not a whole number") from None
+    if v < 0:
+        raise argparse.ArgumentTypeError(f"seed {v} must be >= 0")
+    return v
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "kick",
+        help="play one free kick (plan against defense from a ball spot) in the simulation",
+        description="Play one offensive free kick in the MuJoCo scene and report its result: "
+        "reward 1 if the kicking team scores within 10 s of the kick.",
+    )
+    p.add_argument("--plan", required=True, help="plan id (fk1..fk6 by default)")
+    p.add_argument("--defense", required=True, help="time, angle, combined, or none (goalie only)")
+    p.add_argument(
+        "--ball", required=True, nargs=2, type=_number, metavar=("X", "Y"), help="ball spot (m)"
+    )
+    p.add_argument("--seed", type=_seed, default=0, help="random seed (default 0)")
+    p.add_argument("--plans", metavar="FILE", help="plan file (TOML); default: the built-in six")
+    p.add_argument("--record", metavar="FILE.rrd", help="write the episode as a Rerun recording")
+    p.add_argument(
+        "--vision-noise", type=_number, default=0.0, metavar="SIGMA", help="position noise (m)"
+    )
+    p.add_argument(
+        "--full",
+        action="store_true",
+        help="run on to 10 s after the kick instead of stopping once decided "
+        "(adds reward_full: a goal at any time in that window)",
+    )
+    p.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from fkmujoco.game.episode import run_episode
+    from fkmujoco.game.plans import load_plans
+
+    if args.record and not Path(args.record).resolve().parent.is_dir():
+        raise UserError(f"folder for --record {args.record!r} does not exist")
+    plans = load_plans(args.plans)
+    result = run_episode(
+        args.plan,
+        args.defense,
+        tuple(args.ball),
+        args.seed,
+        plans=plans,
+        record=bool(args.record),
+        early_stop=not args.full,
+        vision_noise=args.vision_noise,
+    )
+    if args.record:
+        from fkmujoco.recording.episode import write_episode_recording
+
+        write_episode_recording(result.trace, args.record)
+    info = result.info
+    if args.json:
+        print(json.dumps(info))
+        return 0
+    print(
+        f"{info['plan']} vs {info['defense']} from ({info['ball'][0]:g}, {info['ball'][1]:g}), "
+        f"seed {info['seed']}: {info['outcome']} (reward {info['reward']})"
+    )
+    print(f"  {info['reason']}")
+    if info["kick_time"] is not None:
+        print(f"  kick at {info['kick_time']:.2f} s, receiver yellow {info['receiver']}")
+    print(
+        f"  {info['sim_seconds']:.2f} s simulated in {info['wall_seconds']:.2f} s "
+        f"({info['sim_seconds'] / max(info['wall_seconds'], 1e-9):.1f}x real time)"
+    )
+    for v in info["violations"]:
+        print(f"  violation: {v['text']}")
+    if args.record:
+        print(f"  recording: {args.record} (open with: rerun {args.record})")
+    return 0

@@ -1,0 +1,244 @@
+"""Our team running one Two-Step Free Kick Plan, frame by frame.
+
+Robots: yellow 0 takes the kick, 1..4 are the plan's receivers (receiver k
+of the plan is robot k + 1), 5 keeps our goal. The two steps of the paper:
+
+1. **setup**: receivers stand at their setup points x_i^s while the defense
+   settles against them; the kicker waits behind the ball, off it.
+2. **run**: receivers run to their targets x_i^f; the kicker hovers behind
+   the ball on the line to the currently best pass (re-evaluated at
+   ``DECIDE_HZ``) and commits once the receivers have reached their target
+   discs (or after ``MAX_RUN``): it passes to the best receiver at the best
+   point within the paper's fixed radius of its target
+   (:func:`fkmujoco.game.receiver_choice.choose_receiver`). The chosen
+   receiver redirects the ball at the goal in one touch when the turn is
+   small enough, else traps it and shoots at the widest open interval.
+
+The kicker never touches the ball before it commits (touching it puts it in
+play and frees the defenders) and never after its kick (double touch).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from fkmujoco.constants import CONTROL_HZ, FIELD_2015, FieldGeometry
+from fkmujoco.game.plans import ConcretePlan
+from fkmujoco.game.receiver_choice import PassChoice, choose_receiver
+from fkmujoco.geometry import goal_center
+from fkmujoco.skills.ball_handling import (
+    APPROACH_CLEARANCE,
+    APPROACH_GAP,
+    HOLD_DISTANCE,
+    KickAt,
+    Receive,
+    Redirect,
+    Shoot,
+    SkillOrder,
+)
+from fkmujoco.skills.motion import KEEP_OUT_OPPONENT, MotionPlan
+from fkmujoco.state import Commands, Event, Snapshot
+
+KICKER = 0
+RECEIVERS = (1, 2, 3, 4)
+GOALIE = 5
+OWN_GOAL_POSE = (-4.25, 0.0, 0.0)
+
+DECIDE_HZ = 10
+"""Pass choice re-evaluated 10 times a second while waiting (it costs ~4 ms)."""
+ARRIVED = 0.25
+"""m: a receiver this close to its target has made its run."""
+MAX_RUN = 3.0
+"""s: the kicker commits after this long even if a receiver is still running."""
+HOVER_TOLERANCE = (0.06, math.radians(6.0))
+"""(m, rad): the kicker is in place behind the ball within these."""
+REDIRECT_MAX_TURN = math.radians(60.0)
+"""rad: one-touch redirect when the ball must turn by less than this toward the goal;
+sharper turns lose speed and accuracy off a flat plate, so the receiver traps and shoots."""
+PASS_AIM_NOISE = math.radians(1.0)
+"""rad (1 sigma): the pass point is jittered sideways by this much as seen from the ball
+(aiming, vision and kicker tolerance), from the episode's seeded generator."""
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    n = float(np.hypot(v[0], v[1]))
+    return v / n if n > 1e-9 else np.array([1.0, 0.0])
+
+
+class FreeKickAttack:
+    """Issues every yellow robot's orders; the episode calls :meth:`update` each frame."""
+
+    def __init__(
+        self,
+        plan: ConcretePlan,
+        rng: np.random.Generator,
+        field: FieldGeometry = FIELD_2015,
+        settle_time: float = 0.5,
+    ):
+        self.plan = plan
+        self.rng = rng
+        self.field = field
+        self.settle_time = settle_time
+        self.phase = "setup"
+        self.choice: PassChoice | None = None
+        self.committed: PassChoice | None = None
+        self.kick: KickAt | None = None
+        self.receive: Receive | Redirect | None = None
+        self.shoot: Shoot | None = None
+        self.kicked_at: float | None = None
+        self._frame = 0
+        self._run_start: float | None = None
+        self._events: list[Event] = []
+
+    # ------------------------------------------------------------------ poses
+    def initial_pose(self) -> np.ndarray:
+        """Yellow placement at the referee's command: receivers at their setup
+        points, the kicker behind the ball looking at the goal, the goalie home."""
+        ball = self.plan.ball
+        pose = np.zeros((6, 3))
+        aim = _unit(goal_center(self.field) - ball)
+        back = ball - (HOLD_DISTANCE + APPROACH_GAP + 0.1) * aim
+        pose[KICKER] = (back[0], back[1], math.atan2(aim[1], aim[0]))
+        for k, r in enumerate(RECEIVERS):
+            sx, sy = self.plan.setups[k]
+            pose[r] = (sx, sy, math.atan2(ball[1] - sy, ball[0] - sx))
+        pose[GOALIE] = OWN_GOAL_POSE
+        return pose
+
+    def _hover(self, point: np.ndarray) -> np.ndarray:
+        ball = self.plan.ball
+        aim = _unit(point - ball)
+        p = ball - (HOLD_DISTANCE + APPROACH_GAP) * aim
+        return np.array([p[0], p[1], math.atan2(aim[1], aim[0])])
+
+    # ----------------------------------------------------------------- update
+    def update(self, snap: Snapshot, plan: MotionPlan, cmd: Commands) -> list[Event]:
+        """Fill the yellow rows of the frame's motion plan and commands."""
+        self._events = []
+        self._frame += 1
+        t = snap.t
+        for r in range(6):
+            plan.keep_out_defense[r] = KEEP_OUT_OPPONENT
+            plan.avoid_ball[r] = True
+        plan.target[GOALIE] = OWN_GOAL_POSE
+        if self.phase == "setup":
+            self._setup(snap, plan)
+            if t >= self.settle_time:
+                self.phase, self._run_start = "run", t
+                self._event(t, "setup_reached", "receivers at their setup points; run")
+        elif self.phase == "run":
+            self._run(snap, plan, cmd)
+        else:
+            self._play(snap, plan, cmd)
+        return self._events
+
+    def _event(self, t: float, kind: str, text: str, robot: int | None = None) -> None:
+        self._events.append(Event(t, kind, text, robot))
+
+    def _face_ball(self, snap: Snapshot, xy: np.ndarray) -> float:
+        d = snap.ball_pos[:2] - xy
+        return math.atan2(d[1], d[0])
+
+    def _setup(self, snap: Snapshot, plan: MotionPlan) -> None:
+        for k, r in enumerate(RECEIVERS):
+            xy = self.plan.setups[k]
+            plan.target[r] = (xy[0], xy[1], self._face_ball(snap, xy))
+        plan.target[KICKER] = self.initial_pose()[KICKER]
+        plan.ball_clearance[KICKER] = APPROACH_CLEARANCE
+
+    def _run(self, snap: Snapshot, plan: MotionPlan, cmd: Commands) -> None:
+        t = snap.t
+        for k, r in enumerate(RECEIVERS):
+            xy = self.plan.targets[k]
+            plan.target[r] = (xy[0], xy[1], self._face_ball(snap, xy))
+        if self.choice is None or self._frame % (CONTROL_HZ // DECIDE_HZ) == 0:
+            self.choice = choose_receiver(snap, RECEIVERS, self.plan.targets, field=self.field)
+        aim = self.choice.point if self.choice is not None else goal_center(self.field)
+        hover = self._hover(aim)
+        plan.target[KICKER] = hover
+        plan.ball_clearance[KICKER] = APPROACH_CLEARANCE
+        k_pose = snap.robot_pose[KICKER]
+        in_place = (
+            float(np.hypot(*(k_pose[:2] - hover[:2]))) < HOVER_TOLERANCE[0]
+            and abs((k_pose[2] - hover[2] + math.pi) % (2 * math.pi) - math.pi) < HOVER_TOLERANCE[1]
+        )
+        gaps = np.hypot(*(snap.robot_pose[list(RECEIVERS), :2] - self.plan.targets).T)
+        arrived = bool((gaps < ARRIVED).all())
+        assert self._run_start is not None
+        if self.choice is not None and in_place and (arrived or t - self._run_start > MAX_RUN):
+            self._commit(snap)
+            self._play(snap, plan, cmd)
+
+    def _commit(self, snap: Snapshot) -> None:
+        choice = choose_receiver(snap, RECEIVERS, self.plan.targets, field=self.field)
+        if choice is None:
+            choice = self.choice
+        assert choice is not None
+        ball = self.plan.ball
+        d = choice.point - ball
+        dist = float(np.hypot(*d))
+        side = np.array([-d[1], d[0]]) / max(dist, 1e-9)
+        point = choice.point + side * dist * math.tan(self.rng.normal(0.0, PASS_AIM_NOISE))
+        self.committed = choice
+        self.kick = KickAt(KICKER, point, choice.pass_speed)
+        shot_aim = goal_center(self.field)
+        incoming = _unit(ball - point)
+        out = _unit(shot_aim - point)
+        turn = math.acos(float(np.clip(incoming @ out, -1.0, 1.0)))
+        if turn <= REDIRECT_MAX_TURN:
+            self.receive = Redirect(choice.robot, shot_aim, wait_point=point)
+        else:
+            self.receive = Receive(choice.robot, wait_point=point)
+        self.phase = "pass"
+        how = "redirect" if isinstance(self.receive, Redirect) else "receive and shoot"
+        self._event(
+            snap.t,
+            "pass_planned",
+            f"pass to yellow {choice.robot} at ({point[0]:.2f}, {point[1]:.2f}), "
+            f"{choice.pass_speed:.1f} m/s, score {choice.score:.2f}, {how}",
+            choice.robot,
+        )
+
+    def _play(self, snap: Snapshot, plan: MotionPlan, cmd: Commands) -> None:
+        assert self.committed is not None and self.kick is not None and self.receive is not None
+        t = snap.t
+        rec = self.committed.robot
+        for k, r in enumerate(RECEIVERS):
+            if r != rec:
+                xy = self.plan.targets[k]
+                plan.target[r] = (xy[0], xy[1], self._face_ball(snap, xy))
+        # kicker
+        if not self.kick.done:
+            order = self.kick.update(snap)
+            order.apply(KICKER, plan, cmd)
+            if self.kick.done and self.kick.status == "kicked":
+                self.kicked_at = t
+                self._event(t, "pass", f"yellow {KICKER} passes to yellow {rec}", KICKER)
+        else:
+            SkillOrder(target=snap.robot_pose[KICKER].copy(), avoid_ball=True).apply(
+                KICKER, plan, cmd
+            )
+        # receiver, then shooter
+        if self.shoot is not None:
+            order = self.shoot.update(snap)
+            order.apply(rec, plan, cmd)
+            if self.shoot.done and self.phase != "done":
+                self.phase = "done"
+                if self.shoot.status == "kicked":
+                    self._event(t, "shot", f"yellow {rec} shoots", rec)
+            return
+        was = self.receive.status
+        order = self.receive.update(snap)
+        order.apply(rec, plan, cmd)
+        if self.receive.status != was and self.receive.done:
+            if self.receive.status == "received":
+                self._event(t, "receive", f"yellow {rec} receives the pass", rec)
+                self.shoot = Shoot(rec)
+            elif self.receive.status == "kicked":
+                self._event(t, "shot", f"yellow {rec} redirects at the goal", rec)
+                self.phase = "done"
+            else:
+                self._event(t, "receive_failed", f"yellow {rec} misses the pass", rec)
+                self.phase = "done"

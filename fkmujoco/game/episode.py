@@ -1,0 +1,259 @@
+"""One offensive free kick, played for real in the MuJoCo scene.
+
+At the referee's command (t = 0) the world is placed at rest: the ball on the
+free-kick spot, our receivers at their plan's setup points, the kicker behind
+the ball, and the defenders where their defense sends them against that
+setup (jittered by the seeded generator). From then on nothing is placed:
+both teams move only through their wheel, kicker and dribbler actuators,
+and the ball only through contacts. Every frame (60 Hz) the defense
+re-assigns its roles, the attack runs its plan, the motion controller turns
+both into wheel commands, and the referee (:class:`RuleMonitor`) watches.
+
+Randomness, all from ``numpy.random.default_rng(seed)``: the defenders'
+starting spots (``PLACEMENT_JITTER``), the defense's reaction latency
+(``DEFENSE_LATENCY_FRAMES``), the pass's aim error, and optional vision
+noise. The same seed gives the same episode.
+
+The episode stops as soon as the referee's outcome is decided (it is
+latched, see :mod:`fkmujoco.game.rules`); with ``early_stop=False`` it runs on
+to 10 s after the kick and also reports ``reward_full``: whether the ball
+entered the goal at any time in that window, regardless of what was decided
+first. ``fkmujoco kick --full`` and the tests compare the two.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections import deque
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from fkmujoco.constants import BALL, CONTROL_DT, FIELD_2015, N_ROBOTS, RULES, FieldGeometry
+from fkmujoco.errors import UserError
+from fkmujoco.game.attack import GOALIE, FreeKickAttack
+from fkmujoco.game.defenses import DEFENSE_NAMES, Defense, make_defense
+from fkmujoco.game.plans import Plan, get_plan, load_plans
+from fkmujoco.game.rules import RuleMonitor
+from fkmujoco.geometry import free_kick_spot_problem
+from fkmujoco.physics.simulator import Simulator
+from fkmujoco.skills.motion import KEEP_OUT_OWN, MotionController, MotionPlan, write_commands
+from fkmujoco.state import Commands, EpisodeTrace, Event, Snapshot
+
+SETTLE_TIME = 0.5
+"""s at the setup points before the receivers run: the defense settles against them."""
+PLACEMENT_JITTER = 0.05
+"""m (1 sigma): defenders' starting spots around their assigned targets."""
+DEFENSE_LATENCY_FRAMES = (1, 4)
+"""The defense sees the world this many frames late, drawn per episode (17-50 ms:
+vision, radio and decision latency of a real team)."""
+DEFENDER_BALL_CLEARANCE = 0.5 + 0.09 + 0.06
+"""m centre to ball kept by defenders before the kick: the rule's 0.5 m from the robot's
+body plus 6 cm of margin for braking and vision."""
+
+
+@dataclass
+class EpisodeResult:
+    info: dict
+    trace: EpisodeTrace | None = None
+    events: list[Event] = field(default_factory=list)
+
+
+def _blue_start(
+    defense: Defense, yellow: np.ndarray, ball: np.ndarray, rng: np.random.Generator
+) -> np.ndarray:
+    """Defenders where their defense wants them against the setup, a little off."""
+    blue = np.zeros((6, 3))
+    blue[:, 0] = 3.6
+    blue[:, 1] = np.linspace(-1.5, 1.5, 6)
+    blue[0] = (4.3, 0.0, math.pi)
+    for _ in range(2):  # roles depend on where robots are: settle the assignment
+        snap = Snapshot(0.0, np.r_[yellow, blue], np.zeros((N_ROBOTS, 3)), ball, np.zeros(3))
+        dec = defense.assign(snap, False)
+        for i, a in dec.assignments.items():
+            blue[i - 6] = a.target
+    defense.reset()
+    blue[:, :2] += rng.normal(0.0, PLACEMENT_JITTER, size=(6, 2))
+    # keep the jitter legal: outside the 0.5 m circle (and the defense area for field robots)
+    d = blue[:, :2] - ball[:2]
+    r = np.hypot(d[:, 0], d[:, 1])
+    close = r < DEFENDER_BALL_CLEARANCE
+    blue[close, :2] = (
+        ball[:2] + d[close] * (DEFENDER_BALL_CLEARANCE / np.maximum(r[close], 1e-9))[:, None]
+    )
+    return blue
+
+
+def _ball_in_goal(ball: np.ndarray, f: FieldGeometry) -> bool:
+    return (
+        ball[0] > f.half_length + BALL.radius
+        and abs(ball[1]) < f.goal_width / 2
+        and ball[2] < f.goal_height
+    )
+
+
+def run_episode(
+    plan: str | Plan,
+    defense: str,
+    ball: tuple[float, float],
+    seed: int = 0,
+    *,
+    plans: list[Plan] | None = None,
+    record: bool = False,
+    early_stop: bool = True,
+    vision_noise: float = 0.0,
+    field: FieldGeometry = FIELD_2015,
+    sim: Simulator | None = None,
+) -> EpisodeResult:
+    """Play one free kick and return its JSON result (and the trace if ``record``)."""
+    wall0 = time.perf_counter()
+    if isinstance(plan, str):
+        plan = get_plan(plans if plans is not None else load_plans(), plan)
+    if defense not in DEFENSE_NAMES:
+        raise UserError(f"unknown defense {defense!r} (choose from {', '.join(DEFENSE_NAMES)})")
+    try:
+        bx, by = float(ball[0]), float(ball[1])
+    except (TypeError, ValueError, IndexError) as exc:
+        raise UserError(f"ball position {ball!r} is not two numbers") from exc
+    problem = free_kick_spot_problem((bx, by), field)
+    if problem:
+        raise UserError(problem)
+    if vision_noise < 0 or not math.isfinite(vision_noise):
+        raise UserError(f"vision noise {vision_noise!r} must be a finite number >= 0")
+    rng = np.random.default_rng(seed)
+    sim = sim or Simulator(seed=seed)
+    concrete = plan.for_ball(np.array([bx, by]), field)
+    attack = FreeKickAttack(concrete, rng, field, settle_time=SETTLE_TIME)
+    dfn = make_defense(defense)
+    ball3 = np.array([bx, by, BALL.radius])
+    yellow = attack.initial_pose()
+    blue = _blue_start(dfn, yellow, ball3, rng)
+    snap = sim.reset(np.r_[yellow, blue], (bx, by))
+    latency = int(rng.integers(DEFENSE_LATENCY_FRAMES[0], DEFENSE_LATENCY_FRAMES[1] + 1))
+    seen: deque[Snapshot] = deque([snap] * (latency + 1), maxlen=latency + 1)
+
+    motion = MotionController(field=field)
+    monitor = RuleMonitor(kicker=0, field=field)
+    cmd = Commands()
+    mplan = MotionPlan()
+    events: list[Event] = []
+    frames: list[tuple] = []
+    roles: list[dict[int, str]] = []
+    last_roles: dict[int, str] = {}
+    goal_any_time: float | None = None
+    t_start = snap.t
+    horizon = RULES.kick_time_limit + RULES.reward_window + SETTLE_TIME
+
+    while True:
+        if record:
+            frames.append((snap.t, snap.robot_pose, snap.robot_vel, snap.ball_pos, snap.ball_vel))
+        view = snap if vision_noise == 0 else _noisy(snap, rng, vision_noise)
+        seen.append(view)
+        # defense: sees the world `latency` frames late
+        mplan.target[:] = np.nan
+        mplan.avoid_ball[:] = False
+        mplan.ball_clearance[:] = np.nan
+        mplan.keep_out_defense[:] = 0
+        mplan.max_speed[:] = np.nan
+        mplan.arrive_speed[:] = 0.0
+        mplan.max_yaw_rate[:] = np.nan
+        cmd.kick_speed[:] = 0.0
+        cmd.dribble[:] = False
+        decision = dfn.assign(seen[0], monitor.kicked)
+        for i, a in decision.assignments.items():
+            mplan.target[i] = a.target
+            if a.role != "goalie":
+                mplan.keep_out_defense[i] = KEEP_OUT_OWN
+            if not monitor.kicked:
+                mplan.avoid_ball[i] = True
+                mplan.ball_clearance[i] = DEFENDER_BALL_CLEARANCE
+            elif not a.may_touch_ball:
+                mplan.avoid_ball[i] = True
+            if a.role in ("goalie", "interceptor") and monitor.kicked:
+                mplan.arrive_speed[i] = 0.5
+        # attack
+        events += attack.update(view, mplan, cmd)
+        labels = decision.labels()
+        labels[0] = "kicker"
+        if attack.committed is not None:
+            labels[attack.committed.robot] = "receiver"
+        labels[GOALIE] = "goalie"
+        if labels != last_roles:
+            last_roles = labels
+        if record:
+            roles.append(last_roles)
+        vel = motion.command(view, mplan.target, **mplan.kwargs())
+        write_commands(cmd, view, vel)
+        snap = sim.step(cmd)
+        events += monitor.update(snap, goalie=_goalie_of(decision))
+        t = snap.t - t_start
+        if goal_any_time is None and monitor.kicked and _ball_in_goal(snap.ball_pos, field):
+            assert monitor.kick_time is not None
+            if snap.t - monitor.kick_time <= RULES.reward_window:
+                goal_any_time = snap.t
+        if monitor.done and early_stop:
+            break
+        if monitor.kicked:
+            assert monitor.kick_time is not None
+            if snap.t - monitor.kick_time > RULES.reward_window + CONTROL_DT:
+                break
+        elif t > horizon:
+            break
+    if record:
+        frames.append((snap.t, snap.robot_pose, snap.robot_vel, snap.ball_pos, snap.ball_vel))
+        roles.append(last_roles)
+
+    res = monitor.result()
+    info = {
+        "plan": plan.id,
+        "defense": defense,
+        "ball": [bx, by],
+        "seed": int(seed),
+        "reward": int(res["reward"] or 0),
+        "outcome": res["outcome"] or "timeout",
+        "reason": res["reason"],
+        "kick_time": res["kick_time"],
+        "end_time": float(snap.t),
+        "outcome_time": res["outcome_time"],
+        "receiver": None if attack.committed is None else attack.committed.robot,
+        "pass_point": None
+        if attack.committed is None
+        else [float(v) for v in attack.committed.point],
+        "violations": res["violations"],
+        "defense_latency_frames": latency,
+        "sim_seconds": float(snap.t - t_start),
+        "wall_seconds": time.perf_counter() - wall0,
+    }
+    if not early_stop:
+        info["reward_full"] = int(goal_any_time is not None)
+    trace = None
+    if record:
+        t_arr, pose, vel_arr, bpos, bvel = (np.array(x) for x in zip(*frames, strict=True))
+        trace = EpisodeTrace(
+            t=t_arr,
+            robot_pose=pose,
+            robot_vel=vel_arr,
+            ball_pos=bpos,
+            ball_vel=bvel,
+            roles=roles,
+            events=sorted(events, key=lambda e: e.t),
+            info=info,
+            plan_points=concrete.as_trace_points(),
+        )
+    return EpisodeResult(info, trace, events)
+
+
+def _goalie_of(decision) -> int | None:
+    g = decision.with_role("goalie")
+    return g[0] if g else None
+
+
+def _noisy(snap: Snapshot, rng: np.random.Generator, sigma: float) -> Snapshot:
+    pose = snap.robot_pose.copy()
+    pose[:, :2] += rng.normal(0.0, sigma, size=(N_ROBOTS, 2))
+    ball = snap.ball_pos.copy()
+    ball[:2] += rng.normal(0.0, sigma, size=2)
+    return Snapshot(
+        snap.t, pose, snap.robot_vel, ball, snap.ball_vel, snap.kicker_ready, snap.ball_contact
+    )
