@@ -450,6 +450,7 @@ class Redirect:
         self.kick_time: float | None = None
         self._t0: float | None = None
         self._ordered = False
+        self._target: np.ndarray | None = None
 
     @property
     def done(self) -> bool:
@@ -485,6 +486,7 @@ class Redirect:
             u = v / speed
             q = ball + u * max(float(rel @ u), 0.0)
             target = self._stand(q, v)
+            self._target = target
             close = float(np.hypot(*rel)) < REDIRECT_ARM_DISTANCE
             self._ordered = close
             return SkillOrder(
@@ -492,13 +494,15 @@ class Redirect:
                 kick_speed=self.kick_speed if close else 0.0,
                 dribble=self.dribble,
             )
-        if self.status == "position" and speed > RECEIVE_MIN_SPEED:
-            self.status = "failed"  # the ball got past without a kick
+        if self.status == "position":
+            if float(np.hypot(*rel)) < REDIRECT_ARM_DISTANCE:
+                # at the plate or bounced off it: the kicker fires as soon as the ball
+                # is in its window at a frame start, so hold still and keep the order
+                self._ordered = True
+                target = pose.copy() if self._target is None else self._target
+                return SkillOrder(target=target, kick_speed=self.kick_speed, dribble=self.dribble)
+            self.status = "failed"  # the ball went by, or stopped short
             return _hold_order(snapshot, i)
-        self._ordered = ball_in_mouth(snapshot, i)
-        if self.status == "position" or self._ordered:
-            # trapped but not fired yet (kicker recharging): keep the kick order
-            return SkillOrder(target=pose.copy(), kick_speed=self.kick_speed, dribble=self.dribble)
         self.status = "wait"
         p = mouth if self.wait_point is None else self.wait_point
         target = self._stand(p, _unit(p - ball) * REDIRECT_EXPECTED_SPEED)
