@@ -46,8 +46,9 @@ RECEIVERS = (1, 2, 3, 4)
 GOALIE = 5
 OWN_GOAL_POSE = (-4.25, 0.0, 0.0)
 
-DECIDE_HZ = 10
-"""Pass choice re-evaluated 10 times a second while waiting (it costs ~4 ms)."""
+DECIDE_HZ = 4
+"""Pass choice re-evaluated 4 times a second while waiting (a choice costs a few ms;
+the choice that counts is recomputed at the moment of commitment)."""
 ARRIVED = 0.25
 """m: a receiver this close to its target has made its run."""
 MAX_RUN = 3.0

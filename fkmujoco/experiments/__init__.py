@@ -1,0 +1,1 @@
+"""The paper's experiments in the simulation: true reward maps, learning, figures."""
