@@ -72,6 +72,9 @@ PASS_ARRIVE_SPEED = 2.5
 """m/s at the receiver: the dribbler traps 4 m/s, 2.5 leaves margin and keeps the pass quick."""
 RECEIVE_MIN_SPEED = 0.3
 """m/s: a slower ball is fetched (driven onto) rather than waited for on its line."""
+FETCH_LEAD = 0.1
+"""s: a loose ball is chased where it will be this far ahead (a frame or two of lag, plus
+the robot's own reaction)."""
 RECEIVED_SPEED = 0.5
 """m/s: a ball in the mouth moving slower than this relative to the robot is trapped."""
 RECEIVED_FRAMES = 3
@@ -319,7 +322,7 @@ class Receive:
 
     Phases: "wait" (ball not coming: stand at ``wait_point`` facing the ball),
     "intercept" (on the ball's line where the robot's centre projects onto it),
-    "fetch" (a slow or stopped ball is driven onto), "received" once the ball
+    "fetch" (a ball that stopped short, bounced off or went by is driven onto), "received" once the ball
     has stayed in the mouth, slow, for RECEIVED_FRAMES frames; "failed" after
     SKILL_TIMEOUT.
     """
@@ -371,9 +374,11 @@ class Receive:
             c = ball + u * max(d, HOLD_DISTANCE)
             face = math.atan2(-u[1], -u[0])
             return SkillOrder(target=np.array([c[0], c[1], face]), dribble=True)
-        if speed <= RECEIVE_MIN_SPEED and self.status in ("intercept", "fetch"):
-            # the pass stopped short or bounced off: drive onto it, facing it
+        if self.status in ("intercept", "fetch"):
+            # the pass stopped short, bounced off the plate or went by: drive onto it,
+            # facing it, where it will be a moment from now
             self.status = "fetch"
+            ball = ball + v * FETCH_LEAD
             w = _unit(ball - pose[:2])
             dist = float(np.hypot(*(ball - pose[:2])))
             c = ball - w * (HOLD_DISTANCE - DRIBBLE_IN_OVERLAP)

@@ -84,6 +84,9 @@ COURSE_MARGIN = 0.03
 so the slide stops a little wide of the obstacle instead of grazing it."""
 NEAR_GAP = 0.15
 """m: closer than this a robot or the ball is always an obstacle, whatever the course."""
+FULL_SHARE_GAP = 0.05
+"""m: this close, each robot avoids as if the other would not yield (the other may be
+braking or turning for its own target and not do its half)."""
 PUSH_OUT_GAIN = 3.0
 """1/s: a robot found inside a keep-out gap leaves it at this rate per metre."""
 TIE_BIAS = 0.05
@@ -351,7 +354,22 @@ class MotionController:
         speed = np.minimum(speed, vmax) * inv
         wx, wy = dx * speed, dy * speed
 
-        # ---- 3. avoidance: cap the closing speed toward every obstacle
+        # ---- 3. acceleration limit, direction-dependent in the body frame
+        lx = np.minimum(np.maximum(last[:, 0], vx - COMMAND_BAND), vx + COMMAND_BAND)
+        ly = np.minimum(np.maximum(last[:, 1], vy - COMMAND_BAND), vy + COMMAND_BAND)
+        dvx, dvy = wx - lx, wy - ly
+        dv = np.hypot(dvx, dvy)
+        k = (np.arctan2(dvy, dvx) - yaw) * (_N_DIRS / (2 * np.pi))
+        a_lim = np.minimum(lim["max_accel"], self._accel_table[np.rint(k).astype(int) % _N_DIRS])
+        step = np.minimum(1.0, a_lim * dt / np.maximum(dv, 1e-9))
+
+        wx = lx + dvx * step
+        wy = ly + dvy * step
+
+        # ---- 4. avoidance on the velocity that will be commanded: cap the closing speed
+        # toward every obstacle. After the acceleration limit, because a robot that is
+        # still speeding up would otherwise "avoid" with a velocity it never reaches;
+        # the braking it asks for is planned at AVOID_DECEL, so it changes smoothly.
         m = n + 1
         rx = np.empty((n, m))
         ry = np.empty((n, m))
@@ -387,7 +405,7 @@ class MotionController:
         miss = np.hypot(rx - cx * t_ca, ry - cy * t_ca)
         excess = np.maximum(closing - cap, 0.0)
         excess[:, :m] *= (miss < rad + (AVOID_MARGIN + COURSE_MARGIN)) | (g[:, :m] < NEAR_GAP)
-        excess *= self._share
+        excess *= np.where(g < FULL_SHARE_GAP, 1.0, self._share)
         side = relx * ny - rely * nx  # along the right-hand normal (ny, -nx)
         sl = np.where(side >= -TIE_BIAS, excess, -excess) * self._slide
         wx = wx + (sl * ny - excess * nx).sum(axis=1)
@@ -396,15 +414,6 @@ class MotionController:
         cut = np.minimum(1.0, vmax / np.maximum(sp, 1e-9))
         wx *= cut
         wy *= cut
-
-        # ---- 4. acceleration limit, direction-dependent in the body frame
-        lx = np.minimum(np.maximum(last[:, 0], vx - COMMAND_BAND), vx + COMMAND_BAND)
-        ly = np.minimum(np.maximum(last[:, 1], vy - COMMAND_BAND), vy + COMMAND_BAND)
-        dvx, dvy = wx - lx, wy - ly
-        dv = np.hypot(dvx, dvy)
-        k = (np.arctan2(dvy, dvx) - yaw) * (_N_DIRS / (2 * np.pi))
-        a_lim = np.minimum(lim["max_accel"], self._accel_table[np.rint(k).astype(int) % _N_DIRS])
-        step = np.minimum(1.0, a_lim * dt / np.maximum(dv, 1e-9))
 
         # ---- heading: stop profile on the yaw error, own rate and acceleration
         want = tgt[:, 2]
@@ -425,8 +434,8 @@ class MotionController:
         w_des = np.copysign(w_des, e)
 
         out = last  # updated in place: the controller's memory is its last command
-        out[:, 0] = (lx + dvx * step) * active
-        out[:, 1] = (ly + dvy * step) * active
+        out[:, 0] = wx * active
+        out[:, 1] = wy * active
         out[:, 2] = (w_last + np.minimum(np.maximum(w_des - w_last, -ya * dt), ya * dt)) * active
         return out.copy()
 
