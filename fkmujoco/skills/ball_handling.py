@@ -322,9 +322,9 @@ class Receive:
 
     Phases: "wait" (ball not coming: stand at ``wait_point`` facing the ball),
     "intercept" (on the ball's line where the robot's centre projects onto it),
-    "fetch" (a ball that stopped short, bounced off or went by is driven onto), "received" once the ball
-    has stayed in the mouth, slow, for RECEIVED_FRAMES frames; "failed" after
-    SKILL_TIMEOUT.
+    "fetch" (a ball that stopped short, bounced off or went by is driven onto),
+    "received" once the ball has stayed in the mouth, slow, for RECEIVED_FRAMES
+    frames; "failed" after SKILL_TIMEOUT.
     """
 
     def __init__(
