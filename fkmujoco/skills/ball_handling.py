@@ -41,6 +41,9 @@ before it meets the ball, and 5 mm already gives an 8 % faster ball (measured)."
 FIRE_REL_SPEED = 0.1
 """m/s: a kick waits until the ball has settled against the plate: the roller pulls a
 caught ball in at ~0.4 m/s, which a kick at that moment adds to the ball (~+10 %)."""
+FIRE_MAX_VZ = 0.05
+"""m/s: nor while the ball still hops from being pulled in (a kick then chips it: 8.3 m/s
+and a 1.5 m/s lift measured for a 7.5 m/s order)."""
 PRESS = 0.004
 """m: while holding, the robot's centre is aimed this far closer to the ball than
 HOLD_DISTANCE, so it closes any gap the roller leaves."""
@@ -234,6 +237,7 @@ class KickAt:
                 and abs(snapshot.robot_vel[i, 2]) < KICK_MAX_YAW_RATE
                 and fwd < HOLD_DISTANCE + FIRE_DEPTH
                 and _ball_speed_rel(snapshot, i) < FIRE_REL_SPEED
+                and abs(snapshot.ball_vel[2]) < FIRE_MAX_VZ
             )
             self.status = "aligned" if aligned else "turn"
             self._ordered = aligned
