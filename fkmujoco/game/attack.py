@@ -93,6 +93,11 @@ class FreeKickAttack:
         self._run_start: float | None = None
         self._events: list[Event] = []
 
+    @property
+    def active(self) -> bool:
+        """Still playing the ball: the shot (or the one-touch redirect) is not yet taken."""
+        return self.phase != "done"
+
     # ------------------------------------------------------------------ poses
     def initial_pose(self) -> np.ndarray:
         """Yellow placement at the referee's command: receivers at their setup

@@ -186,7 +186,7 @@ def run_episode(
         vel = motion.command(view, mplan.target, **mplan.kwargs())
         write_commands(cmd, view, vel)
         snap = sim.step(cmd)
-        events += monitor.update(snap, goalie=_goalie_of(decision))
+        events += monitor.update(snap, goalie=_goalie_of(decision), attack_active=attack.active)
         t = snap.t - t_start
         if goal_any_time is None and monitor.kicked and _ball_in_goal(snap.ball_pos, field):
             assert monitor.kick_time is not None

@@ -17,9 +17,13 @@ would have got by running on. What decides early:
   double touch, or an attacker closer than 0.2 m (robot body) to the
   opponent defense area when the ball is kicked.
 * **possession** by a defender (in contact with, or holding a slow ball at,
-  its body for ``POSSESSION_FRAMES`` frames): the defense has cleared the
-  free kick, our modelling choice of "end of play" (the defenders here have
-  no attacking behaviour, so nothing after it is credited to the plan).
+  its body for ``POSSESSION_FRAMES`` frames, with no attacker touching it)
+  once the attack has nothing left to try (``attack_active=False`` from the
+  episode: the shot is taken or the pass is lost): the defense has cleared
+  the free kick, our modelling choice of "end of play" (the defenders here
+  have no attacking behaviour, so nothing after it is credited to the
+  plan). While an attacker still fights for the ball, contact is no
+  possession: stopping then could miss a goal the full 10 s would see.
 * **timeout**: no kick within ``RULES.kick_time_limit``, or no goal within
   ``RULES.reward_window`` after the kick.
 
@@ -119,6 +123,7 @@ class RuleMonitor:
         self._last_toucher_goalie = False
         self._hold = np.zeros(N_ROBOTS, dtype=int)
         self._goalie: int | None = None
+        self._attack_active = False
 
     # ------------------------------------------------------------------
     @property
@@ -172,12 +177,16 @@ class RuleMonitor:
         return v
 
     # ------------------------------------------------------------------
-    def update(self, snap: Snapshot, goalie: int | None = None) -> list[Event]:
+    def update(
+        self, snap: Snapshot, goalie: int | None = None, attack_active: bool = False
+    ) -> list[Event]:
         """Process one frame; returns the events it produced.
 
         ``goalie``: the blue goalie this frame (from the defense); default
-        the blue robot closest to its goal centre.
+        the blue robot closest to its goal centre. ``attack_active``: the
+        kicking team is still playing the ball (no possession ends play then).
         """
+        self._attack_active = attack_active
         self._new: list[Event] = []
         if self.done:
             return self._new
@@ -314,12 +323,13 @@ class RuleMonitor:
         bv = np.asarray(snap.ball_vel, dtype=float)[:2]
         bxy = np.asarray(snap.ball_pos, dtype=float)[:2]
         vel = np.asarray(snap.robot_vel, dtype=float)
+        contested = bool(contact[list(YELLOW)].any())
         for i in BLUE:
             near = float(np.hypot(*(pose[i, :2] - bxy))) <= CONTROL_DISTANCE
             slow = float(np.hypot(*(bv - vel[i, :2]))) < CONTROL_REL_SPEED
-            held = bool(contact[i]) or (near and slow)
+            held = (bool(contact[i]) or (near and slow)) and not contested
             self._hold[i] = self._hold[i] + 1 if held else 0
-            if self._hold[i] >= POSSESSION_FRAMES:
+            if self._hold[i] >= POSSESSION_FRAMES and not self._attack_active:
                 outcome = "saved" if i == self._goalie else "intercepted"
                 who = "goalie" if outcome == "saved" else "defender"
                 self._decide(t, outcome, f"blue {who} (robot {i}) has the ball", i)
