@@ -32,9 +32,11 @@ from fkmujoco.learning.loop import (
 )
 from fkmujoco.learning.loop import (
     ContinuousSpots,
+    Experiment,
     GridSpots,
     KickRecord,
     run_experiment,
+    run_online,
 )
 from fkmujoco.learning.policies import (
     DEFAULT_BETA,
@@ -180,6 +182,13 @@ OPTIONS = (
     Opt("--json", _bool, False, "print the results as JSON", switch=True),
     Opt("--out", _str, None, "write results.json, per_kick.csv and records.csv here", "DIR"),
     Opt("--resume", _bool, False, "continue the runs saved in --out DIR/records.csv", switch=True),
+    Opt(
+        "--workers",
+        _pos_int,
+        1,
+        "processes the runs are spread over (for --source sim: one simulator each)",
+        "K",
+    ),
 )
 PATH_KEYS = ("truth", "prior_map", "out")
 
@@ -482,6 +491,75 @@ def _table(result: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+# ---------------------------------------------------------------- parallel runs
+_BUILT: dict[str, dict[str, Any]] = {}
+
+
+def _one_run(o: dict[str, Any], sim_kw: dict[str, Any], r: int, past, queue) -> list:
+    """A worker process plays run ``r`` (after its ``past`` kicks), streaming each kick."""
+    from threadpoolctl import threadpool_limits
+
+    key = json.dumps([o, sim_kw], sort_keys=True, default=str)
+    if key not in _BUILT:
+        _BUILT.clear()
+        _BUILT[key] = build(o, sim_kw)
+    b = _BUILT[key]
+    with threadpool_limits(1):
+        return run_online(
+            b["factory"](),
+            b["source"],
+            b["spots"],
+            o["kicks"],
+            seed=o["seed"],
+            run=r,
+            truth=b["truth"],
+            on_kick=queue.put,
+            history=past,
+        )
+
+
+def _run_parallel(o, sim_kw, history, writer) -> Experiment:
+    """Runs spread over processes; every finished kick still reaches records.csv at once.
+
+    Each kick's randomness depends only on (seed, run, kick), so the result is
+    the same as with one process.
+    """
+    import multiprocessing as mp
+    import queue as queue_mod
+    from concurrent.futures import ProcessPoolExecutor
+
+    ctx = mp.get_context("spawn")
+    manager = ctx.Manager()
+    q = manager.Queue()
+    results: dict[int, list] = {}
+    with ProcessPoolExecutor(o["workers"], mp_context=ctx) as pool:
+        futures = {
+            pool.submit(_one_run, o, sim_kw, r, list(history.get(r, ())), q): r
+            for r in range(o["runs"])
+        }
+        pending = set(futures)
+        while pending:
+            try:
+                rec = q.get(timeout=0.2)
+                if writer is not None:
+                    writer(rec)
+                continue
+            except queue_mod.Empty:
+                pass
+            for f in [f for f in pending if f.done()]:
+                results[futures[f]] = f.result()
+                pending.discard(f)
+        while True:  # what arrived after the last run finished
+            try:
+                rec = q.get_nowait()
+            except queue_mod.Empty:
+                break
+            if writer is not None:
+                writer(rec)
+    manager.shutdown()
+    return Experiment(o["policy"], o["runs"], o["kicks"], [results[r] for r in range(o["runs"])])
+
+
 # ---------------------------------------------------------------- main
 def run(args: argparse.Namespace) -> int:
     o, sim_kw = resolve(args)
@@ -505,18 +583,21 @@ def run(args: argparse.Namespace) -> int:
         run_json.write_text(json.dumps(config, indent=2) + "\n")
         writer = _RecordWriter(out_dir / "records.csv", history)
     try:
-        exp = run_experiment(
-            b["factory"],
-            b["source"],
-            b["spots"],
-            runs=o["runs"],
-            kicks=o["kicks"],
-            seed=o["seed"],
-            truth=b["truth"],
-            on_kick=writer,
-            history=history,
-            policy_name=o["policy"],
-        )
+        if o["workers"] > 1 and o["runs"] > 1:
+            exp = _run_parallel(o, sim_kw, history, writer)
+        else:
+            exp = run_experiment(
+                b["factory"],
+                b["source"],
+                b["spots"],
+                runs=o["runs"],
+                kicks=o["kicks"],
+                seed=o["seed"],
+                truth=b["truth"],
+                on_kick=writer,
+                history=history,
+                policy_name=o["policy"],
+            )
     finally:
         if writer is not None:
             writer.close()
