@@ -55,7 +55,7 @@ MAX_RUN = 3.0
 """s: the kicker commits after this long even if a receiver is still running."""
 HOVER_TOLERANCE = (0.06, math.radians(6.0))
 """(m, rad): the kicker is in place behind the ball within these."""
-REDIRECT_MAX_TURN = math.radians(60.0)
+REDIRECT_MAX_TURN = math.radians(45.0)
 """rad: one-touch redirect when the ball must turn by less than this toward the goal;
 sharper turns lose speed and accuracy off a flat plate, so the receiver traps and shoots."""
 PASS_AIM_NOISE = math.radians(1.0)

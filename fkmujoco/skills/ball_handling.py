@@ -101,6 +101,8 @@ REDIRECT_EXPECTED_SPEED = 3.0
 SHOT_TOLERANCE_FRACTION = 0.25
 """A shot fires once the heading is within this fraction of the open interval's angle."""
 SHOT_TOLERANCE_MAX = math.radians(6.0)
+SHOT_KEEP_FRACTION = 0.7
+"""The shooter sticks to its interval while it is at least this fraction of the widest."""
 SKILL_TIMEOUT = 8.0
 """s: a skill that has not finished by then reports "failed" (the free kick's 10 s)."""
 MAX_KICK = min(RULES.max_ball_speed, ROBOT.kick_speed_max)
@@ -303,6 +305,12 @@ class Shoot(KickAt):
         gx = self.field.half_length
         if iv:
             lo, hi = iv[0]
+            # keep the interval aimed at so far while it stays nearly as wide as
+            # the widest: two equal gaps beside a centred goalie would otherwise
+            # swap every frame and the shooter would turn back and forth
+            held = [ab for ab in iv if ab[0] <= self.aim[1] <= ab[1]]
+            if held and held[0][1] - held[0][0] >= SHOT_KEEP_FRACTION * (hi - lo):
+                lo, hi = held[0]
             self.aim = np.array([gx, 0.5 * (lo + hi)])
             a = math.atan2(lo - ball[1], gx - ball[0])
             b = math.atan2(hi - ball[1], gx - ball[0])
