@@ -291,7 +291,7 @@ def _gp_map(
 
     prior = float(np.average(mean, weights=count))
     var = np.clip(mean * (1 - mean), 0.05, None) / np.maximum(count, 1)
-    kernel = ConstantKernel(0.05, (1e-4, 1.0)) * RBF(1.0, (0.3, 10.0))
+    kernel = ConstantKernel(0.05, (1e-4, 1.0)) * RBF(1.0, (0.5, 10.0))
     gp = GaussianProcessRegressor(
         kernel, alpha=var, normalize_y=False, n_restarts_optimizer=2, random_state=0
     )
