@@ -214,3 +214,142 @@ def open_goal_angle(
     """Widest open angle on the goal from ``origin`` (rad); 0 if none."""
     iv = open_goal_intervals(origin, obstacles, obstacle_radius, field, side)
     return max((interval_angle(origin, i, field, side) for i in iv), default=0.0)
+
+
+# ----------------------------------------------------------------------
+# fast paths (plain floats; same arithmetic as the functions above)
+# ----------------------------------------------------------------------
+def _free_intervals_xy(
+    ox: float,
+    oy: float,
+    obstacles: Sequence[Sequence[float]],
+    r: float,
+    gx: float,
+    half: float,
+    side: int,
+    _hypot=math.hypot,
+    _atan2=math.atan2,
+    _asin=math.asin,
+    _cos=math.cos,
+    _sin=math.sin,
+    _copysign=math.copysign,
+) -> list[tuple[float, float]]:
+    """Open goal-line intervals, unsorted and unfiltered (see open_goal_intervals)."""
+    dxg = gx - ox
+    shadows = []
+    for c in obstacles:
+        cx, cy = c[0], c[1]
+        dx, dy = cx - ox, cy - oy
+        dist = _hypot(dx, dy)
+        if dist <= r:
+            return []  # origin is inside an obstacle's shadow disc
+        if side * dx <= 0 or side * (gx - cx) < -r:
+            continue
+        centre = _atan2(dy, dx)
+        half_ang = _asin(min(1.0, r / dist))
+        a = centre - half_ang
+        c_a = _cos(a)
+        t = dxg / c_a if abs(c_a) > 1e-12 else -1.0
+        y1 = oy + t * _sin(a) if t > 0 else _copysign(1e9, _sin(a))
+        a = centre + half_ang
+        c_a = _cos(a)
+        t = dxg / c_a if abs(c_a) > 1e-12 else -1.0
+        y2 = oy + t * _sin(a) if t > 0 else _copysign(1e9, _sin(a))
+        shadows.append((y1, y2) if y1 <= y2 else (y2, y1))
+    shadows.sort()
+    free = []
+    cur = -half
+    for lo, hi in shadows:
+        if hi <= cur:
+            continue
+        if lo > cur:
+            free.append((cur, lo if lo < half else half))
+        if hi > cur:
+            cur = hi
+        if cur >= half:
+            break
+    if cur < half:
+        free.append((cur, half))
+    return free
+
+
+def open_goal_intervals_xy(
+    ox: float,
+    oy: float,
+    obstacles: Sequence[Sequence[float]],
+    obstacle_radius: float,
+    field: FieldGeometry = FIELD_2015,
+    side: int = 1,
+    ball_radius: float = 0.0215,
+) -> list[tuple[float, float]]:
+    """:func:`open_goal_intervals` for an origin given as floats and obstacles as (x, y) pairs.
+
+    Same arithmetic in Python floats (no small numpy arrays), about 10x faster;
+    the answer agrees to rounding.
+    """
+    gx = side * field.half_length
+    if side * (gx - ox) <= 1e-6:
+        return []
+    free = _free_intervals_xy(
+        ox,
+        oy,
+        obstacles,
+        obstacle_radius + ball_radius,
+        gx,
+        field.goal_width / 2 - ball_radius,
+        side,
+    )
+    free = [(a, b) for a, b in free if b - a > 1e-6]
+    free.sort(key=lambda ab: ab[1] - ab[0], reverse=True)
+    return free
+
+
+def open_goal_angle_xy(
+    ox: float,
+    oy: float,
+    obstacles: Sequence[Sequence[float]],
+    obstacle_radius: float,
+    field: FieldGeometry = FIELD_2015,
+    side: int = 1,
+    ball_radius: float = 0.0215,
+) -> float:
+    """:func:`open_goal_angle` for an origin given as floats and obstacles as (x, y) pairs."""
+    gx = side * field.half_length
+    dx = gx - ox
+    if side * dx <= 1e-6:
+        return 0.0
+    best = 0.0
+    atan2, two_pi = math.atan2, 2 * math.pi
+    free = _free_intervals_xy(
+        ox,
+        oy,
+        obstacles,
+        obstacle_radius + ball_radius,
+        gx,
+        field.goal_width / 2 - ball_radius,
+        side,
+    )
+    for lo, hi in free:
+        if hi - lo > 1e-6:
+            d = abs(atan2(hi - oy, dx) - atan2(lo - oy, dx))
+            if two_pi - d < d:
+                d = two_pi - d
+            if d > best:
+                best = d
+    return best
+
+
+def open_goal_angles(
+    origins: np.ndarray,
+    obstacles: np.ndarray,
+    obstacle_radius: float,
+    field: FieldGeometry = FIELD_2015,
+    side: int = 1,
+) -> np.ndarray:
+    """:func:`open_goal_angle` for many origins (N, 2) against the same obstacles: (N,) rad."""
+    org = np.asarray(origins, dtype=float).reshape(-1, 2).tolist()
+    obs = np.asarray(obstacles, dtype=float).reshape(-1, 2).tolist()
+    return np.array(
+        [open_goal_angle_xy(ox, oy, obs, obstacle_radius, field, side) for ox, oy in org],
+        dtype=float,
+    )

@@ -55,7 +55,7 @@ from fkmujoco.constants import (
     Rules,
 )
 from fkmujoco.errors import UserError
-from fkmujoco.geometry import goal_center, open_goal_angle
+from fkmujoco.geometry import goal_center, open_goal_angle, open_goal_angle_xy
 from fkmujoco.skills import defend
 from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL, BallModel
 from fkmujoco.state import Snapshot
@@ -221,26 +221,72 @@ class Defense:
         self._n_blockers = 1
         self._spot: np.ndarray | None = None
         self._kicker: int | None = None
+        # pure functions of the settings, kept across episodes
+        self._t_pass = self.model.time_to_distance_fn(PASS_SPEED)
+        self._t_shot = self.model.time_to_distance_fn(SHOT_SPEED)
+        if not hasattr(self, "_blocker_cache"):
+            self._blocker_cache: dict[tuple[float, float, bool], tuple] = {}
 
     # -- helpers -----------------------------------------------------------
     def _prev(self, role: str) -> list[int]:
         return [i for i, r in self._roles.items() if r == role]
 
     def _sticky(self, role: str, candidates: list[int], cost: Callable[[int], float]) -> int:
-        best = min(candidates, key=lambda i: (cost(i), i))
-        for i in self._prev(role):
-            if i in candidates and cost(i) <= cost(best) + ROLE_HYSTERESIS:
+        return self._sticky_costs(role, candidates, {i: cost(i) for i in candidates})
+
+    def _sticky_costs(self, role: str, candidates: list[int], cost: dict[int, float]) -> int:
+        best = min(candidates, key=lambda i: (cost[i], i))
+        limit = cost[best] + ROLE_HYSTERESIS
+        for i, r in self._roles.items():
+            if r == role and i in cost and cost[i] <= limit:
                 return i
         return best
 
     def _find_kicker(self, snap: Snapshot) -> int | None:
-        d = np.hypot(*(snap.robot_pose[list(YELLOW), :2] - snap.ball_xy).T)
-        i = int(np.argmin(d))
+        xy = snap.robot_pose[: len(YELLOW), :2].tolist()
+        return self._find_kicker_xy(xy, float(snap.ball_xy[0]), float(snap.ball_xy[1]))
+
+    def _find_kicker_xy(self, xy: list, bx: float, by: float) -> int | None:
+        d = [math.hypot(xy[i][0] - bx, xy[i][1] - by) for i in YELLOW]
+        i = min(range(len(d)), key=d.__getitem__)  # first of equals, like argmin
         if d[i] > KICKER_RADIUS:
             return None
         if self._kicker is not None and d[self._kicker] <= d[i] + ROLE_HYSTERESIS:
             return self._kicker
         return YELLOW[i]
+
+    def _blocker_stages(self, sx: float, sy: float, kicked: bool) -> tuple:
+        """Blocker targets from the spot x^b: constant for an episode (before/after the kick).
+
+        Returns ([(target pose, gap before placing it)] for the first and
+        second blocker, obstacles, avoid), exactly what the per-frame loop
+        of the paper's rule computes, cached per (spot, kicked).
+        """
+        key = (sx, sy, kicked)
+        hit = self._blocker_cache.get(key)
+        if hit is not None:
+            return hit
+        f = self.field
+        gc = goal_center(f, 1)
+        g = defend.goalie_target_xy(
+            sx, sy, 0.0, 0.0, float(gc[0]), float(gc[1]), field=f, side=1, model=self.model
+        )
+        w = defend.interceptor_wait_xy(sx, sy, f, 1, self.rules)
+        obstacles = [(g[0], g[1])]
+        avoid = obstacles + [(w[0], w[1])]
+        stages = []
+        for _ in range(2):
+            (x, y, yaw), gap = defend.blocker_target_xy(
+                sx, sy, obstacles, False, avoid, field=f, side=1
+            )
+            x, y = defend.legalize_xy(x, y, sx, sy, kicked, False, f, 1, self.rules)
+            stages.append(((x, y, yaw), gap))
+            obstacles = obstacles + [(x, y)]
+            avoid = avoid + [(x, y)]
+        if len(self._blocker_cache) > 16:
+            self._blocker_cache.clear()
+        self._blocker_cache[key] = hit = (stages, obstacles, avoid)
+        return hit
 
     # -- main --------------------------------------------------------------
     def assign(self, snapshot: Snapshot, kicked: bool) -> DefenseDecision:
@@ -251,26 +297,37 @@ class Defense:
         self._last_t = snap.t
         f, side = self.field, 1
         pose, vel = snap.robot_pose, snap.robot_vel
+        xy = pose[:, :2].tolist()
         ball = np.asarray(snap.ball_xy, dtype=float)
-        ball_vel = np.asarray(snap.ball_vel, dtype=float)[:2]
+        bx, by = float(ball[0]), float(ball[1])
+        bvx, bvy = float(snap.ball_vel[0]), float(snap.ball_vel[1])
         if not kicked or self._spot is None:
             self._spot = ball.copy()
         if not kicked:
-            self._kicker = self._find_kicker(snap)
-        spot = self._spot
+            self._kicker = self._find_kicker_xy(xy, bx, by)
+        sx, sy = float(self._spot[0]), float(self._spot[1])
         out: dict[int, RoleAssignment] = {}
         free = list(BLUE)
+        hypot = math.hypot
 
         # 1. goalie
-        gc = goal_center(f, side)
-        g = self._sticky(GOALIE, free, lambda i: float(np.hypot(*(pose[i, :2] - gc))))
+        gcx = side * f.half_length
+        g = self._sticky_costs(GOALIE, free, {i: hypot(xy[i][0] - gcx, xy[i][1]) for i in free})
         free.remove(g)
-        out[g] = RoleAssignment(
-            g,
-            GOALIE,
-            defend.goalie_target(ball, ball_vel, pose[g, :2], vel[g, :2], f, side, self.model),
-            may_touch_ball=kicked,
+        gt = defend.goalie_target_xy(
+            bx,
+            by,
+            bvx,
+            bvy,
+            xy[g][0],
+            xy[g][1],
+            float(vel[g, 0]),
+            float(vel[g, 1]),
+            f,
+            side,
+            self.model,
         )
+        out[g] = RoleAssignment(g, GOALIE, np.array(gt), may_touch_ball=kicked)
 
         if self.measure is None:
             for k, i in enumerate(free):
@@ -278,65 +335,74 @@ class Defense:
             return self._finish(out, [], {}, {})
 
         # 2. interceptor
-        it = self._sticky(INTERCEPTOR, free, lambda i: float(np.hypot(*(pose[i, :2] - ball))))
-        free.remove(it)
-        out[it] = RoleAssignment(
-            it,
-            INTERCEPTOR,
-            defend.interceptor_target(
-                pose[it, :2], vel[it, :2], ball, ball_vel, kicked, f, side, self.rules, self.model
-            ),
-            may_touch_ball=kicked,
+        it = self._sticky_costs(
+            INTERCEPTOR, free, {i: hypot(xy[i][0] - bx, xy[i][1] - by) for i in free}
         )
+        free.remove(it)
+        if kicked:
+            tgt = defend.interceptor_target(
+                pose[it, :2],
+                vel[it, :2],
+                ball,
+                snap.ball_vel,
+                True,
+                f,
+                side,
+                self.rules,
+                self.model,
+            )
+        else:
+            tgt = np.array(defend.interceptor_wait_xy(bx, by, f, side, self.rules))
+        out[it] = RoleAssignment(it, INTERCEPTOR, tgt, may_touch_ball=kicked)
 
         # 3. blockers, from the free-kick spot (constant through the episode)
-        obstacles = [defend.goalie_target(spot, np.zeros(2), gc, None, f, side, self.model)[:2]]
-        avoid = obstacles + [defend.interceptor_wait_target(spot, f, side, self.rules)[:2]]
+        stages, all_obstacles, all_avoid = self._blocker_stages(sx, sy, kicked)
         prev_n = self._n_blockers
         n_blockers = 0
         while free and n_blockers < 2:
-            target, gap = defend.blocker_target(
-                spot, np.array(obstacles), False, np.array(avoid), field=f, side=side
-            )
+            target, gap = stages[n_blockers]
             if n_blockers == 1:
                 need = SECOND_BLOCKER_ANGLE * (0.5 if prev_n >= 2 else 1.0)
                 if gap <= need:
                     break
-            target = self._legal_after_kick(target, ball, kicked)
-            b = self._sticky(BLOCKER, free, lambda i, tg=target: _dist(pose[i], tg))
+            tx, ty = target[0], target[1]
+            b = self._sticky_costs(
+                BLOCKER, free, {i: hypot(xy[i][0] - tx, xy[i][1] - ty) for i in free}
+            )
             free.remove(b)
-            out[b] = RoleAssignment(b, BLOCKER, target)
-            obstacles.append(target[:2])
-            avoid.append(target[:2])
+            out[b] = RoleAssignment(b, BLOCKER, np.array(target))
             n_blockers += 1
         self._n_blockers = max(n_blockers, 1)
 
         # 4. markers
         opponents = [i for i in YELLOW if i != self._kicker]
-        seen_by = np.array([pose[i, :2] for i in out])
-        times = {i: threat_time(pose[i, :2], ball, f, self.model) for i in opponents}
-        angles = {i: threat_angle(pose[i, :2], seen_by, f) for i in opponents}
+        seen_by = [xy[i] for i in out]
+        t_pass, t_shot = self._t_pass, self._t_shot
+        times = {
+            i: t_pass(hypot(xy[i][0] - bx, xy[i][1] - by)) + t_shot(hypot(gcx - xy[i][0], xy[i][1]))
+            for i in opponents
+        }
+        angles = {
+            i: open_goal_angle_xy(xy[i][0], xy[i][1], seen_by, ROBOT.radius, f) for i in opponents
+        }
         ranking = rank_threats(self.measure, times, angles, set(self._marks.values()), self.phi_max)
         rank_of = {o: k + 1 for k, o in enumerate(ranking)}
         marked = ranking[: len(free)]
-        pairs = self._pair_markers(free, marked, pose, ball, kicked)
+        pairs, targets = self._pair_markers_xy(free, marked, xy, bx, by, kicked)
         for i, o in pairs.items():
             out[i] = RoleAssignment(
-                i,
-                MARKER,
-                defend.marker_target(pose[o, :2], ball, kicked, field=f, side=side),
-                threat_rank=rank_of[o],
-                marked=o,
+                i, MARKER, np.array(targets[o]), threat_rank=rank_of[o], marked=o
             )
-        for i in free:
-            if i not in pairs:  # nobody left to mark: block what is left
-                target, _ = defend.blocker_target(
-                    spot, np.array(obstacles), False, np.array(avoid), field=f
-                )
-                target = self._legal_after_kick(target, ball, kicked)
-                out[i] = RoleAssignment(i, BLOCKER, target)
-                obstacles.append(target[:2])
-                avoid.append(target[:2])
+        left = [i for i in free if i not in pairs]
+        if left:  # nobody left to mark: block what is left
+            obstacles = list(all_obstacles[: 1 + n_blockers])
+            avoid = list(all_avoid[: 2 + n_blockers])
+            for i in left:
+                (x, y, yaw), _ = defend.blocker_target_xy(sx, sy, obstacles, False, avoid, field=f)
+                x, y = defend.legalize_xy(x, y, bx, by, kicked, False, f, 1, self.rules)
+                out[i] = RoleAssignment(i, BLOCKER, np.array([x, y, yaw]))
+                obstacles.append((x, y))
+                avoid.append((x, y))
         return self._finish(out, ranking, times, angles)
 
     def _legal_after_kick(self, target: np.ndarray, ball: np.ndarray, kicked: bool) -> np.ndarray:
@@ -353,23 +419,55 @@ class Defense:
         kicked: bool,
     ) -> dict[int, int]:
         """Marker -> opponent pairing of least travel, incumbents favoured."""
+        xy = np.asarray(pose, dtype=float)[:, :2].tolist()
+        pairs, _ = self._pair_markers_xy(
+            markers, opponents, xy, float(ball[0]), float(ball[1]), kicked
+        )
+        return pairs
+
+    def _pair_markers_xy(
+        self,
+        markers: list[int],
+        opponents: list[int],
+        xy: list,
+        bx: float,
+        by: float,
+        kicked: bool,
+    ) -> tuple[dict[int, int], dict[int, tuple[float, float, float]]]:
+        """(marker -> opponent pairing of least travel, incumbents favoured; marker targets).
+
+        Exhaustive over the (at most 4! = 24) orderings, as before: the first
+        ordering of least cost wins, so ties resolve exactly as they always did.
+        """
         if not markers or not opponents:
-            return {}
+            return {}, {}
+        f = self.field
         targets = {
-            o: defend.marker_target(pose[o, :2], ball, kicked, field=self.field) for o in opponents
+            o: defend.marker_target_xy(xy[o][0], xy[o][1], bx, by, kicked, field=f)
+            for o in opponents
         }
-        best: tuple[float, tuple[int, ...]] | None = None
         k = min(len(markers), len(opponents))
+        opp = opponents[:k]
+        hyst = ROLE_HYSTERESIS
+        marks = self._marks
+        # per (marker, opponent): travel, and whether the pair is an incumbent
+        dist = {
+            (m, o): math.hypot(xy[m][0] - targets[o][0], xy[m][1] - targets[o][1])
+            for m in markers
+            for o in opp
+        }
+        inc = {(m, o): marks.get(m) == o for m in markers for o in opp}
+        best_cost, best = math.inf, None
         for chosen in itertools.permutations(markers, k):
             cost = 0.0
-            for m, o in zip(chosen, opponents[:k], strict=True):
-                cost += _dist(pose[m], targets[o])
-                if self._marks.get(m) == o:
-                    cost -= ROLE_HYSTERESIS
-            if best is None or cost < best[0] - 1e-9:
-                best = (cost, chosen)
+            for m, o in zip(chosen, opp, strict=True):
+                cost += dist[m, o]
+                if inc[m, o]:
+                    cost -= hyst
+            if best is None or cost < best_cost - 1e-9:
+                best_cost, best = cost, chosen
         assert best is not None
-        return dict(zip(best[1], opponents[:k], strict=True))
+        return dict(zip(best, opp, strict=True)), targets
 
     def _finish(
         self,
@@ -402,3 +500,69 @@ def make_defense(
         raise UserError(f"unknown defense {name!r} (choose from {', '.join(DEFENSE_NAMES)})")
     measure = None if key == "none" else key
     return Defense(key, measure, field, rules, model, phi_max)
+
+
+# ----------------------------------------------------------------------
+# benchmark (not a test: timings depend on the machine)
+# ----------------------------------------------------------------------
+def benchmark_snapshots() -> dict[str, tuple[Snapshot, bool]]:
+    """The benchmark frames: a free kick from (2.5, 1.5), before and after the kick.
+
+    Yellow kicker at the ball, four receivers on plan 3's setup points, goalie
+    at (-4.3, 0); six blue robots spread in front of their goal (x 3.0-4.0).
+    After the kick: the ball 0.1 s into a 4 m/s pass to receiver 1's target
+    ("after_kick"), or a 6 m/s shot just inside the far post ("after_kick_shot",
+    where the goalie's intercept is computed as well).
+    """
+    from fkmujoco.game.plans import load_plans
+    from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL as model
+
+    spot = np.array([2.5, 1.5])
+    plan = load_plans()[2].for_ball(spot)
+    pose = np.zeros((N_ROBOTS, 3))
+    pose[0] = (2.2, 1.5, 0.0)
+    pose[1:5, :2] = plan.setups
+    pose[5] = (-4.3, 0.0, 0.0)
+    for i in range(6):
+        pose[6 + i] = (3.0 + 0.2 * i, -1.0 + 0.4 * i, 0.0)
+    vel = np.zeros((N_ROBOTS, 3))
+    before = Snapshot(0.0, pose, vel, np.array([2.5, 1.5, 0.0215]), np.zeros(3))
+    out = {"before_kick": (before, False)}
+    for key, aim, speed in (
+        ("after_kick", plan.targets[0], 4.0),
+        ("after_kick_shot", np.array([4.5, -0.4]), 6.0),
+    ):
+        u = (aim - spot) / np.hypot(*(aim - spot))
+        p, v = model.predict(spot, u * speed, 0.1, fresh=True)
+        moved = pose.copy()
+        moved[0, :2] += (0.1, 0.0)  # the kicker follows through
+        mvel = vel.copy()
+        mvel[6:, :2] = 0.5 * u  # the defenders have started to react
+        out[key] = (Snapshot(0.1, moved, mvel, np.array([*p, 0.0215]), np.array([*v, 0.0])), True)
+    return out
+
+
+def measure_assign_time(calls: int = 300, names: Iterable[str] = DEFENSE_NAMES) -> dict:
+    """Median wall time (ms) of one :meth:`Defense.assign` call, per defense and frame kind.
+
+    Returns ``{defense: {"before_kick": ms, "after_kick": ms, "after_kick_shot": ms}}``
+    (frames from :func:`benchmark_snapshots`); each call is timed on its own and
+    every defense first sees the pre-kick frame, as in an episode.
+    """
+    import time
+
+    frames = benchmark_snapshots()
+    before = frames["before_kick"][0]
+    res: dict[str, dict[str, float]] = {}
+    for name in names:
+        res[name] = {}
+        for key, (snap, kicked) in frames.items():
+            d = make_defense(name)
+            d.assign(before, False)
+            samples = []
+            for _ in range(calls):
+                t0 = time.perf_counter()
+                d.assign(snap, kicked)
+                samples.append(time.perf_counter() - t0)
+            res[name][key] = float(np.median(samples) * 1e3)
+    return res

@@ -22,6 +22,7 @@ function takes ``fresh`` and ``kick_speed``:
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -123,6 +124,31 @@ class BallModel:
         if disc < 0.0 or vs < STOPPED_SPEED:
             return math.inf
         return t1 + (vs - math.sqrt(disc)) / self.roll_decel
+
+    def time_to_distance_fn(
+        self, v0: float, fresh: bool = True, kick_speed: float | None = None
+    ) -> Callable[[float], float]:
+        """:meth:`time_to_distance` with ``v0`` fixed: the phases are computed once.
+
+        For hot loops (threat times every frame); same arithmetic, same answers.
+        """
+        vs, t1, d1 = self._phases(v0, fresh, kick_speed)
+        v0 = float(v0)
+        a_s, a_r = self.slide_decel, self.roll_decel
+        sqrt, inf, stopped = math.sqrt, math.inf, vs < STOPPED_SPEED
+
+        def t_of(d: float) -> float:
+            if d <= 0.0:
+                return 0.0
+            if d <= d1:
+                disc = v0 * v0 - 2.0 * a_s * d
+                return (v0 - sqrt(disc if disc > 0.0 else 0.0)) / a_s
+            disc = vs * vs - 2.0 * a_r * (d - d1)
+            if disc < 0.0 or stopped:
+                return inf
+            return t1 + (vs - sqrt(disc)) / a_r
+
+        return t_of
 
     def speed_at_distance(
         self, d: float, v0: float, fresh: bool = True, kick_speed: float | None = None

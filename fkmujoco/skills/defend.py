@@ -14,12 +14,13 @@ robot centre must be ``RULES.defender_ball_distance + ROBOT.radius`` away.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
 
 from fkmujoco.constants import BALL, FIELD_2015, ROBOT, RULES, FieldGeometry, Rules
-from fkmujoco.geometry import distance_to_defense_area, goal_center, open_goal_intervals
+from fkmujoco.geometry import distance_to_defense_area, open_goal_intervals_xy
 from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL, STOPPED_SPEED, BallModel
 from fkmujoco.skills.intercept import ROBOT_MAX_ACCEL, ROBOT_MAX_SPEED, intercept
 
@@ -61,32 +62,76 @@ def _face(p: np.ndarray, look_at: np.ndarray) -> float:
     return math.atan2(float(d[1]), float(d[0])) if np.hypot(*d) > 1e-9 else 0.0
 
 
+def _push_out_xy(
+    x: float, y: float, field: FieldGeometry, side: int, clearance: float
+) -> tuple[float, float]:
+    """Move (x, y) along the distance gradient until it is ``clearance`` outside."""
+    for _ in range(4):
+        d = distance_to_defense_area((x, y), field, side)
+        if d >= clearance - 1e-9:
+            break
+        h = 1e-4
+        gx = distance_to_defense_area((x + h, y), field, side) - distance_to_defense_area(
+            (x - h, y), field, side
+        )
+        gy = distance_to_defense_area((x, y + h), field, side) - distance_to_defense_area(
+            (x, y - h), field, side
+        )
+        n = math.hypot(gx, gy)
+        if n > 1e-12:
+            gx, gy = gx / n, gy / n
+        else:
+            gx, gy = -side, 0.0
+        x, y = x + gx * (clearance - d), y + gy * (clearance - d)
+    return x, y
+
+
 def _push_out_of_defense_area(
     p: np.ndarray, field: FieldGeometry, side: int, clearance: float
 ) -> np.ndarray:
     """Move ``p`` along the distance gradient until it is ``clearance`` outside."""
-    q = p.copy()
-    for _ in range(4):
-        d = distance_to_defense_area(q, field, side)
-        if d >= clearance - 1e-9:
-            break
-        h = 1e-4
-        gx = distance_to_defense_area(q + [h, 0], field, side) - distance_to_defense_area(
-            q - [h, 0], field, side
-        )
-        gy = distance_to_defense_area(q + [0, h], field, side) - distance_to_defense_area(
-            q - [0, h], field, side
-        )
-        g = np.array([gx, gy])
-        n = float(np.hypot(*g))
-        g = g / n if n > 1e-12 else np.array([-side, 0.0])
-        q = q + g * (clearance - d)
-    return q
+    return np.array(_push_out_xy(float(p[0]), float(p[1]), field, side, clearance))
 
 
 def clamp_to_field(p: np.ndarray, field: FieldGeometry = FIELD_2015) -> np.ndarray:
     hx, hy = field.half_length - FIELD_MARGIN, field.half_width - FIELD_MARGIN
-    return np.array([np.clip(p[0], -hx, hx), np.clip(p[1], -hy, hy)])
+    return np.array([min(max(float(p[0]), -hx), hx), min(max(float(p[1]), -hy), hy)])
+
+
+def legalize_xy(
+    x: float,
+    y: float,
+    bx: float,
+    by: float,
+    kicked: bool,
+    goalie: bool = False,
+    field: FieldGeometry = FIELD_2015,
+    side: int = 1,
+    rules: Rules = RULES,
+) -> tuple[float, float]:
+    """:func:`legalize` on floats: the same corrections, returned as (x, y)."""
+    r_min = min_ball_centre_distance(rules)
+    hx, hy = field.half_length - FIELD_MARGIN, field.half_width - FIELD_MARGIN
+    for _ in range(4):
+        x0, y0 = x, y
+        if not goalie:
+            x, y = _push_out_xy(x, y, field, side, DEFENSE_AREA_MARGIN)
+        if not kicked:
+            dx, dy = x - bx, y - by
+            n = math.hypot(dx, dy)
+            if n < r_min:
+                if n > 1e-9:
+                    ux, uy = dx / n, dy / n
+                else:
+                    ux, uy = side * field.half_length - bx, 0.0 - by
+                m = max(math.hypot(ux, uy), 1e-9)
+                ux, uy = ux / m, uy / m
+                x, y = bx + ux * r_min, by + uy * r_min
+        x = min(max(x, -hx), hx)
+        y = min(max(y, -hy), hy)
+        if x == x0 and y == y0:  # a fixed point: further rounds change nothing
+            break
+    return x, y
 
 
 def legalize(
@@ -104,25 +149,31 @@ def legalize(
     can push into the defense area and back. The free-kick spot is at least
     0.7 m from the defense area, so a point satisfying both exists.
     """
-    q = np.asarray(p, dtype=float)[:2].copy()
-    b = np.asarray(ball_xy, dtype=float)[:2]
-    r_min = min_ball_centre_distance(rules)
-    for _ in range(4):
-        if not goalie:
-            q = _push_out_of_defense_area(q, field, side, DEFENSE_AREA_MARGIN)
-        if not kicked:
-            d = q - b
-            n = float(np.hypot(*d))
-            if n < r_min:
-                u = d / n if n > 1e-9 else (goal_center(field, side) - b)
-                u = u / max(float(np.hypot(*u)), 1e-9)
-                q = b + u * r_min
-        q = clamp_to_field(q, field)
-    return q
+    q = legalize_xy(
+        float(p[0]),
+        float(p[1]),
+        float(ball_xy[0]),
+        float(ball_xy[1]),
+        kicked,
+        goalie,
+        field,
+        side,
+        rules,
+    )
+    return np.array(q)
+
+
+def _face_xy(x: float, y: float, lx: float, ly: float) -> float:
+    dx, dy = lx - x, ly - y
+    return math.atan2(dy, dx) if math.hypot(dx, dy) > 1e-9 else 0.0
 
 
 def _pose(p: np.ndarray, look_at: np.ndarray) -> np.ndarray:
     return np.array([p[0], p[1], _face(p, look_at)])
+
+
+Pose = tuple[float, float, float]
+"""(x, y, yaw) as floats: what the ``*_xy`` fast paths return."""
 
 
 # ----------------------------------------------------------------------
@@ -141,20 +192,39 @@ def shot_on_goal(
     too slow, crossing outside the posts (+ margin), or stopping short
     (rolling-only prediction, the generous one).
     """
-    b = np.asarray(ball_xy, dtype=float)[:2]
-    v = np.asarray(ball_vel, dtype=float)[:2]
-    speed = float(np.hypot(*v))
-    if speed < SHOT_MIN_SPEED or side * v[0] <= 1e-6:
+    c = _shot_xy(
+        float(ball_xy[0]),
+        float(ball_xy[1]),
+        float(ball_vel[0]),
+        float(ball_vel[1]),
+        field,
+        side,
+        model,
+    )
+    return None if c is None else np.array(c)
+
+
+def _shot_xy(
+    bx: float,
+    by: float,
+    vx: float,
+    vy: float,
+    field: FieldGeometry,
+    side: int,
+    model: BallModel,
+) -> tuple[float, float] | None:
+    speed = math.hypot(vx, vy)
+    if speed < SHOT_MIN_SPEED or side * vx <= 1e-6:
         return None
     gx = side * field.half_length
-    t = (gx - b[0]) / v[0]
-    y = b[1] + v[1] * t
+    t = (gx - bx) / vx
+    y = by + vy * t
     if abs(y) > field.goal_width / 2 + SHOT_GOAL_MARGIN:
         return None
     dist = speed * t
     if model.stopping_distance(speed, fresh=False) < dist:
         return None
-    return np.array([gx, y])
+    return gx, y
 
 
 def goalie_target(
@@ -174,31 +244,65 @@ def goalie_target(
     shot line it can reach before the ball; if none, to the point of the shot
     line nearest to it (its best chance at a deflection).
     """
-    b = np.asarray(ball_xy, dtype=float)[:2]
-    g = np.asarray(goalie_xy, dtype=float)[:2]
-    gv = np.zeros(2) if goalie_vel is None else np.asarray(goalie_vel, dtype=float)[:2]
-    c = goal_center(field, side)
-    gx = c[0]
-    cross = shot_on_goal(b, ball_vel, field, side, model)
+    gv = (0.0, 0.0) if goalie_vel is None else (float(goalie_vel[0]), float(goalie_vel[1]))
+    return np.array(
+        goalie_target_xy(
+            float(ball_xy[0]),
+            float(ball_xy[1]),
+            float(ball_vel[0]),
+            float(ball_vel[1]),
+            float(goalie_xy[0]),
+            float(goalie_xy[1]),
+            gv[0],
+            gv[1],
+            field,
+            side,
+            model,
+        )
+    )
+
+
+def goalie_target_xy(
+    bx: float,
+    by: float,
+    bvx: float,
+    bvy: float,
+    gx_: float,
+    gy_: float,
+    gvx: float = 0.0,
+    gvy: float = 0.0,
+    field: FieldGeometry = FIELD_2015,
+    side: int = 1,
+    model: BallModel = DEFAULT_BALL_MODEL,
+) -> Pose:
+    """:func:`goalie_target` on floats."""
+    gx = side * field.half_length
+    hx, hy = field.half_length - FIELD_MARGIN, field.half_width - FIELD_MARGIN
+    cross = _shot_xy(bx, by, bvx, bvy, field, side, model)
     if cross is not None:
-        it = intercept(g, gv, b, ball_vel, model=model, field=field)
-        front = side * (gx - it.point[0]) >= GOALIE_MIN_DEPTH
+        it = intercept((gx_, gy_), (gvx, gvy), (bx, by), (bvx, bvy), model=model, field=field)
+        ix, iy = float(it.point[0]), float(it.point[1])
+        front = side * (gx - ix) >= GOALIE_MIN_DEPTH
         if it.feasible and front:
-            p = it.point
+            px, py = ix, iy
         else:
-            u = cross - b
-            u = u / max(float(np.hypot(*u)), 1e-9)
-            s = float(np.dot(g - b, u))
-            p = b + u * s
-        p = p.copy()
-        p[0] = gx - side * max(side * (gx - p[0]), GOALIE_MIN_DEPTH)
-        return _pose(clamp_to_field(p, field), b)
-    d = b - c
-    n = float(np.hypot(*d))
-    u = d / n if n > 1e-9 else np.array([-side, 0.0])
-    p = c + u * min(GOALIE_RADIUS, n)
-    p[0] = gx - side * max(side * (gx - p[0]), GOALIE_MIN_DEPTH)
-    return _pose(clamp_to_field(p, field), b)
+            ux, uy = cross[0] - bx, cross[1] - by
+            m = max(math.hypot(ux, uy), 1e-9)
+            ux, uy = ux / m, uy / m
+            s = (gx_ - bx) * ux + (gy_ - by) * uy
+            px, py = bx + ux * s, by + uy * s
+    else:
+        dx, dy = bx - gx, by - 0.0
+        n = math.hypot(dx, dy)
+        if n > 1e-9:
+            ux, uy = dx / n, dy / n
+        else:
+            ux, uy = -side, 0.0
+        r = min(GOALIE_RADIUS, n)
+        px, py = gx + ux * r, 0.0 + uy * r
+    px = gx - side * max(side * (gx - px), GOALIE_MIN_DEPTH)
+    px, py = min(max(px, -hx), hx), min(max(py, -hy), hy)
+    return px, py, _face_xy(px, py, bx, by)
 
 
 # ----------------------------------------------------------------------
@@ -211,11 +315,19 @@ def interceptor_wait_target(
     rules: Rules = RULES,
 ) -> np.ndarray:
     """Before the kick: on the ball -> goal-centre line, just outside the legal distance."""
-    b = np.asarray(ball_xy, dtype=float)[:2]
-    u = goal_center(field, side) - b
-    u = u / max(float(np.hypot(*u)), 1e-9)
-    p = b + u * min_ball_centre_distance(rules)
-    return _pose(legalize(p, b, False, False, field, side, rules), b)
+    return np.array(interceptor_wait_xy(float(ball_xy[0]), float(ball_xy[1]), field, side, rules))
+
+
+def interceptor_wait_xy(
+    bx: float, by: float, field: FieldGeometry = FIELD_2015, side: int = 1, rules: Rules = RULES
+) -> Pose:
+    """:func:`interceptor_wait_target` on floats."""
+    ux, uy = side * field.half_length - bx, 0.0 - by
+    m = max(math.hypot(ux, uy), 1e-9)
+    ux, uy = ux / m, uy / m
+    r = min_ball_centre_distance(rules)
+    x, y = legalize_xy(bx + ux * r, by + uy * r, bx, by, False, False, field, side, rules)
+    return x, y, _face_xy(x, y, bx, by)
 
 
 def interceptor_target(
@@ -234,10 +346,12 @@ def interceptor_target(
     """After the kick: the intercept point of the ball path (out of the defense area)."""
     if not kicked:
         return interceptor_wait_target(ball_xy, field, side, rules)
-    b = np.asarray(ball_xy, dtype=float)[:2]
-    it = intercept(robot_xy, robot_vel, b, ball_vel, v_max, a_max, model=model, field=field)
-    p = legalize(it.point, b, True, False, field, side, rules)
-    return _pose(p, b)
+    bx, by = float(ball_xy[0]), float(ball_xy[1])
+    it = intercept(robot_xy, robot_vel, (bx, by), ball_vel, v_max, a_max, model=model, field=field)
+    x, y = legalize_xy(
+        float(it.point[0]), float(it.point[1]), bx, by, True, False, field, side, rules
+    )
+    return np.array([x, y, _face_xy(x, y, bx, by)])
 
 
 # ----------------------------------------------------------------------
@@ -264,29 +378,48 @@ def blocker_target(
     interval in rad before blocking; 0 if the goal is already covered, in
     which case it covers the goal centre).
     """
-    b = np.asarray(ball_xy, dtype=float)[:2]
-    obs = np.asarray(obstacles, dtype=float).reshape(-1, 2)
-    iv = open_goal_intervals(b, obs, ROBOT.radius, field, side, BALL.radius)
+    obs = np.asarray(obstacles, dtype=float).reshape(-1, 2).tolist()
+    keep = None if avoid is None else np.asarray(avoid, dtype=float).reshape(-1, 2).tolist()
+    pose, width = blocker_target_xy(
+        float(ball_xy[0]), float(ball_xy[1]), obs, kicked, keep, distance, field, side, rules
+    )
+    return np.array(pose), width
+
+
+def blocker_target_xy(
+    bx: float,
+    by: float,
+    obstacles: list,
+    kicked: bool = False,
+    avoid: list | None = None,
+    distance: float = BLOCKER_BALL_DISTANCE,
+    field: FieldGeometry = FIELD_2015,
+    side: int = 1,
+    rules: Rules = RULES,
+) -> tuple[Pose, float]:
+    """:func:`blocker_target` on floats; obstacles and avoid are lists of (x, y)."""
+    iv = open_goal_intervals_xy(bx, by, obstacles, ROBOT.radius, field, side, BALL.radius)
     gx = side * field.half_length
     if iv:
         lo, hi = iv[0]
-        aim = np.array([gx, 0.5 * (lo + hi)])
-        a = math.atan2(lo - b[1], gx - b[0])
-        c = math.atan2(hi - b[1], gx - b[0])
+        ax, ay = gx, 0.5 * (lo + hi)
+        a = math.atan2(lo - by, gx - bx)
+        c = math.atan2(hi - by, gx - bx)
         width = abs(c - a)
     else:
-        aim, width = goal_center(field, side), 0.0
-    u = aim - b
-    u = u / max(float(np.hypot(*u)), 1e-9)
-    keep_clear = obs if avoid is None else np.asarray(avoid, dtype=float).reshape(-1, 2)
+        ax, ay, width = gx, 0.0, 0.0
+    ux, uy = ax - bx, ay - by
+    m = max(math.hypot(ux, uy), 1e-9)
+    ux, uy = ux / m, uy / m
+    keep_clear = obstacles if avoid is None else avoid
     r = distance
-    p = legalize(b + u * r, b, kicked, False, field, side, rules)
+    x, y = legalize_xy(bx + ux * r, by + uy * r, bx, by, kicked, False, field, side, rules)
     while r < BLOCKER_MAX_DISTANCE and len(keep_clear):
-        if float(np.min(np.hypot(*(keep_clear - p).T))) >= BLOCKER_CLEARANCE:
+        if min(math.hypot(k[0] - x, k[1] - y) for k in keep_clear) >= BLOCKER_CLEARANCE:
             break
         r += BLOCKER_STEP
-        p = legalize(b + u * r, b, kicked, False, field, side, rules)
-    return _pose(p, b), width
+        x, y = legalize_xy(bx + ux * r, by + uy * r, bx, by, kicked, False, field, side, rules)
+    return (x, y, _face_xy(x, y, bx, by)), width
 
 
 # ----------------------------------------------------------------------
@@ -308,13 +441,42 @@ def marker_target(
     goal-side marker both shadows that shot and meets a pass that the
     opponent would have to turn with. Faces the ball.
     """
-    o = np.asarray(opponent_xy, dtype=float)[:2]
-    b = np.asarray(ball_xy, dtype=float)[:2]
-    u = goal_center(field, side) - o
-    n = float(np.hypot(*u))
-    u = u / n if n > 1e-9 else np.array([side, 0.0])
-    p = legalize(o + u * min(distance, n), b, kicked, False, field, side, rules)
-    return _pose(p, b)
+    return np.array(
+        marker_target_xy(
+            float(opponent_xy[0]),
+            float(opponent_xy[1]),
+            float(ball_xy[0]),
+            float(ball_xy[1]),
+            kicked,
+            distance,
+            field,
+            side,
+            rules,
+        )
+    )
+
+
+def marker_target_xy(
+    ox: float,
+    oy: float,
+    bx: float,
+    by: float,
+    kicked: bool,
+    distance: float = MARK_DISTANCE,
+    field: FieldGeometry = FIELD_2015,
+    side: int = 1,
+    rules: Rules = RULES,
+) -> Pose:
+    """:func:`marker_target` on floats."""
+    ux, uy = side * field.half_length - ox, 0.0 - oy
+    n = math.hypot(ux, uy)
+    if n > 1e-9:
+        ux, uy = ux / n, uy / n
+    else:
+        ux, uy = side, 0.0
+    r = min(distance, n)
+    x, y = legalize_xy(ox + ux * r, oy + uy * r, bx, by, kicked, False, field, side, rules)
+    return x, y, _face_xy(x, y, bx, by)
 
 
 def formation_target(
@@ -329,9 +491,13 @@ def formation_target(
     stand in a pass lane or a shot line of the free kick.
     """
     x = -side * (field.half_length - 1.5)
-    ys = np.linspace(-field.half_width + 1.0, field.half_width - 1.0, 5)
-    p = np.array([x, ys[index % 5]])
-    return _pose(p, np.asarray(ball_xy, dtype=float)[:2])
+    y = _formation_ys(field)[index % 5]
+    return np.array([x, y, _face_xy(x, y, float(ball_xy[0]), float(ball_xy[1]))])
+
+
+@functools.lru_cache(maxsize=8)
+def _formation_ys(field: FieldGeometry) -> tuple[float, ...]:
+    return tuple(np.linspace(-field.half_width + 1.0, field.half_width - 1.0, 5).tolist())
 
 
 def ball_is_moving(ball_vel: np.ndarray) -> bool:

@@ -112,6 +112,163 @@ def ball_path(
     return pts, times
 
 
+def _reach_time_xy(
+    rx: float,
+    ry: float,
+    vx: float,
+    vy: float,
+    qx: float,
+    qy: float,
+    v_max: float,
+    a_max: float,
+    reach: float,
+) -> float:
+    """:func:`time_to_reach` for one target, in floats."""
+    dx, dy = qx - rx, qy - ry
+    dist = math.hypot(dx, dy)
+    if dist <= reach:
+        return 0.0
+    if dist > 1e-9:
+        along = (dx / dist) * vx + (dy / dist) * vy
+        along = min(max(along, -v_max), v_max)
+    else:
+        along = 0.0
+    d = max(dist - reach, 0.0)
+    t_brake = 0.0
+    if along < 0:
+        t_brake = -along / a_max
+        d = d + along * along / (2 * a_max)
+    u0 = max(along, 0.0)
+    d_ramp = (v_max * v_max - u0 * u0) / (2 * a_max)
+    if d <= d_ramp:
+        return t_brake + (-u0 + math.sqrt(u0 * u0 + 2 * a_max * d)) / a_max
+    return t_brake + ((v_max - u0) / a_max + (d - d_ramp) / v_max)
+
+
+def _reach_times(
+    rx: float,
+    ry: float,
+    vx: float,
+    vy: float,
+    px: np.ndarray,
+    py: np.ndarray,
+    v_max: float,
+    a_max: float,
+    reach: float,
+) -> np.ndarray:
+    """:func:`time_to_reach` for targets given as x and y arrays (no (N, 2) temporaries)."""
+    dx, dy = px - rx, py - ry
+    dist = np.hypot(dx, dy)
+    if dist.min() > 1e-9:
+        along = dx / dist * vx + dy / dist * vy
+    else:
+        far = dist > 1e-9
+        safe = np.where(far, dist, 1.0)
+        along = np.where(far, dx / safe, 0.0) * vx + np.where(far, dy / safe, 0.0) * vy
+    if math.hypot(vx, vy) >= v_max * (1.0 - 1e-9):  # else |along| < v_max: clip is a no-op
+        along = np.minimum(np.maximum(along, -v_max), v_max)
+    d = np.maximum(dist - reach, 0.0)
+    if (vx != 0.0 or vy != 0.0) and along.min() < 0:
+        neg = along < 0
+        t_brake = np.where(neg, -along / a_max, 0.0)
+        d = d + np.where(neg, along * along / (2 * a_max), 0.0)
+        u0 = np.maximum(along, 0.0)
+    else:
+        t_brake, u0 = None, along
+    u2 = u0 * u0
+    d_ramp = (v_max * v_max - u2) / (2 * a_max)
+    t_short = (np.sqrt(u2 + 2 * a_max * d) - u0) / a_max
+    t_long = (v_max - u0) / a_max + (d - d_ramp) / v_max
+    t = np.where(d <= d_ramp, t_short, t_long)
+    if t_brake is not None:
+        t = t_brake + t
+    return np.where(dist <= reach, 0.0, t)
+
+
+def _exit_distance(bx: float, by: float, ux: float, uy: float, hx: float, hy: float) -> float:
+    """Distance along the ray from (bx, by) in direction (ux, uy) to leave |x|<=hx, |y|<=hy."""
+    d = math.inf
+    if ux > 0:
+        d = (hx - bx) / ux
+    elif ux < 0:
+        d = (-hx - bx) / ux
+    if uy > 0:
+        d = min(d, (hy - by) / uy)
+    elif uy < 0:
+        d = min(d, (-hy - by) / uy)
+    return d
+
+
+_PATH_CACHE: list = []
+"""[key, path] of the last :func:`_sampled_path`: the goalie and the interceptor of a
+frame predict the same ball."""
+
+
+def _sampled_path(
+    bx: float,
+    by: float,
+    vx: float,
+    vy: float,
+    speed: float,
+    model: BallModel,
+    fresh: bool,
+    kick_speed: float | None,
+    horizon: float,
+    field: FieldGeometry,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """(times, x, y) of :func:`ball_path` as separate arrays; None if the ball is off the field.
+
+    Only the samples up to the first one off the field are computed (the exit
+    time is known in closed form). The arrays are shared: do not modify them.
+    """
+    ux, uy = vx / speed, vy / speed
+    vs, t1, _ = model._phases(speed, fresh, kick_speed)
+    t_roll = vs / model.roll_decel
+    t_end = min(horizon, t1 + t_roll)
+    rolling_only = t1 == 0.0 and t_end <= t_roll
+    half_a = 0.5 * model.roll_decel
+    n = max(int(math.ceil(t_end / CONTROL_DT)), 1)
+    step = t_end / n
+    hx, hy = field.half_length + BALL.radius, field.half_width + BALL.radius
+    if abs(bx) > hx or abs(by) > hy:
+        return None
+    # samples up to just past the field exit suffice: the path is cut at the first one outside
+    m = n
+    t_exit = model.time_to_distance(
+        _exit_distance(bx, by, ux, uy, hx, hy) + 1e-6, speed, fresh, kick_speed
+    )
+    if t_exit / step + 2.0 < n:
+        m = int(math.ceil(t_exit / step)) + 2
+    while True:
+        times = np.arange(m + 1, dtype=float) * step
+        if m == n:
+            times[-1] = t_end
+        if rolling_only:  # model.distance_at with t1 = d1 = 0 (and times <= t_roll)
+            dist = vs * times - half_a * times * times
+        else:
+            dist = model.distance_at(times, speed, fresh, kick_speed)
+        px, py = bx + dist * ux, by + dist * uy
+        # the path starts on the field and is straight: it leaves across the side it heads to
+        if ux > 0:
+            out = px > hx
+        elif ux < 0:
+            out = px < -hx
+        else:
+            out = None
+        if uy != 0:
+            out_y = py > hy if uy > 0 else py < -hy
+            out = out_y if out is None else out | out_y
+        k = int(out.argmax()) if out is not None else 0
+        if out is not None and out[k]:
+            keep = max(k, 1)
+            px, py, times = px[:keep], py[:keep], times[:keep]
+            break
+        if m == n:
+            break
+        m = n  # the exit bound was too tight (should not happen): the whole path
+    return times, px, py
+
+
 def intercept(
     robot_xy: np.ndarray,
     robot_vel: np.ndarray,
@@ -131,16 +288,41 @@ def intercept(
 
     ``delay`` (s) is added to the robot's time (reaction, vision latency).
     A stationary ball gives its own position and the robot's time to it.
+
+    Same samples as :func:`ball_path` (every ``CONTROL_DT`` from now), but
+    only those up to the first one off the field are computed (the exit time
+    is known in closed form), in x/y arrays, and the path of the last ball is
+    reused (goalie and interceptor of one frame), so a call costs ~15-25 us.
     """
-    pts, times = ball_path(ball_xy, ball_vel, model, fresh, kick_speed, horizon, field=field)
-    t_robot = time_to_reach(robot_xy, robot_vel, pts, v_max, a_max, reach) + delay
-    ok = np.nonzero(t_robot <= times)[0]
+    rx, ry = float(robot_xy[0]), float(robot_xy[1])
+    rvx, rvy = float(robot_vel[0]), float(robot_vel[1])
+    bx, by = float(ball_xy[0]), float(ball_xy[1])
+    vx, vy = float(ball_vel[0]), float(ball_vel[1])
+    speed = math.hypot(vx, vy)
+    if speed < STOPPED_SPEED:
+        t_r = _reach_time_xy(rx, ry, rvx, rvy, bx, by, v_max, a_max, reach) + delay
+        return Intercept(np.array([bx, by]), 0.0 if t_r <= 0.0 else t_r, True, 0.0)
+    key = (bx, by, vx, vy, model, fresh, kick_speed, horizon, field)
+    if _PATH_CACHE and _PATH_CACHE[0] == key:
+        path = _PATH_CACHE[1]
+    else:
+        path = _sampled_path(bx, by, vx, vy, speed, model, fresh, kick_speed, horizon, field)
+        _PATH_CACHE[:] = [key, path]
+    if path is None:  # already off the field: the path is the ball now
+        t_r = _reach_time_xy(rx, ry, rvx, rvy, bx, by, v_max, a_max, reach) + delay
+        return Intercept(np.array([bx, by]), 0.0 if t_r <= 0.0 else t_r, True, 0.0)
+    times, px, py = path
+    t_robot = _reach_times(rx, ry, rvx, rvy, px, py, v_max, a_max, reach)
+    if delay != 0.0:
+        t_robot = t_robot + delay
+    ok = np.flatnonzero(t_robot <= times)
     if len(ok):
         i = int(ok[0])
-        return Intercept(pts[i].copy(), float(times[i]), True, float(times[i]))
+        ti = float(times[i])
+        return Intercept(np.array([px[i], py[i]]), ti, True, ti)
     if len(times) == 1:  # ball at rest: go to it
-        return Intercept(pts[0].copy(), float(t_robot[0]), True, 0.0)
-    return Intercept(pts[-1].copy(), float(t_robot[-1]), False, float(times[-1]))
+        return Intercept(np.array([px[0], py[0]]), float(t_robot[0]), True, 0.0)
+    return Intercept(np.array([px[-1], py[-1]]), float(t_robot[-1]), False, float(times[-1]))
 
 
 def reach_margin(
