@@ -1,0 +1,123 @@
+"""``fkmujoco bench``: the speed figures, measured now on this machine (medians)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import time
+
+from fkmujoco.errors import UserError
+
+PARTS = ("physics", "episode", "learner", "recording")
+EPISODE_CASES = (
+    ("fk1", "time", (3.0, 2.0)),
+    ("fk3", "combined", (2.5, 1.5)),
+    ("fk5", "angle", (1.5, 1.0)),
+    ("fk2", "time", (2.0, 2.5)),
+    ("fk4", "combined", (3.5, 1.0)),
+    ("fk6", "angle", (1.0, 0.5)),
+)
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "bench",
+        help="benchmarks: physics real-time factor, episode speed, learner latency, recording",
+        description="Measure the speed targets on this machine and print medians: the "
+        "12-robot scene's real-time factor (raw and with 60 Hz control, one core and all "
+        "cores), free-kick episodes (wall time, sim/wall per core), the GP-UCB decision "
+        "latency, and the cost of writing an episode recording.",
+    )
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument(
+        "--only", action="append", metavar="PART", help=f"run only these: {', '.join(PARTS)}"
+    )
+    p.add_argument("--seconds", type=float, default=5.0, help="sim seconds per physics run")
+    p.add_argument("--episodes", type=int, default=12, help="episodes for the episode figures")
+    p.set_defaults(func=run)
+
+
+def bench_episodes(n: int) -> tuple[dict, object]:
+    from fkmujoco.game.episode import run_episode
+    from fkmujoco.physics.simulator import Simulator
+
+    sim = Simulator()
+    run_episode(*EPISODE_CASES[0], seed=0, sim=sim)  # warm up
+    walls, ratios, sims = [], [], []
+    trace = None
+    for k in range(n):
+        plan, defense, ball = EPISODE_CASES[k % len(EPISODE_CASES)]
+        t0 = time.perf_counter()
+        res = run_episode(plan, defense, ball, seed=k, sim=sim, record=trace is None)
+        wall = time.perf_counter() - t0
+        trace = trace or res.trace
+        walls.append(wall)
+        sims.append(res.info["sim_seconds"])
+        ratios.append(res.info["sim_seconds"] / wall)
+    return (
+        {
+            "episodes": n,
+            "median_wall_seconds": statistics.median(walls),
+            "median_sim_seconds": statistics.median(sims),
+            "median_sim_over_wall_one_core": statistics.median(ratios),
+            "target_sim_over_wall": ">= 40",
+        },
+        trace,
+    )
+
+
+def run(args: argparse.Namespace) -> int:
+    parts = args.only or list(PARTS)
+    for p in parts:
+        if p not in PARTS:
+            raise UserError(f"unknown benchmark {p!r} (choose from {', '.join(PARTS)})")
+    if not args.seconds > 0:
+        raise UserError(f"--seconds {args.seconds} must be > 0")
+    if args.episodes < 1:
+        raise UserError(f"--episodes {args.episodes} must be >= 1")
+    out: dict = {}
+    trace = None
+    if "physics" in parts:
+        from fkmujoco.physics.bench import bench_physics, format_physics
+
+        out["physics"] = bench_physics(args.seconds)
+        if not args.json:
+            print(format_physics(out["physics"]))
+    if "episode" in parts or "recording" in parts:
+        out["episode"], trace = bench_episodes(args.episodes)
+        e = out["episode"]
+        if not args.json:
+            print(
+                f"free-kick episode:            median {e['median_wall_seconds']:.2f} s wall for "
+                f"{e['median_sim_seconds']:.1f} s sim, {e['median_sim_over_wall_one_core']:.1f}x "
+                f"real time on one core (target >= 40x; {e['episodes']} episodes)"
+            )
+    if "learner" in parts:
+        from fkmujoco.learning.latency import measure_decision_latency
+
+        out["learner"] = measure_decision_latency()
+        if not args.json:
+            lat = out["learner"]
+            keys = [k for k in lat if k.endswith("_median_ms")]
+            shown = ", ".join(f"{k.replace('_median_ms', '')} {lat[k]:.2f} ms" for k in keys)
+            print(f"GP-UCB decision (6 plans, 200 kicks): {shown} (target <= 5 ms)")
+    if "recording" in parts:
+        from fkmujoco.recording.bench import measure_recording_overhead
+
+        rec = measure_recording_overhead(trace)
+        wall = out["episode"]["median_wall_seconds"]
+        rec["episode_wall_s"] = wall
+        rec["overhead_fraction"] = rec["send_columns_s"] / wall
+        rec["within_budget"] = rec["overhead_fraction"] <= 0.05
+        out["recording"] = rec
+        if not args.json:
+            print(
+                f"episode recording:            {1e3 * rec['send_columns_s']:.1f} ms to write "
+                f"{rec['frames']} frames = {100 * rec['overhead_fraction']:.1f} % of a median "
+                f"episode (target <= 5 %); per-frame rr.log would take "
+                f"{1e3 * rec['per_frame_log_s']:.0f} ms"
+            )
+    if args.json:
+        print(json.dumps(out, indent=2, default=float))
+    return 0
