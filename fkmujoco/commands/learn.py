@@ -18,9 +18,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from fkmujoco.constants import FIELDS, RULES
 from fkmujoco.errors import UserError
-from fkmujoco.geometry import forward_left_grid
+from fkmujoco.geometry import forward_left_grid, free_kick_spot_problem
 from fkmujoco.learning.gp_bank import (
     DEFAULT_AMPLITUDE,
     DEFAULT_LENGTH_SCALE,
@@ -182,6 +184,14 @@ OPTIONS = (
     Opt("--json", _bool, False, "print the results as JSON", switch=True),
     Opt("--out", _str, None, "write results.json, per_kick.csv and records.csv here", "DIR"),
     Opt("--resume", _bool, False, "continue the runs saved in --out DIR/records.csv", switch=True),
+    Opt("--record", _str, None, "write the experiment as a Rerun recording (.rrd)", "FILE"),
+    Opt(
+        "--record-episodes",
+        _str,
+        None,
+        "with --source sim: write every simulated kick as DIR/kick_NNNN.rrd",
+        "DIR",
+    ),
     Opt(
         "--workers",
         _pos_int,
@@ -190,7 +200,9 @@ OPTIONS = (
         "K",
     ),
 )
-PATH_KEYS = ("truth", "prior_map", "out")
+PATH_KEYS = ("truth", "prior_map", "out", "record", "record_episodes")
+GP_IMAGE_STEP = 0.1
+"""m: resolution of the GP mean / sigma images in experiment recordings."""
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -561,8 +573,66 @@ def _run_parallel(o, sim_kw, history, writer) -> Experiment:
 
 
 # ---------------------------------------------------------------- main
+class _ExperimentLog:
+    """Streams kicks (and run 0's GP maps after each kick) into an experiment .rrd."""
+
+    def __init__(self, path: str, o: dict[str, Any], plans, field) -> None:
+        from fkmujoco.recording.experiment import ExperimentRecorder
+
+        xs = np.arange(0.0, field.half_length + 1e-9, GP_IMAGE_STEP)
+        ys = np.arange(0.0, field.half_width + 1e-9, GP_IMAGE_STEP)
+        grid = np.array([(x, y) for y in ys for x in xs])
+        self.legal = np.array([free_kick_spot_problem(p, field, RULES) is None for p in grid])
+        self.grid, self.shape = grid, (len(ys), len(xs))
+        self.plans = list(plans)
+        self.policies: list = []
+        self.rec = ExperimentRecorder(
+            path,
+            policy=o["policy"],
+            defense=o["defense"] or "",
+            plans=self.plans,
+            grid_x=xs,
+            grid_y=ys,
+            field=field,
+        )
+
+    def factory(self, make):
+        def wrapped():
+            pol = make()
+            self.policies.append(pol)
+            return pol
+
+        return wrapped
+
+    def __call__(self, rec: KickRecord) -> None:
+        self.rec.log_kick(rec.kick, rec.run, (rec.x, rec.y), rec.plan, rec.reward, rec.regret)
+        bank = getattr(self.policies[0], "bank", None) if self.policies else None
+        if rec.run == 0 and bank is not None:
+            mu, sd = bank.predict(self.grid[self.legal])
+            means, sigmas = {}, {}
+            for j, p in enumerate(self.plans):
+                m = np.full(len(self.grid), np.nan)
+                v = np.full(len(self.grid), np.nan)
+                m[self.legal], v[self.legal] = mu[:, j], sd[:, j]
+                means[p], sigmas[p] = m.reshape(self.shape), v.reshape(self.shape)
+            self.rec.log_gp_maps(rec.kick, means, sigmas)
+
+    def finish(self, result: dict[str, Any]) -> None:
+        if result.get("regret_mean") and result["regret_mean"][0] is not None:
+            self.rec.log_regret_curve(
+                result["policy"], result["regret_mean"], result["regret_ci95"]
+            )
+        self.rec.close()
+
+
 def run(args: argparse.Namespace) -> int:
     o, sim_kw = resolve(args)
+    if o["record_episodes"]:
+        if o["source"] != "sim":
+            raise UserError("--record-episodes needs --source sim")
+        sim_kw = {**sim_kw, "record_dir": o["record_episodes"]}
+    if o["record"] and not Path(o["record"]).resolve().parent.is_dir():
+        raise UserError(f"folder for --record {o['record']!r} does not exist")
     b = build(o, sim_kw)
     config = describe(o, b["plans"])
     out_dir = Path(o["out"]) if o["out"] else None
@@ -582,19 +652,28 @@ def run(args: argparse.Namespace) -> int:
             history = _load_records(out_dir / "records.csv")
         run_json.write_text(json.dumps(config, indent=2) + "\n")
         writer = _RecordWriter(out_dir / "records.csv", history)
+    log = _ExperimentLog(o["record"], o, b["plans"], FIELDS[o["field"]]) if o["record"] else None
+
+    def on_kick(rec: KickRecord) -> None:
+        if writer is not None:
+            writer(rec)
+        if log is not None:
+            log(rec)
+
     try:
         if o["workers"] > 1 and o["runs"] > 1:
-            exp = _run_parallel(o, sim_kw, history, writer)
+            exp = _run_parallel(o, sim_kw, history, on_kick)
         else:
+            factory = b["factory"] if log is None else log.factory(b["factory"])
             exp = run_experiment(
-                b["factory"],
+                factory,
                 b["source"],
                 b["spots"],
                 runs=o["runs"],
                 kicks=o["kicks"],
                 seed=o["seed"],
                 truth=b["truth"],
-                on_kick=writer,
+                on_kick=on_kick,
                 history=history,
                 policy_name=o["policy"],
             )
@@ -602,6 +681,8 @@ def run(args: argparse.Namespace) -> int:
         if writer is not None:
             writer.close()
     result = {**config, **exp.summary()}
+    if log is not None:
+        log.finish(result)
     text = json.dumps(result, indent=2)
     if out_dir is not None:
         (out_dir / "results.json").write_text(text + "\n")
