@@ -89,12 +89,12 @@ def run_error(capsys, *argv) -> str:
         (("--beta", "-1"), "-1"),
         (("--beta", "x"), "'x' is not a number"),
         (("--runs", "0"), "runs 0"),
-        (("--source", "sim", "--defense", "time"), "needs the simulator"),
+        (("--source", "sim", "--defense", "zonal"), "zonal"),
         (("--source", "sim"), "--defense"),
         (("--truth", "/no/such.csv"), "/no/such.csv"),
         (("--noise", "0"), "--noise 0.0 must be > 0"),
         (("--prior-mean", "0.2", "--prior-map", "x.csv"), "not both"),
-        (("--policy", "best-fixed", "--source", "sim", "--defense", "time"), "simulator"),
+        (("--policy", "best-fixed", "--source", "sim", "--defense", "time"), "true reward map"),
     ],
 )
 def test_errors_are_one_line_naming_the_value(capsys, argv, needle):
@@ -102,9 +102,7 @@ def test_errors_are_one_line_naming_the_value(capsys, argv, needle):
 
 
 def test_unknown_policy_and_bad_config(tmp_path, capsys):
-    with pytest.raises(SystemExit) as exc:
-        main(["learn", "--policy", "nope"])
-    assert exc.value.code == 2
+    assert main(["learn", "--policy", "nope"]) == 2
     assert "nope" in capsys.readouterr().err
     cfg = tmp_path / "c.toml"
     cfg.write_text('policy = "nope"\n')

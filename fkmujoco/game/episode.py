@@ -17,8 +17,9 @@ noise. The same seed gives the same episode.
 The episode stops as soon as the referee's outcome is decided (it is
 latched, see :mod:`fkmujoco.game.rules`); with ``early_stop=False`` it runs on
 to 10 s after the kick and also reports ``reward_full``: whether the ball
-entered the goal at any time in that window, regardless of what was decided
-first. ``fkmujoco kick --full`` and the tests compare the two.
+entered the goal at any time in that window unless the referee had stopped
+play before (ball out, a violation), i.e. ignoring our own end-of-play model
+(defender possession). ``fkmujoco kick --full`` and the tests compare the two.
 """
 
 from __future__ import annotations
@@ -188,7 +189,13 @@ def run_episode(
         snap = sim.step(cmd)
         events += monitor.update(snap, goalie=_goalie_of(decision), attack_active=attack.active)
         t = snap.t - t_start
-        if goal_any_time is None and monitor.kicked and _ball_in_goal(snap.ball_pos, field):
+        stopped = monitor.done and monitor.rule_stop and monitor.outcome != "goal"
+        if (
+            goal_any_time is None
+            and monitor.kicked
+            and not stopped
+            and _ball_in_goal(snap.ball_pos, field)
+        ):
             assert monitor.kick_time is not None
             if snap.t - monitor.kick_time <= RULES.reward_window:
                 goal_any_time = snap.t

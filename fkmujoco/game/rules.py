@@ -124,6 +124,9 @@ class RuleMonitor:
         self._hold = np.zeros(N_ROBOTS, dtype=int)
         self._goalie: int | None = None
         self._attack_active = False
+        self.rule_stop = False
+        """True when the outcome is the referee stopping play (ball out, violation,
+        timeout, goal), False when it is our end-of-play model (defender possession)."""
 
     # ------------------------------------------------------------------
     @property
@@ -157,9 +160,12 @@ class RuleMonitor:
         self._new.append(e)
         return e
 
-    def _decide(self, t: float, outcome: str, reason: str, robot: int | None = None) -> None:
+    def _decide(
+        self, t: float, outcome: str, reason: str, robot: int | None = None, by_rule: bool = True
+    ) -> None:
         assert outcome in OUTCOMES
         self.outcome, self.outcome_time, self.reason = outcome, t, reason
+        self.rule_stop = by_rule
         self._event(t, EVENT_OF[outcome], reason, robot)
 
     def _decide_by_last_touch(self, t: float, default: str, reason: str) -> None:
@@ -332,7 +338,7 @@ class RuleMonitor:
             if self._hold[i] >= POSSESSION_FRAMES and not self._attack_active:
                 outcome = "saved" if i == self._goalie else "intercepted"
                 who = "goalie" if outcome == "saved" else "defender"
-                self._decide(t, outcome, f"blue {who} (robot {i}) has the ball", i)
+                self._decide(t, outcome, f"blue {who} (robot {i}) has the ball", i, by_rule=False)
                 return
 
     def _check_ball_position(self, t: float, ball: np.ndarray) -> None:
