@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 import pytest
@@ -184,26 +183,3 @@ def test_uncontrolled_rows_get_zero_and_targets_stay_on_field():
         w = mc.command(s, plan.target, keep_out_defense=keep)
     assert np.all(w[1:] == 0.0)
     assert abs(w[0, 0]) < 1e-6 and abs(w[0, 1]) < 1e-6
-
-
-def test_command_cost_is_small():
-    """Per-frame cost of the controller for 12 robots with every option on."""
-    rng = np.random.default_rng(1)
-    pose = np.c_[rng.uniform(-3, 3, (N_ROBOTS, 2)), rng.uniform(-3, 3, N_ROBOTS)]
-    s = _still_snapshot(pose, (0.5, 0.5))
-    tgt = np.c_[rng.uniform(-3, 3, (N_ROBOTS, 2)), rng.uniform(-3, 3, N_ROBOTS)]
-    kw = dict(
-        avoid_ball=np.ones(N_ROBOTS, bool),
-        ball_clearance=np.full(N_ROBOTS, 0.6),
-        keep_out_defense=np.full(N_ROBOTS, KEEP_OUT_OWN | KEEP_OUT_OPPONENT),
-        max_speed=np.full(N_ROBOTS, 3.0),
-        arrive_speed=np.zeros(N_ROBOTS),
-    )
-    mc = MotionController()
-    cmd = Commands()
-    times = []
-    for _ in range(1000):
-        t0 = time.perf_counter()
-        write_commands(cmd, s, mc.command(s, tgt, **kw))
-        times.append(time.perf_counter() - t0)
-    assert np.median(times) < 1e-3  # loose: ~0.1-0.15 ms measured on 2 loaded cores

@@ -15,7 +15,7 @@ EPISODE_CASES = (
     ("fk3", "combined", (2.5, 1.5)),
     ("fk5", "angle", (1.5, 1.0)),
     ("fk2", "time", (2.0, 2.5)),
-    ("fk4", "combined", (3.5, 1.0)),
+    ("fk4", "combined", (3.0, 2.5)),
     ("fk6", "angle", (1.0, 0.5)),
 )
 
@@ -67,6 +67,40 @@ def bench_episodes(n: int) -> tuple[dict, object]:
     )
 
 
+def bench_control() -> dict:
+    """Per-frame cost (ms, median) of the control pieces an episode runs every frame."""
+    import numpy as np
+
+    from fkmujoco.constants import N_ROBOTS
+    from fkmujoco.game.defenses import measure_assign_time
+    from fkmujoco.skills.motion import (
+        KEEP_OUT_OPPONENT,
+        KEEP_OUT_OWN,
+        MotionController,
+        write_commands,
+    )
+    from fkmujoco.state import Commands, Snapshot
+
+    rng = np.random.default_rng(1)
+    pose = np.c_[rng.uniform(-3, 3, (N_ROBOTS, 2)), rng.uniform(-3, 3, N_ROBOTS)]
+    snap = Snapshot(0.0, pose, np.zeros((N_ROBOTS, 3)), np.array([0.5, 0.5, 0.02]), np.zeros(3))
+    tgt = np.c_[rng.uniform(-3, 3, (N_ROBOTS, 2)), rng.uniform(-3, 3, N_ROBOTS)]
+    kw = dict(
+        avoid_ball=np.ones(N_ROBOTS, bool),
+        ball_clearance=np.full(N_ROBOTS, 0.6),
+        keep_out_defense=np.full(N_ROBOTS, KEEP_OUT_OWN | KEEP_OUT_OPPONENT),
+    )
+    mc, cmd, times = MotionController(), Commands(), []
+    for _ in range(500):
+        t0 = time.perf_counter()
+        write_commands(cmd, snap, mc.command(snap, tgt, **kw))
+        times.append(time.perf_counter() - t0)
+    return {
+        "motion_ms": 1e3 * statistics.median(times),
+        "defense_assign_ms": measure_assign_time(calls=200),
+    }
+
+
 def run(args: argparse.Namespace) -> int:
     parts = args.only or list(PARTS)
     for p in parts:
@@ -92,6 +126,18 @@ def run(args: argparse.Namespace) -> int:
                 f"free-kick episode:            median {e['median_wall_seconds']:.2f} s wall for "
                 f"{e['median_sim_seconds']:.1f} s sim, {e['median_sim_over_wall_one_core']:.1f}x "
                 f"real time on one core (target >= 40x; {e['episodes']} episodes)"
+            )
+    if "episode" in parts:
+        out["control"] = bench_control()
+        if not args.json:
+            c = out["control"]
+            d = c["defense_assign_ms"]
+            per = ", ".join(
+                f"{k} {v['before_kick']:.3f}/{v['after_kick']:.3f}" for k, v in d.items()
+            )
+            print(
+                f"per-frame control:            motion (12 robots) {c['motion_ms']:.3f} ms; "
+                f"defense assign before/after kick: {per} ms"
             )
     if "learner" in parts:
         from fkmujoco.learning.latency import measure_decision_latency
