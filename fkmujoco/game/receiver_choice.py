@@ -30,9 +30,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from fkmujoco.constants import BALL, CONTROL_DT, FIELD_2015, ROBOT, RULES, FieldGeometry
-from fkmujoco.geometry import distance_to_defense_area, goal_center, open_goal_angle
+from fkmujoco.geometry import distance_to_defense_area
 from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL, BallModel
-from fkmujoco.skills.intercept import BALL_REACH, ROBOT_MAX_ACCEL, ROBOT_MAX_SPEED, time_to_reach
+from fkmujoco.skills.intercept import (
+    BALL_REACH,
+    ROBOT_MAX_ACCEL,
+    ROBOT_MAX_SPEED,
+    reach_times_grid,
+)
 from fkmujoco.state import Snapshot
 
 RECEIVE_RADIUS = 0.5
@@ -71,6 +76,44 @@ class PassChoice:
     shot_distance: float
 
 
+_RING_OFFSETS: dict[float, np.ndarray] = {}
+
+
+def _ring_offsets(radius: float) -> np.ndarray:
+    """Offsets (19, 2) of the centre and the rings from the disc centre (cached per radius)."""
+    off = _RING_OFFSETS.get(radius)
+    if off is None:
+        rows = [np.zeros((1, 2))]
+        for k, n in enumerate(RING_POINTS, start=1):
+            r = radius * k / len(RING_POINTS)
+            a = np.arange(n) * 2 * math.pi / n
+            rows.append(r * np.stack([np.cos(a), np.sin(a)], axis=1))
+        off = _RING_OFFSETS[radius] = np.concatenate(rows)
+    return off
+
+
+def _legal(px: np.ndarray, py: np.ndarray, bx: float, by: float, field: FieldGeometry):
+    """Which candidate points (any shape) are legal receive points (see candidate_points)."""
+    m = ROBOT.radius
+    ok = (np.abs(px) <= field.half_length - m) & (np.abs(py) <= field.half_width - m)
+    if field.defense_area == "quarter_circles":
+        # distance_to_defense_area in front of both goal lines (points off the field
+        # are already out)
+        dy = np.maximum(np.abs(py) - field.defense_stretch / 2, 0.0)
+        hl, rad = field.half_length, field.defense_radius
+        ok &= np.hypot(hl - px, dy) - rad >= RECEIVE_AREA_CLEARANCE
+        ok &= np.hypot(hl + px, dy) - rad >= RECEIVE_AREA_CLEARANCE
+    else:
+        for idx in zip(*np.nonzero(ok), strict=True):
+            p = (px[idx], py[idx])
+            ok[idx] = (
+                distance_to_defense_area(p, field, 1) >= RECEIVE_AREA_CLEARANCE
+                and distance_to_defense_area(p, field, -1) >= RECEIVE_AREA_CLEARANCE
+            )
+    ok &= np.hypot(px - bx, py - by) >= MIN_PASS_DISTANCE
+    return ok
+
+
 def candidate_points(
     centre: np.ndarray,
     ball_xy: np.ndarray,
@@ -79,66 +122,145 @@ def candidate_points(
 ) -> np.ndarray:
     """Legal candidate receive points of the disc around ``centre``, (N, 2)."""
     c = np.asarray(centre, dtype=float)[:2]
-    pts = [c]
-    for k, n in enumerate(RING_POINTS, start=1):
-        r = radius * k / len(RING_POINTS)
-        a = np.arange(n) * 2 * math.pi / n
-        pts.extend(c + r * np.stack([np.cos(a), np.sin(a)], axis=1))
-    pts = np.array(pts)
+    pts = c + _ring_offsets(radius)
     b = np.asarray(ball_xy, dtype=float)[:2]
-    m = ROBOT.radius
-    keep = [
-        abs(p[0]) <= field.half_length - m
-        and abs(p[1]) <= field.half_width - m
-        and distance_to_defense_area(p, field, 1) >= RECEIVE_AREA_CLEARANCE
-        and distance_to_defense_area(p, field, -1) >= RECEIVE_AREA_CLEARANCE
-        and float(np.hypot(*(p - b))) >= MIN_PASS_DISTANCE
-        for p in pts
-    ]
-    return pts[np.array(keep, dtype=bool)]
+    return pts[_legal(pts[:, 0], pts[:, 1], float(b[0]), float(b[1]), field)]
 
 
-def score_points(
-    points: np.ndarray,
-    ball_xy: np.ndarray,
-    receiver_xy: np.ndarray,
-    receiver_vel: np.ndarray,
-    defenders_xy: np.ndarray,
-    defenders_vel: np.ndarray,
-    field: FieldGeometry = FIELD_2015,
-    model: BallModel = DEFAULT_BALL_MODEL,
-    v_max: float = ROBOT_MAX_SPEED,
-    a_max: float = ROBOT_MAX_ACCEL,
+def _open_angles(
+    px: np.ndarray, py: np.ndarray, obs: np.ndarray, radius: float, field: FieldGeometry
+) -> np.ndarray:
+    """:func:`fkmujoco.geometry.open_goal_angle` (side +1) for origins (N,) at once.
+
+    Shadows of every obstacle on the goal line, sorted by their low end; the running
+    maximum of their high ends is where each gap starts; the widest gap (as an angle)
+    wins. Same arithmetic as the point-by-point version.
+    """
+    n = len(px)
+    r = radius + 0.0215  # open_goal_intervals' default ball radius
+    gx = field.half_length
+    half = field.goal_width / 2 - 0.0215
+    ox, oy = px[:, None], py[:, None]
+    cx, cy = obs[None, :, 0], obs[None, :, 1]
+    dx, dy = cx - ox, cy - oy
+    dist = np.hypot(dx, dy)
+    blocked = (dist <= r).any(axis=1)  # origin inside a shadow disc
+    valid = (dx > 0) & (gx - cx >= -r)
+    # both tangent directions at once: (2, n, m)
+    half_ang = np.arcsin(np.minimum(1.0, r / np.maximum(dist, 1e-300)))
+    a = np.arctan2(dy, dx) + half_ang * _PLUS_MINUS
+    c_a, s_a = np.cos(a), np.sin(a)
+    ahead = c_a > 1e-12  # the tangent meets the goal line in front (the goal is ahead)
+    t = (gx - ox) / np.where(ahead, c_a, 1.0)
+    y = np.where(ahead, oy + t * s_a, np.copysign(1e9, s_a))
+    lo = np.where(valid, np.minimum(y[0], y[1]), -math.inf)
+    hi = np.where(valid, np.maximum(y[0], y[1]), -math.inf)
+    m = lo.shape[1]
+    idx = np.argsort(lo, axis=1, kind="stable")
+    idx += np.arange(0, n * m, m)[:, None]
+    lo = lo.ravel()[idx]
+    hi = hi.ravel()[idx]
+    cur = np.empty((n, m + 1))  # gap k starts where the shadows before k end
+    cur[:, 0] = -half
+    np.maximum(np.maximum.accumulate(hi, axis=1), -half, out=cur[:, 1:])
+    g_hi = np.empty((n, m + 1))  # ... and ends at shadow k's low end (gap m at the post)
+    g_hi[:, :m] = np.where(lo > cur[:, :m], np.minimum(lo, half), -math.inf)
+    g_hi[:, m] = np.where(cur[:, m] < half, half, -math.inf)
+    wide = g_hi - cur > 1e-6
+    dxo = gx - ox
+    d = np.abs(np.arctan2(g_hi - oy, dxo) - np.arctan2(cur - oy, dxo))
+    d = np.minimum(d, 2 * math.pi - d)
+    d *= wide
+    ang = d.max(axis=1, initial=0.0)
+    ang[blocked | (gx - px <= 1e-6)] = 0.0
+    return ang
+
+
+_PLUS_MINUS = np.array([-1.0, 1.0])[:, None, None]
+
+
+def _lane(
+    bx: float,
+    by: float,
+    ux: np.ndarray,
+    uy: np.ndarray,
+    dist: np.ndarray,
+    speed: np.ndarray,
+    t_arr: np.ndarray,
+    finite: np.ndarray,
+    defs: np.ndarray,
+    dvel: np.ndarray,
+    model: BallModel,
+    v_max: float,
+    a_max: float,
+) -> np.ndarray:
+    """min over defenders and path samples of (defender time - ball time), per point.
+
+    The samples are k * CONTROL_DT while the ball is on its way (k * dt <= t_arr), all
+    points' samples in one flat array; inf for points without a finite arrival.
+    """
+    n = len(dist)
+    t_last = np.where(finite, t_arr, -1.0)
+    k_max = int(t_last.max() / CONTROL_DT) + 3
+    tk = np.arange(k_max) * CONTROL_DT
+    counts = np.searchsorted(tk, t_last, side="right")
+    starts = np.zeros(n, dtype=np.intp)
+    np.cumsum(counts[:-1], out=starts[1:])
+    seg = np.repeat(np.arange(n), counts)
+    ts = tk[np.arange(len(seg)) - starts[seg]]
+    vs, t1, d1 = model.fresh_phases(speed)
+    pd = model.distances_at(ts, speed[seg], (vs[seg], t1[seg], d1[seg]))
+    pd = np.minimum(pd, dist[seg])
+    sx = bx + pd * ux[seg]
+    sy = by + pd * uy[seg]
+    t_def = reach_times_grid(
+        defs[:, 0:1], defs[:, 1:2], dvel[:, 0:1], dvel[:, 1:2], sx, sy, v_max, a_max,
+        BALL_REACH, scratch=True,
+    )  # fmt: skip
+    # x -> x + reaction - ts is monotonic (also in rounding): min over defenders first
+    margin = t_def.min(axis=0)
+    margin += DEFENDER_REACTION
+    margin -= ts
+    lane = np.full(n, math.inf)
+    has = counts > 0
+    lane[has] = np.minimum.reduceat(margin, starts[has])
+    return lane
+
+
+def _score(
+    px: np.ndarray,
+    py: np.ndarray,
+    bx: float,
+    by: float,
+    rx: np.ndarray | float,
+    ry: np.ndarray | float,
+    rvx: np.ndarray | float,
+    rvy: np.ndarray | float,
+    defs: np.ndarray,
+    dvel: np.ndarray,
+    field: FieldGeometry,
+    model: BallModel,
+    v_max: float,
+    a_max: float,
 ) -> dict[str, np.ndarray]:
-    """Score terms for passes from ``ball_xy`` to each of ``points`` (N, 2)."""
-    pts = np.asarray(points, dtype=float).reshape(-1, 2)
-    b = np.asarray(ball_xy, dtype=float)[:2]
-    n = len(pts)
-    delta = pts - b
-    dist = np.hypot(delta[:, 0], delta[:, 1])
-    u = delta / np.maximum(dist, 1e-9)[:, None]
-    speed = np.array([model.kick_speed_for(d, PASS_ARRIVE_SPEED, MAX_PASS_SPEED) for d in dist])
-    t_arr = np.array([model.time_to_distance(d, v) for d, v in zip(dist, speed, strict=True)])
+    """:func:`score_points` for points (N,) as x/y arrays and one receiver per point."""
+    n = len(px)
+    dx, dy = px - bx, py - by
+    dist = np.hypot(dx, dy)
+    safe = np.maximum(dist, 1e-9)
+    ux, uy = dx / safe, dy / safe
+    speed = model.kick_speeds_for(dist, PASS_ARRIVE_SPEED, MAX_PASS_SPEED)
+    t_arr = model.times_to_distance(dist, speed)
     finite = np.isfinite(t_arr)
-    t_end = float(np.max(t_arr[finite])) if finite.any() else 0.0
-    tk = np.arange(0.0, t_end + CONTROL_DT, CONTROL_DT)
-    path_d = np.stack([model.distance_at(tk, v) for v in speed])  # (n, K)
-    path_d = np.minimum(path_d, dist[:, None])
-    path = b + path_d[..., None] * u[:, None, :]  # (n, K, 2)
-    live = tk[None, :] <= np.where(finite, t_arr, -1.0)[:, None]
-    flat = path.reshape(-1, 2)
-    lane = np.full(n, np.inf)
-    defs = np.asarray(defenders_xy, dtype=float).reshape(-1, 2)
-    dvel = np.asarray(defenders_vel, dtype=float).reshape(-1, 2)
-    for p, v in zip(defs, dvel, strict=True):
-        t_def = time_to_reach(p, v, flat, v_max, a_max, BALL_REACH).reshape(path_d.shape)
-        margin = np.where(live, t_def + DEFENDER_REACTION - tk[None, :], np.inf)
-        lane = np.minimum(lane, margin.min(axis=1))
-    lane = np.where(finite, lane, -np.inf)
-    t_recv = time_to_reach(receiver_xy, receiver_vel, pts, v_max, a_max, BALL_REACH)
-    slack = np.where(finite, t_arr - t_recv, -np.inf)
-    angle = np.array([open_goal_angle(p, defs, ROBOT.radius, field) for p in pts])
-    shot = np.hypot(*(goal_center(field) - pts).T)
+    if finite.any() and len(defs):
+        lane = _lane(bx, by, ux, uy, dist, speed, t_arr, finite, defs, dvel, model, v_max, a_max)
+    else:
+        lane = np.full(n, math.inf)
+    lane = np.where(finite, lane, -math.inf)
+    t_recv = reach_times_grid(rx, ry, rvx, rvy, px, py, v_max, a_max, BALL_REACH)
+    slack = np.where(finite, t_arr - t_recv, -math.inf)
+    angle = _open_angles(px, py, defs, ROBOT.radius, field)
+    shot = np.hypot(field.half_length - px, -py)
     score = (
         _sigmoid(lane / TIME_SCALE)
         * _sigmoid(slack / TIME_SCALE)
@@ -155,6 +277,35 @@ def score_points(
         "speed": speed,
         "t_arrive": t_arr,
     }
+
+
+def score_points(
+    points: np.ndarray,
+    ball_xy: np.ndarray,
+    receiver_xy: np.ndarray,
+    receiver_vel: np.ndarray,
+    defenders_xy: np.ndarray,
+    defenders_vel: np.ndarray,
+    field: FieldGeometry = FIELD_2015,
+    model: BallModel = DEFAULT_BALL_MODEL,
+    v_max: float = ROBOT_MAX_SPEED,
+    a_max: float = ROBOT_MAX_ACCEL,
+) -> dict[str, np.ndarray]:
+    """Score terms for passes from ``ball_xy`` to each of ``points`` (N, 2).
+
+    All points, all path samples and all defenders in one set of array operations.
+    """
+    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    b = np.asarray(ball_xy, dtype=float)
+    r = np.asarray(receiver_xy, dtype=float)
+    rv = np.asarray(receiver_vel, dtype=float)
+    return _score(
+        pts[:, 0], pts[:, 1], float(b[0]), float(b[1]),
+        float(r[0]), float(r[1]), float(rv[0]), float(rv[1]),
+        np.asarray(defenders_xy, dtype=float).reshape(-1, 2),
+        np.asarray(defenders_vel, dtype=float).reshape(-1, 2),
+        field, model, v_max, a_max,
+    )  # fmt: skip
 
 
 def _sigmoid(x: np.ndarray) -> np.ndarray:
@@ -176,26 +327,80 @@ def choose_receiver(
     are all blue robots. None if no receiver has a legal candidate point.
     """
     pose, vel = snapshot.robot_pose, snapshot.robot_vel
-    ball = np.asarray(snapshot.ball_xy, dtype=float)
-    defs = pose[6:12, :2]
-    dvel = vel[6:12, :2]
+    bx, by = float(snapshot.ball_pos[0]), float(snapshot.ball_pos[1])
+    rob = np.asarray(receivers, dtype=int)
+    if not len(rob):
+        return None
+    cen = np.asarray(targets, dtype=float).reshape(len(rob), -1)[:, :2]
+    pts = cen[:, None, :] + _ring_offsets(radius)[None, :, :]  # (R, 19, 2)
+    keep = _legal(pts[..., 0], pts[..., 1], bx, by, field)
+    if not keep.any():
+        return None
+    which = np.nonzero(keep)[0]  # receiver of each kept point
+    sel = pts[keep]
+    rr = rob[which]
+    s = _score(
+        sel[:, 0], sel[:, 1], bx, by,
+        pose[rr, 0], pose[rr, 1], vel[rr, 0], vel[rr, 1],
+        pose[6:12, :2], vel[6:12, :2], field, model, ROBOT_MAX_SPEED, ROBOT_MAX_ACCEL,
+    )  # fmt: skip
+    score = s["score"]
+    counts = keep.sum(axis=1)
     best: PassChoice | None = None
-    for k, (robot, target) in enumerate(zip(receivers, np.asarray(targets), strict=True)):
-        pts = candidate_points(target, ball, radius, field)
-        if not len(pts):
+    start = 0
+    for k, c in enumerate(counts.tolist()):
+        if not c:
             continue
-        s = score_points(pts, ball, pose[robot, :2], vel[robot, :2], defs, dvel, field, model)
-        j = int(np.argmax(s["score"]))
-        if best is None or s["score"][j] > best.score:
+        j = start + int(np.argmax(score[start : start + c]))
+        start += c
+        if best is None or score[j] > best.score:
             best = PassChoice(
                 receiver=k,
-                robot=int(robot),
-                point=pts[j].copy(),
+                robot=int(rob[k]),
+                point=sel[j].copy(),
                 pass_speed=float(s["speed"][j]),
-                score=float(s["score"][j]),
+                score=float(score[j]),
                 lane=float(s["lane"][j]),
                 slack=float(s["slack"][j]),
                 open_angle=float(s["angle"][j]),
                 shot_distance=float(s["shot"][j]),
             )
     return best
+
+
+def measure_choice_time(calls: int = 200) -> dict:
+    """Median ms of :func:`choose_receiver` for plan fk3 at ball (2.5, 1.5): 4 receivers
+    on their targets, 6 defenders (two moving) marking them and in a lane. Also one
+    :func:`score_points` call (one receiver). A benchmark, not a test."""
+    import statistics
+    import time
+
+    from fkmujoco.game.plans import get_plan, load_plans
+
+    cp = get_plan(load_plans(), "fk3").for_ball(np.array([2.5, 1.5]))
+    pose = np.zeros((12, 3))
+    pose[0, :2] = (2.3, 1.4)
+    pose[1:5, :2] = cp.targets
+    pose[5, :2] = (-4.25, 0.0)
+    pose[6, :2] = (4.3, 0.1)
+    pose[7:12, :2] = cp.targets[[0, 1, 2, 3, 0]] + [
+        [0.3, -0.1], [0.3, 0.0], [0.2, 0.1], [0.3, -0.2], [-0.6, -0.3],
+    ]  # fmt: skip
+    vel = np.zeros((12, 3))
+    vel[7:9, :2] = [[0.5, -0.3], [-1.0, 0.2]]
+    snap = Snapshot(0.0, pose, vel, np.array([2.5, 1.5, BALL.radius]), np.zeros(3))
+    pts = candidate_points(cp.targets[0], snap.ball_xy)
+    t_choice, t_score = [], []
+    for _ in range(calls):
+        t0 = time.perf_counter()
+        choose_receiver(snap, (1, 2, 3, 4), cp.targets)
+        t1 = time.perf_counter()
+        score_points(pts, snap.ball_xy, pose[1, :2], vel[1, :2], pose[6:, :2], vel[6:, :2])
+        t2 = time.perf_counter()
+        t_choice.append(t1 - t0)
+        t_score.append(t2 - t1)
+    return {
+        "choose_receiver_ms": 1e3 * statistics.median(t_choice),
+        "score_points_ms": 1e3 * statistics.median(t_score),
+        "calls": calls,
+    }

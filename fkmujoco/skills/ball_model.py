@@ -183,6 +183,59 @@ class BallModel:
         return min(v0, float(v_max))
 
     # ------------------------------------------------------------------
+    # vectorised twins (fresh ball, one kick speed per element)
+    # ------------------------------------------------------------------
+    def kick_speeds_for(
+        self, d: np.ndarray, v_arrive: float, v_max: float = RULES.max_ball_speed
+    ) -> np.ndarray:
+        """:meth:`kick_speed_for` for an array of distances (same arithmetic)."""
+        d = np.maximum(np.asarray(d, dtype=float), 0.0)
+        v = max(float(v_arrive), 0.0)
+        a_s, a_r, r = self.slide_decel, self.roll_decel, self.switch_ratio
+        v0 = np.sqrt(v * v + 2.0 * a_s * d)
+        rolled = v < r * v0
+        if rolled.any():
+            denom = (1.0 - r * r) / (2.0 * a_s) + r * r / (2.0 * a_r)
+            v0 = np.where(rolled, np.sqrt((d + v * v / (2.0 * a_r)) / denom), v0)
+        return np.minimum(v0, float(v_max))
+
+    def fresh_phases(self, v0: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(v_switch, t_switch, d_switch) of fresh balls kicked at ``v0`` (array)."""
+        v0 = np.maximum(np.asarray(v0, dtype=float), 0.0)
+        vs = self.switch_ratio * v0
+        t1 = (v0 - vs) / self.slide_decel
+        d1 = (v0 * v0 - vs * vs) / (2.0 * self.slide_decel)
+        return vs, t1, d1
+
+    def times_to_distance(self, d: np.ndarray, v0: np.ndarray) -> np.ndarray:
+        """:meth:`time_to_distance` of fresh balls, elementwise over ``d`` and ``v0``."""
+        d = np.asarray(d, dtype=float)
+        v0 = np.asarray(v0, dtype=float)
+        vs, t1, d1 = self.fresh_phases(v0)
+        a_s, a_r = self.slide_decel, self.roll_decel
+        t_slide = (v0 - np.sqrt(np.maximum(v0 * v0 - 2.0 * a_s * d, 0.0))) / a_s
+        disc = vs * vs - 2.0 * a_r * (d - d1)
+        t_roll = t1 + (vs - np.sqrt(np.maximum(disc, 0.0))) / a_r
+        t_roll = np.where((disc < 0.0) | (vs < STOPPED_SPEED), math.inf, t_roll)
+        return np.where(d <= 0.0, 0.0, np.where(d <= d1, t_slide, t_roll))
+
+    def distances_at(
+        self, t: np.ndarray, v0: np.ndarray, phases: tuple | None = None
+    ) -> np.ndarray:
+        """:meth:`distance_at` of fresh balls, elementwise over ``t`` and ``v0`` (broadcast).
+
+        ``phases`` = :meth:`fresh_phases` of ``v0`` if already known.
+        """
+        v0 = np.asarray(v0, dtype=float)
+        vs, t1, d1 = self.fresh_phases(v0) if phases is None else phases
+        t = np.maximum(np.asarray(t, dtype=float), 0.0)
+        ts = np.minimum(t, t1)
+        d_slide = v0 * ts - 0.5 * self.slide_decel * ts * ts
+        tr = np.minimum(np.maximum(t - t1, 0.0), vs / self.roll_decel)
+        d_roll = vs * tr - 0.5 * self.roll_decel * tr * tr
+        return np.where(t < t1, d_slide, d1 + d_roll)
+
+    # ------------------------------------------------------------------
     # 2-D prediction
     # ------------------------------------------------------------------
     def predict(

@@ -185,6 +185,100 @@ def _reach_times(
     return np.where(dist <= reach, 0.0, t)
 
 
+class _Scratch:
+    """Reused work arrays for :func:`reach_times_grid`: fresh ~100 kB temporaries cost more
+    (page faults of a trimmed heap) than the arithmetic on them."""
+
+    def __init__(self) -> None:
+        self.size = 0
+        self.f: list[np.ndarray] = []
+        self.b: np.ndarray = np.zeros(0, bool)
+
+    def get(self, shape: tuple[int, ...]) -> tuple[list[np.ndarray], np.ndarray]:
+        n = math.prod(shape)
+        if n > self.size:
+            self.size = max(n, 2 * self.size)
+            self.f = [np.empty(self.size) for _ in range(7)]
+            self.b = np.empty(self.size, bool)
+        return [a[:n].reshape(shape) for a in self.f], self.b[:n].reshape(shape)
+
+
+_SCRATCH = _Scratch()
+
+
+def reach_times_grid(
+    rx: np.ndarray | float,
+    ry: np.ndarray | float,
+    vx: np.ndarray | float,
+    vy: np.ndarray | float,
+    qx: np.ndarray,
+    qy: np.ndarray,
+    v_max: float = ROBOT_MAX_SPEED,
+    a_max: float = ROBOT_MAX_ACCEL,
+    reach: float = 0.0,
+    scratch: bool = False,
+) -> np.ndarray:
+    """:func:`time_to_reach` for robots and targets given as broadcasting x/y arrays.
+
+    E.g. robots (D, 1) against targets (S,) give all (D, S) times in one pass. The
+    same model and formulas as :func:`time_to_reach` (agrees to rounding, ~1e-16 s),
+    written for large grids: no ``np.where`` or ``np.hypot`` (both several times slower
+    than arithmetic), the ramp/cruise branches in one formula, every operation in
+    place on reused work arrays. ``scratch=True`` returns one of those work arrays
+    (valid until the next call; saves the copy).
+    """
+    shape = np.broadcast_shapes(np.shape(rx), np.shape(ry), np.shape(qx), np.shape(qy))
+    (dx, dy, dist, along, t, tl, tb), short = _SCRATCH.get(shape)
+    np.subtract(qx, rx, out=dx)
+    np.subtract(qy, ry, out=dy)
+    np.multiply(dx, dx, out=dist)
+    np.multiply(dy, dy, out=tl)
+    dist += tl
+    np.sqrt(dist, out=dist)
+    np.multiply(dx, vx, out=along)
+    np.multiply(dy, vy, out=tl)
+    along += tl
+    dmin = float(dist.min())
+    if dmin > 1e-9:
+        along /= dist
+    else:  # u = 0 at the robot itself
+        along /= np.where(dist > 1e-9, dist, math.inf)
+    if np.max(np.square(vx) + np.square(vy)) >= (v_max * (1.0 - 1e-9)) ** 2:
+        np.clip(along, -v_max, v_max, out=along)  # else |along| < v_max: a no-op
+    d = np.subtract(dist, reach, out=dx)
+    if dmin <= reach:
+        np.maximum(d, 0.0, out=d)
+    braking = bool(along.min() < 0)
+    if braking:  # moving away: brake to zero first (time and ground lost)
+        back = np.minimum(along, 0.0, out=dy)
+        np.divide(back, -a_max, out=tb)
+        back *= back
+        back /= 2 * a_max
+        d += back
+        np.maximum(along, 0.0, out=along)
+    u0 = along
+    u2 = np.multiply(u0, u0, out=dy)
+    d_ramp = np.subtract(v_max * v_max, u2, out=tl)
+    d_ramp /= 2 * a_max
+    # accelerate over min(d, d_ramp), cruise at v_max over the rest: one formula for
+    # both branches of time_to_reach (the ramp's end speed is v_max to rounding)
+    np.minimum(d, d_ramp, out=t)
+    d -= t
+    t *= 2 * a_max
+    t += u2
+    np.sqrt(t, out=t)
+    t -= u0
+    t /= a_max
+    d /= v_max  # d - min(d, d_ramp) >= 0
+    t += d
+    if braking:
+        t += tb
+    if dmin <= reach:
+        np.greater(dist, reach, out=short)
+        t *= short
+    return t if scratch else t.copy()
+
+
 def _exit_distance(bx: float, by: float, ux: float, uy: float, hx: float, hy: float) -> float:
     """Distance along the ray from (bx, by) in direction (ux, uy) to leave |x|<=hx, |y|<=hy."""
     d = math.inf

@@ -345,12 +345,11 @@ class MotionController:
         last = self._last
         v_now = np.hypot(last[:, 0], last[:, 1])
         d_eff = np.maximum(dist - v_now * LAG, 0.0)
-        if arrive_speed is None:
-            speed = np.minimum(np.sqrt(2 * self._brake * d_eff), POSITION_GAIN * dist)
-        else:
+        speed = np.minimum(np.sqrt(2 * self._brake * d_eff), POSITION_GAIN * dist)
+        if arrive_speed is not None:
             va = np.asarray(arrive_speed, dtype=float)
-            stop = np.minimum(np.sqrt(2 * self._brake * d_eff), POSITION_GAIN * dist)
-            speed = np.where(va > 0, np.sqrt(va * va + 2 * self._brake * d_eff), stop)
+            if (va > 0).any():  # else all stop
+                speed = np.where(va > 0, np.sqrt(va * va + 2 * self._brake * d_eff), speed)
         speed = np.minimum(speed, vmax) * inv
         wx, wy = dx * speed, dy * speed
 
@@ -459,3 +458,38 @@ def write_commands(
     commands.body_vel[sel, 1] = -s * v[:, 0] + c * v[:, 1]
     commands.body_vel[sel, 2] = v[:, 2]
     return commands
+
+
+def measure_command_time(calls: int = 1000, seed: int = 1) -> dict:
+    """Median ms of :meth:`MotionController.command` (and with :func:`write_commands`)
+    for 12 robots with episode-like options (every robot avoids the ball and both
+    defense areas, as in a free kick). A benchmark, not a test: timings depend on
+    the machine and its load."""
+    import statistics
+    import time
+
+    rng = np.random.default_rng(seed)
+    pose = np.c_[rng.uniform(-3, 3, (N_ROBOTS, 2)), rng.uniform(-3, 3, N_ROBOTS)]
+    vel = rng.normal(0.0, 1.0, (N_ROBOTS, 3))
+    snap = Snapshot(0.0, pose, vel, np.array([0.5, 0.5, 0.0215]), np.zeros(3))
+    plan = MotionPlan()
+    plan.target[:] = np.c_[rng.uniform(-3, 3, (N_ROBOTS, 2)), rng.uniform(-3, 3, N_ROBOTS)]
+    plan.avoid_ball[:] = True
+    plan.ball_clearance[:] = 0.6
+    plan.keep_out_defense[:] = KEEP_OUT_OWN | KEEP_OUT_OPPONENT
+    kw = plan.kwargs()
+    mc, cmd = MotionController(), Commands()
+    t_cmd, t_both = [], []
+    for _ in range(calls):
+        t0 = time.perf_counter()
+        v = mc.command(snap, plan.target, **kw)
+        t1 = time.perf_counter()
+        write_commands(cmd, snap, v)
+        t2 = time.perf_counter()
+        t_cmd.append(t1 - t0)
+        t_both.append(t2 - t0)
+    return {
+        "command_ms": 1e3 * statistics.median(t_cmd),
+        "command_and_write_ms": 1e3 * statistics.median(t_both),
+        "calls": calls,
+    }
