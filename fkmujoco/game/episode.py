@@ -49,9 +49,12 @@ PLACEMENT_JITTER = 0.05
 DEFENSE_LATENCY_FRAMES = (1, 4)
 """The defense sees the world this many frames late, drawn per episode (17-50 ms:
 vision, radio and decision latency of a real team)."""
-DEFENDER_BALL_CLEARANCE = 0.5 + 0.09 + 0.06
+DEFENDER_BALL_CLEARANCE = 0.5 + 0.09 + 0.11
 """m centre to ball kept by defenders before the kick: the rule's 0.5 m from the robot's
-body plus 6 cm of margin for braking and vision."""
+body plus 11 cm of margin for braking, vision latency and being jostled by other robots."""
+START_SEPARATION = 0.26
+"""m centre to centre between robots at the start (0.18 is touching): the referee's
+placement leaves room, and robots placed in contact would spring apart."""
 
 
 @dataclass
@@ -76,13 +79,28 @@ def _blue_start(
             blue[i - 6] = a.target
     defense.reset()
     blue[:, :2] += rng.normal(0.0, PLACEMENT_JITTER, size=(6, 2))
-    # keep the jitter legal: outside the 0.5 m circle (and the defense area for field robots)
-    d = blue[:, :2] - ball[:2]
-    r = np.hypot(d[:, 0], d[:, 1])
-    close = r < DEFENDER_BALL_CLEARANCE
-    blue[close, :2] = (
-        ball[:2] + d[close] * (DEFENDER_BALL_CLEARANCE / np.maximum(r[close], 1e-9))[:, None]
-    )
+    # a legal, collision-free start: outside the 0.5 m circle, apart from every robot
+    for _ in range(20):
+        moved = False
+        d = blue[:, :2] - ball[:2]
+        r = np.hypot(d[:, 0], d[:, 1])
+        close = r < DEFENDER_BALL_CLEARANCE
+        if close.any():
+            scale = DEFENDER_BALL_CLEARANCE / np.maximum(r[close], 1e-9)
+            blue[close, :2] = ball[:2] + d[close] * scale[:, None]
+            moved = True
+        everyone = np.r_[yellow[:, :2], blue[:, :2]]
+        for i in range(6):
+            gap = everyone - blue[i, :2]
+            dist = np.hypot(gap[:, 0], gap[:, 1])
+            dist[6 + i] = np.inf
+            j = int(np.argmin(dist))
+            if dist[j] < START_SEPARATION:
+                away = -gap[j] / max(dist[j], 1e-9)
+                blue[i, :2] += away * (START_SEPARATION - dist[j] + 1e-3)
+                moved = True
+        if not moved:
+            break
     return blue
 
 

@@ -66,8 +66,10 @@ EVENT_OF = {
     "timeout": "timeout",
     "violation": "violation",
 }
-KICK_MOVING_SPEED = 0.1
-"""m/s: a ball touched by the kicker and faster than this is kicked (vision noise is below)."""
+KICK_MOVING_SPEED = 0.5
+"""m/s: a ball touched by the kicker and faster than this is kicked. The rule itself is
+the 0.05 m of travel; this catches a kick one frame earlier, and it is high enough that
+the kicker nudging the ball while it settles it against the plate is not a kick."""
 POSSESSION_FRAMES = 6
 """Frames (0.1 s) of continuous control that make a defender's possession, not a deflection."""
 CONTROL_DISTANCE = ROBOT.radius + BALL.radius + 0.02
@@ -211,8 +213,12 @@ class RuleMonitor:
         self._max_travel = max(self._max_travel, float(np.hypot(*(bxy - self.spot))))
 
         if not self.kicked:
-            self._check_defender_distance(t, pose, bxy)
-            if self._detect_kick(snap, pose, contact, bxy):
+            kicked_now = self._detect_kick(snap, pose, contact, bxy)
+            if not kicked_now:
+                # the distance rule holds until the kick: in the frame the ball leaves,
+                # it may already have rolled toward a defender that has not moved
+                self._check_defender_distance(t, pose, bxy)
+            if kicked_now:
                 self.kicked, self.kick_time = True, t
                 self._event(t, "kick", f"ball kicked by yellow robot {self.kicker}", self.kicker)
                 self._last_toucher = self.kicker

@@ -59,7 +59,7 @@ DRIBBLE_IN_SPEED = 0.5
 """m/s: the dribbler holds the ball up to 0.5 m/s (physics study); faster pushes it away."""
 DRIBBLE_IN_OVERLAP = 0.01
 """m: the dribble-in target sits this far into the ball so the plate meets it for sure."""
-LINE_TOLERANCE = 0.025
+LINE_TOLERANCE = 0.01
 """m: sideways offset from the aim line beyond which the robot backs out and realigns."""
 HEADING_TOLERANCE_IN = math.radians(8.0)
 """rad: heading error up to which the robot may drive onto the ball."""

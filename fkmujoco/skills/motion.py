@@ -96,8 +96,9 @@ BALL_AVOID_RADIUS = ROBOT.radius + BALL.radius + 0.08
 8 cm of air between body and ball."""
 OWN_AREA_MARGIN = ROBOT.radius + 0.02
 """Robot centres stay this far outside their own defense area (whole body + 2 cm)."""
-OPPONENT_AREA_MARGIN = RULES.attacker_defense_area_margin + ROBOT.radius + 0.02
-"""Centres stay this far outside the opponent's area: the rule's 0.2 m + body + 2 cm."""
+OPPONENT_AREA_MARGIN = RULES.attacker_defense_area_margin + ROBOT.radius + 0.06
+"""Centres stay this far outside the opponent's area: the rule's 0.2 m + body + 6 cm
+(room for being jostled by a defender at the moment of the kick)."""
 FIELD_MARGIN = ROBOT.radius
 """Centres stay this far inside the field lines (the whole robot on the field)."""
 
