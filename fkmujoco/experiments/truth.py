@@ -190,9 +190,15 @@ def run_truth(
     conf = {**asdict(cfg), "plans": plans}
     conf.pop("record_dir")  # recording does not change the kicks
     if conf_path.exists():
+        # the number of kicks may grow (more repetitions of the same seeded kicks);
+        # anything else would mix two different studies in one table
         old = json.loads(conf_path.read_text())
-        if old != json.loads(json.dumps(conf)):
+        new = json.loads(json.dumps(conf))
+        old.pop("kicks_per_plan", None)
+        grown = new.pop("kicks_per_plan")
+        if old != new:
             raise UserError(f"{conf_path} was written with other options; use another --out")
+        conf["kicks_per_plan"] = grown
     conf_path.write_text(json.dumps(conf, indent=2) + "\n")
 
     table = out / "kicks.csv"

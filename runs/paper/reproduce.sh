@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# The whole study behind docs/reproduction.md. Every step is resumable: run the
+# script again after an interruption and it continues where it stopped.
+#   bash runs/paper/reproduce.sh            (about an hour on 2 cores at the sizes set in the configs)
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+F=.venv/bin/fkmujoco
+t0=$(date +%s)
+for d in time angle combined none; do
+  $F truth --config runs/paper/truth-$d.toml --no-progress
+done
+for d in time angle combined; do
+  $F learn --config runs/paper/learn-$d.toml > /dev/null
+done
+.venv/bin/python -m fkmujoco.experiments.reproduce --started "$t0"
