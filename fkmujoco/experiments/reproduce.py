@@ -1,0 +1,221 @@
+"""The last step of ``runs/paper/reproduce.sh``: learners on the true maps, the
+sensitivity studies, the early-stop check, the figures and ``summary.json``.
+
+The truth maps and the simulated GP-UCB runs are made by the ``truth`` and
+``learn`` commands before this step (see the script). Here every other
+learner runs on the surrogate source (Bernoulli draws from the true map of the
+defense, the same seeded draws for every policy), which is what makes a
+13-policy x 3-defense comparison affordable.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+from fkmujoco.learning.policies import POLICIES
+
+DEFENSES = ("time", "angle", "combined")
+TABLE_KICKS = (5, 10, 20, 40)
+SURROGATE_RUNS = 100
+KICKS = 40
+BETAS = (0.0, 0.5, 1.0, 2.0, 4.0)
+LENGTH_SCALES = (0.5, 1.0, 2.0)
+OTHER = {"time": "angle", "angle": "combined", "combined": "time"}
+"""Informative prior of a defense: the true map of another defense (a team's
+map from a previous opponent)."""
+
+
+def _learn(args: list[str]) -> dict:
+    """The learner's own command, in-process, returning its JSON result."""
+    import contextlib
+    import io
+
+    from fkmujoco.cli import main
+
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        code = main(["learn", *args, "--json"])
+    if code:
+        raise RuntimeError(f"fkmujoco learn {' '.join(args)} failed with {code}")
+    return json.loads(buf.getvalue())
+
+
+def _surrogate(
+    root: Path, defense: str, policy: str, extra: list[str], tag: str, runs: int = SURROGATE_RUNS
+) -> dict:
+    out = root / "surrogate" / defense / tag
+    done = out / "results.json"
+    if done.exists():
+        return json.loads(done.read_text())
+    return _learn(
+        [
+            "--truth", str(root / f"truth-{defense}" / "map.csv"),
+            "--policy", policy, "--runs", str(runs), "--kicks", str(KICKS),
+            "--seed", "11", "--out", str(out), *extra,
+        ]
+    )  # fmt: skip
+
+
+def _job(args: tuple) -> None:
+    root, runs, d, policy, extra, tag = args
+    _surrogate(Path(root), d, policy, extra, tag, runs)
+
+
+def _at(result: dict, key: str, k: int) -> tuple[float, float]:
+    return result[f"{key}_mean"][k - 1], result[f"{key}_ci95"][k - 1]
+
+
+def regret_table(rows: dict[str, dict[str, dict]]) -> str:
+    """Markdown: regret (mean +- 95% CI) of every learner per defense at kicks 5/10/20/40."""
+    head = "| learner | " + " | ".join(
+        f"{d} @{k}" for d in rows for k in TABLE_KICKS
+    )  # one column per (defense, kick)
+    lines = [head + " |", "|---" * (1 + len(rows) * len(TABLE_KICKS)) + "|"]
+    names = list(next(iter(rows.values())))
+    for name in names:
+        cells = []
+        for d in rows:
+            r = rows[d].get(name)
+            for k in TABLE_KICKS:
+                if r is None or r["regret_mean"][k - 1] is None:
+                    cells.append("")
+                else:
+                    m, c = _at(r, "regret", k)
+                    cells.append(f"{m:.3f} ± {c:.3f}")
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--root", default="runs/paper")
+    ap.add_argument("--started", type=float, default=None, help="unix time the study began")
+    ap.add_argument("--skip-early-stop", action="store_true")
+    ap.add_argument("--surrogate-runs", type=int, default=SURROGATE_RUNS)
+    a = ap.parse_args(argv)
+    root = Path(a.root)
+    t0 = time.time()
+    runs = a.surrogate_runs
+
+    def surrogate(d: str, policy: str, extra: list[str], tag: str) -> dict:
+        return _surrogate(root, d, policy, extra, tag, runs)
+
+    # every surrogate job up front, two at a time (one process each, no spawn per job)
+    jobs = []
+    for d in DEFENSES:
+        jobs += [(d, p, [], p) for p in POLICIES]
+        jobs += [(d, "gp-ucb", ["--beta", str(b)], f"beta-{b}") for b in BETAS]
+        jobs += [(d, "gp-ucb", ["--length-scale", str(x)], f"ls-{x}") for x in LENGTH_SCALES]
+        prior = ["--prior-map", str(root / f"truth-{OTHER[d]}" / "map.csv")]
+        jobs.append((d, "gp-ucb", prior, f"prior-{OTHER[d]}"))
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(2) as pool:
+        list(pool.map(_job, [(str(root), runs, *j) for j in jobs]))
+
+    from fkmujoco.experiments.figures import figure5, figure6, read_map
+
+    summary: dict = {"defenses": {}}
+    policies_by_defense: dict[str, dict[str, dict]] = {}
+    sensitivity: dict = {}
+    for d in DEFENSES:
+        truth = json.loads((root / f"truth-{d}" / "summary.json").read_text())
+        pol: dict[str, dict] = {}
+        sim = root / f"learn-{d}-gp-ucb" / "results.json"
+        if sim.exists():
+            pol["gp-ucb (sim)"] = json.loads(sim.read_text())
+        for p in POLICIES:
+            pol[p] = surrogate(d, p, [], p)
+        policies_by_defense[d] = pol
+        sens = {
+            "beta": {
+                str(b): surrogate(d, "gp-ucb", ["--beta", str(b)], f"beta-{b}") for b in BETAS
+            },
+            "length_scale": {
+                str(ls): surrogate(d, "gp-ucb", ["--length-scale", str(ls)], f"ls-{ls}")
+                for ls in LENGTH_SCALES
+            },
+            "prior": {
+                "constant 0.3": pol["gp-ucb"],
+                f"map of {OTHER[d]}": surrogate(
+                    d,
+                    "gp-ucb",
+                    ["--prior-map", str(root / f"truth-{OTHER[d]}" / "map.csv")],
+                    f"prior-{OTHER[d]}",
+                ),
+            },
+        }
+        sensitivity[d] = sens
+        summary["defenses"][d] = {
+            "policies": {
+                name: {
+                    "regret_mean": r["regret_mean"],
+                    "regret_ci95": r["regret_ci95"],
+                    "optimal_mean": r["optimal_mean"],
+                    "chosen_mean": r["chosen_mean"],
+                    "source": r.get("source"),
+                    "runs": r.get("runs"),
+                }
+                for name, r in pol.items()
+            },
+            "optimal_plan_share": truth["optimal_plan_share"],
+            "goal_rate_per_plan": truth["goal_rate_per_plan"],
+            "best_plan_goal_rate_mean": truth["best_plan_goal_rate_mean"],
+            "kicks": truth["kicks"],
+        }
+    # figures
+    img = root / "figures"
+    img.mkdir(exist_ok=True)
+    maps = {d: read_map(root / f"truth-{d}" / "map_fine.csv") for d in DEFENSES}
+    figure5(maps, img / "fig5_optimal_action.png")
+    sims = {
+        d: policies_by_defense[d].get("gp-ucb (sim)", policies_by_defense[d]["gp-ucb"])
+        for d in DEFENSES
+    }
+    figure6(sims, img / "fig6_online_learning.png", "GP-UCB, rewards from the simulation")
+    figure6(
+        {d: policies_by_defense[d]["gp-ucb"] for d in DEFENSES},
+        img / "fig6_surrogate.png",
+        f"GP-UCB, surrogate rewards, {runs} runs",
+    )
+    # tables
+    table = regret_table({d: {k: v for k, v in policies_by_defense[d].items()} for d in DEFENSES})
+    (root / "regret_table.md").write_text(table + "\n")
+    sens_rows = {}
+    for d in DEFENSES:
+        rows = {}
+        for kind, group in sensitivity[d].items():
+            for label, r in group.items():
+                rows[f"{kind} {label}"] = r
+        sens_rows[d] = rows
+    (root / "sensitivity_table.md").write_text(regret_table(sens_rows) + "\n")
+    # best plan differs between defenses
+    best = {d: np.argmax(read_map(root / f"truth-{d}" / "map.csv")[1], axis=1) for d in DEFENSES}
+    differ = {
+        f"{x}-{y}": float(np.mean(best[x] != best[y]))
+        for i, x in enumerate(DEFENSES)
+        for y in DEFENSES[i + 1 :]
+    }
+    summary["best_plan_differs"] = differ
+    if not a.skip_early_stop and not (root / "early_stop.json").exists():
+        from fkmujoco.experiments.early_stop import check_early_stop
+
+        es = check_early_stop(300)
+        (root / "early_stop.json").write_text(json.dumps(es, indent=1) + "\n")
+    if (root / "early_stop.json").exists():
+        es = json.loads((root / "early_stop.json").read_text())
+        summary["early_stop"] = {k: es[k] for k in ("episodes", "disagreements", "goals")}
+    summary["wall_seconds"] = time.time() - (a.started or t0)
+    (root / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
+    print(table)
+    print(f"wrote {root}/summary.json, regret_table.md, sensitivity_table.md, figures/")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
