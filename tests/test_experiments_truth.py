@@ -1,0 +1,92 @@
+"""The truth study: resumable without losing or repeating a kick; maps in the learner's format."""
+
+import csv
+
+import pytest
+
+from fkmujoco.errors import UserError
+from fkmujoco.experiments.truth import TruthConfig, read_kicks, run_truth
+from fkmujoco.learning.reward_map import load_reward_map
+
+PLANS = """
+schema = 1
+[[plan]]
+id = "fk1"
+name = "near post"
+description = "short runs"
+receivers = [
+  { setup = [2.5, 1.2], target = [3.4, 1.6] },
+  { setup = [2.4, 0.3], target = [3.2, 0.9] },
+  { setup = [2.0, -0.6], target = [2.7, 0.1] },
+  { setup = [1.8, 1.9], target = [2.6, 2.3] },
+]
+[[plan]]
+id = "fk5"
+name = "midfield charge"
+description = "spread at midfield, then charge"
+receivers = [
+  { setup = [0.3, 2.2], target = [3.0, 1.6] },
+  { setup = [0.0, 0.8], target = [3.1, 0.5] },
+  { setup = [0.0, -0.8], target = [3.1, -0.6] },
+  { setup = [0.3, -2.2], target = [3.0, -1.7] },
+]
+"""
+
+
+@pytest.fixture(scope="module")
+def cfg(tmp_path_factory):
+    plans = tmp_path_factory.mktemp("plans") / "two.toml"
+    plans.write_text(PLANS)
+    # 2 plans x 2 spots x 2 repetitions = 8 kicks
+    return TruthConfig(
+        defense="none",
+        kicks_per_plan=4,
+        grid_step=1.0,
+        x_range=(2.0, 3.0),
+        y_range=(2.0, 2.0),
+        plans_file=str(plans),
+    )
+
+
+@pytest.fixture(scope="module")
+def full(cfg, tmp_path_factory):
+    out = tmp_path_factory.mktemp("full")
+    summary = run_truth(cfg, out, workers=1, progress=False)
+    return out, summary
+
+
+def _keys(rows):
+    return sorted((r["plan"], r["x"], r["y"], r["rep"]) for r in rows)
+
+
+def test_interrupted_study_resumes_without_loss_or_repeat(cfg, full, tmp_path):
+    full, s_full = full
+    assert s_full["kicks"] == 8
+    # an interruption: the table lost its last three kicks and was cut mid-line
+    part = tmp_path / "part"
+    part.mkdir()
+    (part / "truth.json").write_text((full / "truth.json").read_text())
+    lines = (full / "kicks.csv").read_text().splitlines()
+    (part / "kicks.csv").write_text("\n".join(lines[:6]) + "\n" + lines[6][:20])
+    s = run_truth(cfg, part, workers=1, progress=False)
+    assert s["new_kicks"] == 3
+    rows = read_kicks(part / "kicks.csv")
+    assert _keys(rows) == _keys(read_kicks(full / "kicks.csv"))
+    assert len(set(_keys(rows))) == 8
+    assert (part / "map.csv").read_text() == (full / "map.csv").read_text()
+    # nothing left to do: a third run plays no kick
+    assert run_truth(cfg, part, workers=1, progress=False)["new_kicks"] == 0
+
+
+def test_map_is_a_reward_map(full):
+    out, _ = full
+    m = load_reward_map(out / "map.csv", check_spots=False)
+    assert list(m.plans) == ["fk1", "fk5"]
+    with open(out / "empirical.csv", newline="") as fh:
+        assert sum(int(r["kicks"]) for r in csv.DictReader(fh)) == 8
+
+
+def test_other_options_refuse_to_mix(cfg, full):
+    other = TruthConfig(**{**cfg.__dict__, "defense": "time"})
+    with pytest.raises(UserError, match="other options"):
+        run_truth(other, full[0], workers=1, progress=False)
