@@ -147,14 +147,21 @@ class ExperimentRecorder:
 
     # -- per kick ---------------------------------------------------------------------
     def log_kick(
-        self, k: int, run: int, spot: tuple[float, float], plan: str, reward: float, regret: float
+        self,
+        k: int,
+        run: int,
+        spot: tuple[float, float],
+        plan: str,
+        reward: float,
+        regret: float | None,
     ) -> None:
-        """One free kick of run ``run`` (kick ``k`` of that run)."""
+        """One free kick of run ``run`` (kick ``k`` of that run); ``regret`` is None
+        without a true map (learning from the simulator alone)."""
         rec = self._rec
         rec.set_time(L.KICK, sequence=int(k))
         x, y = float(spot[0]), float(spot[1])
         self._spots[run].append((x, y, plan, float(reward)))
-        self._cum_regret[run] += float(regret)
+        self._cum_regret[run] += float(regret or 0.0)
         self._rewards.append(float(reward))
         self._plan_counts[plan] += 1
         hist = self._spots[run]
@@ -177,13 +184,15 @@ class ExperimentRecorder:
             ),
         )
         rec.log(f"{L.REWARDS}/run{run}", rr.Scalars(float(reward)))
-        rec.log(f"{L.REGRET}/run{run}", rr.Scalars(float(regret)))
-        rec.log(f"{L.CUM_REGRET}/run{run}", rr.Scalars(self._cum_regret[run]))
+        if regret is not None:
+            rec.log(f"{L.REGRET}/run{run}", rr.Scalars(float(regret)))
+            rec.log(f"{L.CUM_REGRET}/run{run}", rr.Scalars(self._cum_regret[run]))
+        shown = "n/a" if regret is None else f"{regret:.3f}"
         rec.log(
             L.KICK_LOG,
             rr.TextLog(
                 f"run {run} kick {k}: {plan} at ({x:.2f}, {y:.2f}) "
-                f"reward {reward:g} regret {regret:.3f}",
+                f"reward {reward:g} regret {shown}",
                 level="INFO" if reward > 0 else "DEBUG",
             ),
         )
