@@ -16,11 +16,20 @@ def model():
     return mujoco.MjModel.from_xml_string(scene_xml())
 
 
-def test_committed_scene_matches_builder():
+def test_committed_scene_matches_builder(model):
     # models/ssl_field.xml is what `fkmujoco scene --out` writes; keep it in step
-    assert SCENE_XML.read_text() == scene_xml(), (
-        "regenerate: fkmujoco scene --out models/ssl_field.xml"
-    )
+    # (compared compiled, so that a PyMJCF formatting change does not matter)
+    saved = mujoco.MjModel.from_xml_path(str(SCENE_XML))
+    hint = "regenerate: fkmujoco scene --out models/ssl_field.xml"
+    for attr in ("nbody", "ngeom", "nsite", "nu", "nq", "nsensor", "npair"):
+        assert getattr(saved, attr) == getattr(model, attr), (attr, hint)
+    for attr in (
+        "geom_size", "geom_pos", "geom_friction", "geom_solref", "body_mass", "body_inertia",
+        "actuator_gainprm", "actuator_forcerange", "actuator_ctrlrange", "jnt_stiffness",
+        "pair_friction", "pair_solimp", "dof_damping",
+    ):  # fmt: skip
+        assert np.allclose(getattr(saved, attr), getattr(model, attr), atol=1e-6), (attr, hint)
+    assert saved.opt.timestep == pytest.approx(model.opt.timestep)
 
 
 def test_committed_scene_loads_from_path():
