@@ -76,7 +76,7 @@ def figure5(
     """``maps``: defense -> (points (N, 2), rbar (N, plans), plan ids)."""
     plt = _plt()
     n = len(maps)
-    fig, axes = plt.subplots(1, n, figsize=(4.6 * n, 3.9), squeeze=False)
+    fig, axes = plt.subplots(1, n, figsize=(4.6 * n, 4.3), squeeze=False)
     plans: Sequence[str] = ()
     for ax, (defense, (pts, vals, plans)) in zip(axes[0], maps.items(), strict=True):
         img, extent = optimal_action_image(pts, vals, plans, step)
@@ -97,10 +97,10 @@ def figure5(
         loc="lower center",
         ncol=len(plans),
         frameon=False,
-        bbox_to_anchor=(0.5, 0.0),
+        bbox_to_anchor=(0.5, -0.01),
     )
     fig.suptitle("Optimal free-kick plan by ball position (intensity = sqrt(expected reward))")
-    fig.tight_layout(rect=(0, 0.1, 1, 0.95))
+    fig.tight_layout(rect=(0, 0.12, 1, 0.95))
     path = Path(out)
     fig.savefig(path, dpi=120)
     plt.close(fig)
