@@ -142,7 +142,7 @@ def main(argv: list[str] | None = None) -> int:
             },
             "prior": {
                 "constant 0.3": pol["gp-ucb"],
-                f"map of {OTHER[d]}": surrogate(
+                "another defense's map": surrogate(
                     d,
                     "gp-ucb",
                     ["--prior-map", str(root / f"truth-{OTHER[d]}" / "map.csv")],
