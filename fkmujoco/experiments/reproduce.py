@@ -97,6 +97,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--started", type=float, default=None, help="unix time the study began")
     ap.add_argument("--skip-early-stop", action="store_true")
     ap.add_argument("--surrogate-runs", type=int, default=SURROGATE_RUNS)
+    ap.add_argument(
+        "--study-wall",
+        type=float,
+        default=None,
+        help="wall seconds of the whole study to report (when only the tables are rebuilt)",
+    )
     a = ap.parse_args(argv)
     root = Path(a.root)
     t0 = time.time()
@@ -128,9 +134,12 @@ def main(argv: list[str] | None = None) -> int:
         pol: dict[str, dict] = {}
         sim = root / f"learn-{d}-gp-ucb" / "results.json"
         if sim.exists():
-            pol["gp-ucb (sim)"] = json.loads(sim.read_text())
+            pol["gp-ucb"] = json.loads(sim.read_text())
         for p in POLICIES:
-            pol[p] = surrogate(d, p, [], p)
+            # the paper's learner is reported with simulated rewards under its own
+            # name; its surrogate twin is kept beside the other surrogate learners
+            name = f"{p} (surrogate)" if p in pol else p
+            pol[name] = surrogate(d, p, [], p)
         policies_by_defense[d] = pol
         sens = {
             "beta": {
@@ -141,7 +150,7 @@ def main(argv: list[str] | None = None) -> int:
                 for ls in LENGTH_SCALES
             },
             "prior": {
-                "constant 0.3": pol["gp-ucb"],
+                "constant 0.3": pol["gp-ucb (surrogate)" if sim.exists() else "gp-ucb"],
                 "another defense's map": surrogate(
                     d,
                     "gp-ucb",
@@ -173,13 +182,13 @@ def main(argv: list[str] | None = None) -> int:
     img.mkdir(exist_ok=True)
     maps = {d: read_map(root / f"truth-{d}" / "map_fine.csv") for d in DEFENSES}
     figure5(maps, img / "fig5_optimal_action.png")
-    sims = {
-        d: policies_by_defense[d].get("gp-ucb (sim)", policies_by_defense[d]["gp-ucb"])
-        for d in DEFENSES
-    }
+    sims = {d: policies_by_defense[d]["gp-ucb"] for d in DEFENSES}
     figure6(sims, img / "fig6_online_learning.png", "GP-UCB, rewards from the simulation")
     figure6(
-        {d: policies_by_defense[d]["gp-ucb"] for d in DEFENSES},
+        {
+            d: policies_by_defense[d].get("gp-ucb (surrogate)", policies_by_defense[d]["gp-ucb"])
+            for d in DEFENSES
+        },
         img / "fig6_surrogate.png",
         f"GP-UCB, surrogate rewards, {runs} runs",
     )
@@ -210,7 +219,9 @@ def main(argv: list[str] | None = None) -> int:
     if (root / "early_stop.json").exists():
         es = json.loads((root / "early_stop.json").read_text())
         summary["early_stop"] = {k: es[k] for k in ("episodes", "disagreements", "goals")}
-    summary["wall_seconds"] = time.time() - (a.started or t0)
+    summary["wall_seconds"] = (
+        a.study_wall if a.study_wall is not None else time.time() - (a.started or t0)
+    )
     (root / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
     print(table)
     print(f"wrote {root}/summary.json, regret_table.md, sensitivity_table.md, figures/")
