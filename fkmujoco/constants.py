@@ -81,11 +81,6 @@ class FieldGeometry:
     def half_width(self) -> float:
         return self.width / 2
 
-    @property
-    def defense_reach(self) -> float:
-        """How far the defense area reaches into the field from the goal line."""
-        return self.defense_radius if self.defense_area == "quarter_circles" else self.defense_depth
-
 
 FIELD_2015 = FieldGeometry(name="2015")
 """The paper's field (RoboCup 2015 rules, ssl-rules-legacy robocup2015-2)."""

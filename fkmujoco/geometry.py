@@ -30,12 +30,6 @@ def goal_center(field: FieldGeometry = FIELD_2015, side: int = 1) -> np.ndarray:
     return np.array([side * field.half_length, 0.0])
 
 
-def goal_posts(field: FieldGeometry = FIELD_2015, side: int = 1) -> tuple[np.ndarray, np.ndarray]:
-    """Inner faces of the (left, right) posts as seen from the field, y > 0 first."""
-    x = side * field.half_length
-    return np.array([x, field.goal_width / 2]), np.array([x, -field.goal_width / 2])
-
-
 def distance_to_defense_area(p: Point, field: FieldGeometry = FIELD_2015, side: int = 1) -> float:
     """Signed distance from ``p`` to the defense area of the goal at ``side``.
 
@@ -60,10 +54,6 @@ def distance_to_defense_area(p: Point, field: FieldGeometry = FIELD_2015, side: 
     qy = abs(y) - half_w
     outside = math.hypot(max(qx, 0.0), max(qy, 0.0))
     return outside if outside > 0 else max(qx, qy)
-
-
-def in_defense_area(p: Point, field: FieldGeometry = FIELD_2015, side: int = 1) -> bool:
-    return distance_to_defense_area(p, field, side) < 0.0
 
 
 def on_field(p: Point, field: FieldGeometry = FIELD_2015, margin: float = 0.0) -> bool:
@@ -337,19 +327,3 @@ def open_goal_angle_xy(
             if d > best:
                 best = d
     return best
-
-
-def open_goal_angles(
-    origins: np.ndarray,
-    obstacles: np.ndarray,
-    obstacle_radius: float,
-    field: FieldGeometry = FIELD_2015,
-    side: int = 1,
-) -> np.ndarray:
-    """:func:`open_goal_angle` for many origins (N, 2) against the same obstacles: (N,) rad."""
-    org = np.asarray(origins, dtype=float).reshape(-1, 2).tolist()
-    obs = np.asarray(obstacles, dtype=float).reshape(-1, 2).tolist()
-    return np.array(
-        [open_goal_angle_xy(ox, oy, obs, obstacle_radius, field, side) for ox, oy in org],
-        dtype=float,
-    )

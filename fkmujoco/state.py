@@ -12,16 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from fkmujoco.constants import N_ROBOTS, ROBOTS_PER_TEAM
-
-
-def team_slice(team: str) -> slice:
-    """Rows of the robot arrays that belong to ``team`` ("yellow" or "blue")."""
-    if team == "yellow":
-        return slice(0, ROBOTS_PER_TEAM)
-    if team == "blue":
-        return slice(ROBOTS_PER_TEAM, N_ROBOTS)
-    raise ValueError(f"unknown team {team!r} (yellow or blue)")
+from fkmujoco.constants import N_ROBOTS
 
 
 @dataclass
@@ -46,9 +37,6 @@ class Snapshot:
     def ball_xy(self) -> np.ndarray:
         return self.ball_pos[:2]
 
-    def team_xy(self, team: str) -> np.ndarray:
-        return self.robot_pose[team_slice(team), :2]
-
 
 @dataclass
 class Commands:
@@ -64,21 +52,6 @@ class Commands:
     body_vel: np.ndarray = field(default_factory=lambda: np.zeros((N_ROBOTS, 3)))
     kick_speed: np.ndarray = field(default_factory=lambda: np.zeros(N_ROBOTS))
     dribble: np.ndarray = field(default_factory=lambda: np.zeros(N_ROBOTS, dtype=bool))
-
-    @classmethod
-    def zeros(cls) -> Commands:
-        return cls()
-
-    def set_world_velocity(self, i: int, yaw: float, vx: float, vy: float, omega: float) -> None:
-        """Set robot ``i``'s velocity from a world-frame (vx, vy) at heading ``yaw``."""
-        c, s = np.cos(yaw), np.sin(yaw)
-        self.body_vel[i] = (c * vx + s * vy, -s * vx + c * vy, omega)
-
-
-def world_to_body(yaw: np.ndarray, vxy: np.ndarray) -> np.ndarray:
-    """Rotate world-frame (N, 2) velocities into robot frames at ``yaw`` (N,)."""
-    c, s = np.cos(yaw), np.sin(yaw)
-    return np.stack([c * vxy[:, 0] + s * vxy[:, 1], -s * vxy[:, 0] + c * vxy[:, 1]], axis=-1)
 
 
 @dataclass

@@ -32,7 +32,7 @@ def _drive(sim, frames=60):
 
 def test_same_commands_give_the_same_trajectory(sim):
     a = _drive(sim)
-    b = _drive(Simulator(seed=5))
+    b = _drive(Simulator())
     assert np.array_equal(a, b)
 
 

@@ -69,35 +69,14 @@ def bench_episodes(n: int) -> tuple[dict, object]:
 
 def bench_control() -> dict:
     """Per-frame cost (ms, median) of the control pieces an episode runs every frame."""
-    import numpy as np
-
-    from fkmujoco.constants import N_ROBOTS
     from fkmujoco.game.defenses import measure_assign_time
-    from fkmujoco.skills.motion import (
-        KEEP_OUT_OPPONENT,
-        KEEP_OUT_OWN,
-        MotionController,
-        write_commands,
-    )
-    from fkmujoco.state import Commands, Snapshot
+    from fkmujoco.game.receiver_choice import measure_choice_time
+    from fkmujoco.skills.motion import measure_command_time
 
-    rng = np.random.default_rng(1)
-    pose = np.c_[rng.uniform(-3, 3, (N_ROBOTS, 2)), rng.uniform(-3, 3, N_ROBOTS)]
-    snap = Snapshot(0.0, pose, np.zeros((N_ROBOTS, 3)), np.array([0.5, 0.5, 0.02]), np.zeros(3))
-    tgt = np.c_[rng.uniform(-3, 3, (N_ROBOTS, 2)), rng.uniform(-3, 3, N_ROBOTS)]
-    kw = dict(
-        avoid_ball=np.ones(N_ROBOTS, bool),
-        ball_clearance=np.full(N_ROBOTS, 0.6),
-        keep_out_defense=np.full(N_ROBOTS, KEEP_OUT_OWN | KEEP_OUT_OPPONENT),
-    )
-    mc, cmd, times = MotionController(), Commands(), []
-    for _ in range(500):
-        t0 = time.perf_counter()
-        write_commands(cmd, snap, mc.command(snap, tgt, **kw))
-        times.append(time.perf_counter() - t0)
     return {
-        "motion_ms": 1e3 * statistics.median(times),
+        "motion_ms": measure_command_time(calls=500)["command_and_write_ms"],
         "defense_assign_ms": measure_assign_time(calls=200),
+        "receiver_choice_ms": measure_choice_time(calls=50),
     }
 
 
@@ -137,7 +116,8 @@ def run(args: argparse.Namespace) -> int:
             )
             print(
                 f"per-frame control:            motion (12 robots) {c['motion_ms']:.3f} ms; "
-                f"defense assign before/after kick: {per} ms"
+                f"defense assign before/after kick: {per} ms; pass choice "
+                f"{c['receiver_choice_ms']['choose_receiver_ms']:.2f} ms (4 Hz while waiting)"
             )
     if "learner" in parts:
         from fkmujoco.learning.latency import measure_decision_latency

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import importlib
 import json
 import math
 import sys
@@ -298,13 +297,10 @@ def _make_source(o: dict[str, Any], sim_kw: dict[str, Any]):
         return None
     if not o["defense"]:
         raise UserError("--source sim needs --defense D")
-    try:
-        mod = importlib.import_module("fkmujoco.experiments.sim_source")
-    except ModuleNotFoundError as exc:
-        if exc.name not in ("fkmujoco.experiments", "fkmujoco.experiments.sim_source"):
-            raise
-        raise UserError("--source sim needs the simulator, not available yet") from None
-    return mod.make_sim_source(o["defense"], o["seed"], **sim_kw)
+    # imported here: the surrogate path (and the learner) never loads MuJoCo
+    from fkmujoco.experiments.sim_source import make_sim_source
+
+    return make_sim_source(o["defense"], o["seed"], **sim_kw)
 
 
 def build(o: dict[str, Any], sim_kw: dict[str, Any] | None = None) -> dict[str, Any]:

@@ -483,10 +483,6 @@ class Defense:
         )
 
 
-def _dist(p: np.ndarray, q: np.ndarray) -> float:
-    return float(math.hypot(float(p[0]) - float(q[0]), float(p[1]) - float(q[1])))
-
-
 def make_defense(
     name: str,
     field: FieldGeometry = FIELD_2015,

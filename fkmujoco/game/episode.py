@@ -141,7 +141,7 @@ def run_episode(
     if vision_noise < 0 or not math.isfinite(vision_noise):
         raise UserError(f"vision noise {vision_noise!r} must be a finite number >= 0")
     rng = np.random.default_rng(seed)
-    sim = sim or Simulator(seed=seed)
+    sim = sim or Simulator()
     concrete = plan.for_ball(np.array([bx, by]), field)
     attack = FreeKickAttack(concrete, rng, field, settle_time=SETTLE_TIME)
     dfn = make_defense(defense)
@@ -193,14 +193,14 @@ def run_episode(
                 mplan.arrive_speed[i] = 0.5
         # attack
         events += attack.update(view, mplan, cmd)
-        labels = decision.labels()
-        labels[0] = "kicker"
-        if attack.committed is not None:
-            labels[attack.committed.robot] = "receiver"
-        labels[GOALIE] = "goalie"
-        if labels != last_roles:
-            last_roles = labels
-        if record:
+        if record:  # role labels only feed the recording
+            labels = decision.labels()
+            labels[0] = "kicker"
+            if attack.committed is not None:
+                labels[attack.committed.robot] = "receiver"
+            labels[GOALIE] = "goalie"
+            if labels != last_roles:
+                last_roles = labels
             roles.append(last_roles)
         vel = motion.command(view, mplan.target, **mplan.kwargs())
         write_commands(cmd, view, vel)
@@ -209,7 +209,8 @@ def run_episode(
         t = snap.t - t_start
         stopped = monitor.done and monitor.rule_stop and monitor.outcome != "goal"
         if (
-            goal_any_time is None
+            not early_stop
+            and goal_any_time is None
             and monitor.kicked
             and not stopped
             and _ball_in_goal(snap.ball_pos, field)

@@ -256,10 +256,6 @@ def load_plans(path: str | Path | None = None, field: FieldGeometry = FIELD_2015
     return parse_plans(data, source, field)
 
 
-def plans_by_id(plans: list[Plan]) -> dict[str, Plan]:
-    return {p.id: p for p in plans}
-
-
 def get_plan(plans: list[Plan], plan_id: str) -> Plan:
     """The plan named ``plan_id``; UserError naming the choices otherwise."""
     for p in plans:

@@ -16,7 +16,7 @@ from concurrent.futures import ProcessPoolExecutor
 import mujoco
 import numpy as np
 
-from fkmujoco.constants import CONTROL_DT, N_ROBOTS
+from fkmujoco.constants import CONTROL_DT, N_ROBOTS, PHYSICS_SUBSTEPS
 from fkmujoco.physics.simulator import Simulator
 from fkmujoco.state import Commands
 
@@ -24,7 +24,7 @@ WAYPOINT_SPEED = 2.0
 """m/s: robots cruise between waypoints at a typical game speed."""
 
 
-def _start(sim: Simulator, rng: np.random.Generator) -> None:
+def _start(sim: Simulator) -> None:
     pose = np.zeros((N_ROBOTS, 3))
     pose[:, 0] = np.linspace(-3.5, 3.5, N_ROBOTS)
     pose[:, 1] = np.where(np.arange(N_ROBOTS) % 2 == 0, -1.5, 1.5)
@@ -60,9 +60,9 @@ def run_controlled(seconds: float, seed: int = 0, record: bool = False):
     With ``record`` also returns the start state and every frame's actuator
     controls, so that :func:`run_raw` can replay exactly the same motion.
     """
-    sim = Simulator(seed=seed)
+    sim = Simulator()
     rng = np.random.default_rng(seed)
-    _start(sim, rng)
+    _start(sim)
     m, d = sim.model, sim.data
     kind = mujoco.mjtState.mjSTATE_FULLPHYSICS
     start = np.empty(mujoco.mj_stateSize(m, kind))
@@ -82,9 +82,9 @@ def run_controlled(seconds: float, seed: int = 0, record: bool = False):
     return (wall, start, ctrls) if record else wall
 
 
-def run_raw(start: np.ndarray, ctrls: np.ndarray, seed: int = 0) -> float:
+def run_raw(start: np.ndarray, ctrls: np.ndarray) -> float:
     """Wall seconds per simulated second of bare mj_step replaying recorded controls."""
-    sim = Simulator(seed=seed)
+    sim = Simulator()
     m, d = sim.model, sim.data
     mujoco.mj_setState(m, d, start, mujoco.mjtState.mjSTATE_FULLPHYSICS)
     n = sim.substeps
@@ -106,7 +106,7 @@ def bench_physics(seconds: float = 5.0, repeats: int = 5, workers: int | None = 
     for r in range(repeats):
         wall, start, ctrls = run_controlled(seconds, seed=r, record=True)
         ctl.append(wall)
-        raw.append(run_raw(start, ctrls, seed=r))
+        raw.append(run_raw(start, ctrls))
     raw_m, ctl_m = statistics.median(raw), statistics.median(ctl)
     n = workers or os.cpu_count() or 1
     with ProcessPoolExecutor(n) as pool:
@@ -120,7 +120,7 @@ def bench_physics(seconds: float = 5.0, repeats: int = 5, workers: int | None = 
         "raw_physics_rtf_one_core": 1.0 / raw_m,
         "controlled_rtf_one_core": 1.0 / ctl_m,
         "control_overhead": ctl_m / raw_m - 1.0,
-        "us_per_physics_step": raw_m / (1.0 / CONTROL_DT * Simulator().substeps) * 1e6,
+        "us_per_physics_step": raw_m / (PHYSICS_SUBSTEPS / CONTROL_DT) * 1e6,
         "workers": n,
         "controlled_rtf_all_cores": n * repeats * seconds / wall,
         "controlled_rtf_per_worker_median": 1.0 / statistics.median(per),

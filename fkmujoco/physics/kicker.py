@@ -19,6 +19,8 @@ class KickerModel:
     calibration: KickerCalibration
     timestep: float
     ball_mass: float
+    hold_distance: float
+    """Robot centre to ball centre with the ball resting against the plate."""
     mouth_min: float
     mouth_max: float
     mouth_half_width: float
@@ -30,6 +32,7 @@ class KickerModel:
             calibration=KICKER,
             timestep=timestep,
             ball_mass=options.ball.mass,
+            hold_distance=rest,
             mouth_min=rest - _MOUTH_SLACK_BACK,
             mouth_max=rest + _MOUTH_SLACK_FRONT,
             mouth_half_width=options.robot.mouth_half_width - 0.005,

@@ -49,7 +49,6 @@ class _Index:
 
     pose_qpos: np.ndarray  # (12, 3) x, y, yaw
     pose_qvel: np.ndarray  # (12, 3)
-    kicker_qpos: np.ndarray  # (12,)
     wheel_ctrl: np.ndarray  # (12, 4)
     kicker_ctrl: np.ndarray  # (12,)
     dribbler_ctrl: np.ndarray  # (12,)
@@ -73,7 +72,6 @@ class _Index:
         return cls(
             pose_qpos=np.array([[jq(f"{n}/{j}") for j in ("x", "y", "yaw")] for n in names]),
             pose_qvel=np.array([[jv(f"{n}/{j}") for j in ("x", "y", "yaw")] for n in names]),
-            kicker_qpos=np.array([jq(f"{n}/kicker") for n in names]),
             wheel_ctrl=np.array(
                 [[m.actuator(f"{n}/wheel{k}").id for k in range(1, 5)] for n in names]
             ),
@@ -91,9 +89,11 @@ class Simulator:
     ``step(commands)`` runs ``substeps`` physics steps and returns a
     :class:`Snapshot`. Touches of the ball by each robot are collected at
     every substep (the rules need them: a 2 ms rebound falls between frames).
+    The physics is deterministic: the same placement and commands give the
+    same states; an episode's randomness lives in its own seeded generator.
     """
 
-    def __init__(self, options: SceneOptions | None = None, seed: int = 0):
+    def __init__(self, options: SceneOptions | None = None):
         self.options = options or SceneOptions()
         self.model = compiled_model(self.options)
         self.data = mujoco.MjData(self.model)
@@ -101,7 +101,6 @@ class Simulator:
         self.substeps = max(1, round(CONTROL_DT / self.model.opt.timestep))
         self.kicker = KickerModel.for_options(self.options, self.model.opt.timestep)
         self.firmware = WheelFirmware(self.options.robot, N_ROBOTS)
-        self.rng = np.random.default_rng(seed)
         self._last_kick = np.full(N_ROBOTS, -np.inf)
         self._touch = np.zeros(N_ROBOTS, dtype=bool)
         a = self.idx.touch_sensor

@@ -63,11 +63,6 @@ def parked_pose() -> np.ndarray:
     return pose
 
 
-def _mouth_xy(s: Snapshot, robot: int, rest: float) -> np.ndarray:
-    x, y, yaw = s.robot_pose[robot]
-    return np.array([x + rest * math.cos(yaw), y + rest * math.sin(yaw)])
-
-
 def _ball_local(s: Snapshot, robot: int) -> np.ndarray:
     x, y, yaw = s.robot_pose[robot]
     d = s.ball_pos[:2] - (x, y)
@@ -77,7 +72,7 @@ def _ball_local(s: Snapshot, robot: int) -> np.ndarray:
 
 def hold_distance(sim: Simulator) -> float:
     """Robot centre to ball centre when the ball rests against the kicker plate."""
-    return sim.kicker.mouth_min + 0.004
+    return sim.kicker.hold_distance
 
 
 # --------------------------------------------------------------------------

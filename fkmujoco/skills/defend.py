@@ -21,7 +21,7 @@ import numpy as np
 
 from fkmujoco.constants import BALL, FIELD_2015, ROBOT, RULES, FieldGeometry, Rules
 from fkmujoco.geometry import distance_to_defense_area, open_goal_intervals_xy
-from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL, STOPPED_SPEED, BallModel
+from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL, BallModel
 from fkmujoco.skills.intercept import ROBOT_MAX_ACCEL, ROBOT_MAX_SPEED, intercept
 
 BALL_DISTANCE_MARGIN = 0.05
@@ -84,18 +84,6 @@ def _push_out_xy(
             gx, gy = -side, 0.0
         x, y = x + gx * (clearance - d), y + gy * (clearance - d)
     return x, y
-
-
-def _push_out_of_defense_area(
-    p: np.ndarray, field: FieldGeometry, side: int, clearance: float
-) -> np.ndarray:
-    """Move ``p`` along the distance gradient until it is ``clearance`` outside."""
-    return np.array(_push_out_xy(float(p[0]), float(p[1]), field, side, clearance))
-
-
-def clamp_to_field(p: np.ndarray, field: FieldGeometry = FIELD_2015) -> np.ndarray:
-    hx, hy = field.half_length - FIELD_MARGIN, field.half_width - FIELD_MARGIN
-    return np.array([min(max(float(p[0]), -hx), hx), min(max(float(p[1]), -hy), hy)])
 
 
 def legalize_xy(
@@ -166,10 +154,6 @@ def legalize(
 def _face_xy(x: float, y: float, lx: float, ly: float) -> float:
     dx, dy = lx - x, ly - y
     return math.atan2(dy, dx) if math.hypot(dx, dy) > 1e-9 else 0.0
-
-
-def _pose(p: np.ndarray, look_at: np.ndarray) -> np.ndarray:
-    return np.array([p[0], p[1], _face(p, look_at)])
 
 
 Pose = tuple[float, float, float]
@@ -498,7 +482,3 @@ def formation_target(
 @functools.lru_cache(maxsize=8)
 def _formation_ys(field: FieldGeometry) -> tuple[float, ...]:
     return tuple(np.linspace(-field.half_width + 1.0, field.half_width - 1.0, 5).tolist())
-
-
-def ball_is_moving(ball_vel: np.ndarray) -> bool:
-    return float(np.hypot(*np.asarray(ball_vel, dtype=float)[:2])) > STOPPED_SPEED

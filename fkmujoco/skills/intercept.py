@@ -417,18 +417,3 @@ def intercept(
     if len(times) == 1:  # ball at rest: go to it
         return Intercept(np.array([px[0], py[0]]), float(t_robot[0]), True, 0.0)
     return Intercept(np.array([px[-1], py[-1]]), float(t_robot[-1]), False, float(times[-1]))
-
-
-def reach_margin(
-    robot_xy: np.ndarray,
-    robot_vel: np.ndarray,
-    path_pts: np.ndarray,
-    path_times: np.ndarray,
-    v_max: float = ROBOT_MAX_SPEED,
-    a_max: float = ROBOT_MAX_ACCEL,
-    reach: float = BALL_REACH,
-    delay: float = 0.0,
-) -> float:
-    """min over the path of (robot time - ball time): below 0 the robot gets there first."""
-    t_robot = time_to_reach(robot_xy, robot_vel, path_pts, v_max, a_max, reach) + delay
-    return float(np.min(t_robot - path_times))
