@@ -1,10 +1,11 @@
 """Field geometry shared by physics, skills, defenses, rules and the learner.
 
-Pure numpy, no MuJoCo: the learner validates spots with it, the rules code
-tests defense areas with it, skills and defenses compute open goal angles
-with it. All points are (x, y) in the field frame of :mod:`fkmujoco.constants`;
-the goal attacked by the kicking team is at ``x = +field.half_length``
-(``side=+1``); ``side=-1`` is the other goal.
+Numpy (and one compiled open-goal kernel), no MuJoCo: the learner validates
+spots with it, the rules code tests defense areas with it, skills, defenses
+and the receiver choice compute open goal angles with it. All points are
+(x, y) in the field frame of :mod:`fkmujoco.constants`; the goal attacked by
+the kicking team is at ``x = +field.half_length`` (``side=+1``); ``side=-1``
+is the other goal.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
+from numba import njit
 
 from fkmujoco.constants import FIELD_2015, RULES, FieldGeometry, Rules
 
@@ -117,13 +119,112 @@ def forward_left_grid(
     return pts[np.array(keep, dtype=bool)]
 
 
-def _angle(v: np.ndarray) -> float:
-    return math.atan2(float(v[1]), float(v[0]))
+@njit(cache=True)
+def _interval_ends(
+    ox: float, oy: float, cx: float, cy: float, r: float, gx: float
+) -> tuple[float, float]:
+    """Goal-line ends (low, high) of the shadow of the disc (cx, cy, r) seen from (ox, oy)."""
+    dx, dy = cx - ox, cy - oy
+    dist = math.hypot(dx, dy)
+    centre = math.atan2(dy, dx)
+    half_ang = math.asin(min(1.0, r / dist))
+    a = centre - half_ang
+    c_a = math.cos(a)
+    t = (gx - ox) / c_a if abs(c_a) > 1e-12 else -1.0
+    y1 = oy + t * math.sin(a) if t > 0 else math.copysign(1e9, math.sin(a))
+    a = centre + half_ang
+    c_a = math.cos(a)
+    t = (gx - ox) / c_a if abs(c_a) > 1e-12 else -1.0
+    y2 = oy + t * math.sin(a) if t > 0 else math.copysign(1e9, math.sin(a))
+    return (y1, y2) if y1 <= y2 else (y2, y1)
+
+
+@njit(cache=True)
+def _free_intervals(
+    ox: float, oy: float, obs: np.ndarray, r: float, gx: float, half: float, side: int
+) -> tuple[np.ndarray, int]:
+    """Open goal-line intervals from (ox, oy) as rows of a (N + 1, 2) array, and their count.
+
+    Gaps between shadows sorted by their low end, left to right, unfiltered.
+    The one implementation behind every open-goal query (compiled: defenses ask
+    it for every opponent at every frame, the receiver choice for hundreds of
+    candidate points).
+    """
+    free = np.empty((obs.shape[0] + 1, 2))
+    if side * (gx - ox) <= 1e-6:
+        return free, 0
+    lo = np.empty(obs.shape[0])
+    hi = np.empty(obs.shape[0])
+    n = 0
+    for k in range(obs.shape[0]):
+        cx, cy = obs[k, 0], obs[k, 1]
+        dx = cx - ox
+        if math.hypot(dx, cy - oy) <= r:
+            return free, 0  # origin is inside an obstacle's shadow disc
+        if side * dx <= 0 or side * (gx - cx) < -r:
+            continue  # behind the origin or behind the goal line
+        a, b = _interval_ends(ox, oy, cx, cy, r, gx)
+        # insertion sort by (low, high): at most a dozen shadows
+        j = n
+        while j > 0 and (lo[j - 1] > a or (lo[j - 1] == a and hi[j - 1] > b)):
+            lo[j], hi[j] = lo[j - 1], hi[j - 1]
+            j -= 1
+        lo[j], hi[j] = a, b
+        n += 1
+    m = 0
+    cur = -half
+    for k in range(n):
+        if hi[k] <= cur:
+            continue
+        if lo[k] > cur:
+            free[m, 0], free[m, 1] = cur, min(lo[k], half)
+            m += 1
+        cur = max(cur, hi[k])
+        if cur >= half:
+            break
+    if cur < half:
+        free[m, 0], free[m, 1] = cur, half
+        m += 1
+    return free, m
+
+
+@njit(cache=True)
+def _widest_angle(
+    ox: float, oy: float, obs: np.ndarray, r: float, gx: float, half: float, side: int
+) -> float:
+    """Widest angle an open interval subtends at (ox, oy); 0 if none."""
+    free, m = _free_intervals(ox, oy, obs, r, gx, half, side)
+    dx = gx - ox
+    best = 0.0
+    for k in range(m):
+        lo, hi = free[k, 0], free[k, 1]
+        if hi - lo > 1e-6:
+            d = abs(math.atan2(hi - oy, dx) - math.atan2(lo - oy, dx))
+            d = min(d, 2 * math.pi - d)
+            best = max(best, d)
+    return best
+
+
+@njit(cache=True)
+def _widest_angles(
+    px: np.ndarray, py: np.ndarray, obs: np.ndarray, r: float, gx: float, half: float, side: int
+) -> np.ndarray:
+    out = np.empty(px.shape[0])
+    for i in range(px.shape[0]):
+        out[i] = _widest_angle(px[i], py[i], obs, r, gx, half, side)
+    return out
+
+
+def _obstacle_array(obstacles: np.ndarray | Sequence[Sequence[float]]) -> np.ndarray:
+    obs = np.asarray(obstacles, dtype=float)
+    if obs.ndim != 2 or obs.shape[1] != 2:
+        obs = obs.reshape(-1, 2)
+    return obs
 
 
 def open_goal_intervals(
     origin: Point,
-    obstacles: np.ndarray,
+    obstacles: np.ndarray | Sequence[Sequence[float]],
     obstacle_radius: float,
     field: FieldGeometry = FIELD_2015,
     side: int = 1,
@@ -138,192 +239,66 @@ def open_goal_intervals(
     as an aim point (interval midpoint) and as an angle (see
     :func:`open_goal_angle`).
     """
-    o = np.asarray(origin, dtype=float)[:2]
-    gx = side * field.half_length
-    half = field.goal_width / 2 - ball_radius
-    depth = side * (gx - o[0])
-    if depth <= 1e-6:
-        return []
-    shadows: list[tuple[float, float]] = []
-    obs = np.asarray(obstacles, dtype=float).reshape(-1, 2)
-    r = obstacle_radius + ball_radius
-    for c in obs:
-        d = c - o
-        along = side * d[0]
-        dist = float(np.hypot(*d))
-        if along <= 0 or side * (gx - c[0]) < -r or dist <= r:
-            if dist <= r:
-                return []  # origin is inside an obstacle's shadow disc
-            continue
-        centre = _angle(d)
-        half_ang = math.asin(min(1.0, r / dist))
-        ys = []
-        for a in (centre - half_ang, centre + half_ang):
-            c_a = math.cos(a)
-            t = (gx - o[0]) / c_a if abs(c_a) > 1e-12 else -1.0
-            ys.append(o[1] + t * math.sin(a) if t > 0 else math.copysign(1e9, math.sin(a)))
-        lo, hi = min(ys), max(ys)
-        shadows.append((lo, hi))
-    shadows.sort()
-    free: list[tuple[float, float]] = []
-    cur = -half
-    for lo, hi in shadows:
-        if hi <= cur:
-            continue
-        if lo > cur:
-            free.append((cur, min(lo, half)))
-        cur = max(cur, hi)
-        if cur >= half:
-            break
-    if cur < half:
-        free.append((cur, half))
-    free = [(a, b) for a, b in free if b - a > 1e-6]
-    free.sort(key=lambda ab: ab[1] - ab[0], reverse=True)
-    return free
+    free, m = _free_intervals(
+        float(origin[0]),
+        float(origin[1]),
+        _obstacle_array(obstacles),
+        obstacle_radius + ball_radius,
+        side * field.half_length,
+        field.goal_width / 2 - ball_radius,
+        side,
+    )
+    iv = [(a, b) for a, b in free[:m].tolist() if b - a > 1e-6]
+    iv.sort(key=lambda ab: ab[1] - ab[0], reverse=True)
+    return iv
 
 
 def interval_angle(
     origin: Point, interval: tuple[float, float], field: FieldGeometry = FIELD_2015, side: int = 1
 ) -> float:
     """Angle (rad) that a goal-line interval subtends at ``origin``."""
-    o = np.asarray(origin, dtype=float)[:2]
-    gx = side * field.half_length
-    a = _angle(np.array([gx, interval[0]]) - o)
-    b = _angle(np.array([gx, interval[1]]) - o)
-    d = abs(b - a)
+    ox, oy = float(origin[0]), float(origin[1])
+    dx = side * field.half_length - ox
+    d = abs(math.atan2(interval[1] - oy, dx) - math.atan2(interval[0] - oy, dx))
     return min(d, 2 * math.pi - d)
 
 
 def open_goal_angle(
     origin: Point,
-    obstacles: np.ndarray,
+    obstacles: np.ndarray | Sequence[Sequence[float]],
     obstacle_radius: float,
     field: FieldGeometry = FIELD_2015,
     side: int = 1,
+    ball_radius: float = 0.0215,
 ) -> float:
     """Widest open angle on the goal from ``origin`` (rad); 0 if none."""
-    iv = open_goal_intervals(origin, obstacles, obstacle_radius, field, side)
-    return max((interval_angle(origin, i, field, side) for i in iv), default=0.0)
+    return _widest_angle(
+        float(origin[0]),
+        float(origin[1]),
+        _obstacle_array(obstacles),
+        obstacle_radius + ball_radius,
+        side * field.half_length,
+        field.goal_width / 2 - ball_radius,
+        side,
+    )
 
 
-# ----------------------------------------------------------------------
-# fast paths (plain floats; same arithmetic as the functions above)
-# ----------------------------------------------------------------------
-def _free_intervals_xy(
-    ox: float,
-    oy: float,
-    obstacles: Sequence[Sequence[float]],
-    r: float,
-    gx: float,
-    half: float,
-    side: int,
-    _hypot=math.hypot,
-    _atan2=math.atan2,
-    _asin=math.asin,
-    _cos=math.cos,
-    _sin=math.sin,
-    _copysign=math.copysign,
-) -> list[tuple[float, float]]:
-    """Open goal-line intervals, unsorted and unfiltered (see open_goal_intervals)."""
-    dxg = gx - ox
-    shadows = []
-    for c in obstacles:
-        cx, cy = c[0], c[1]
-        dx, dy = cx - ox, cy - oy
-        dist = _hypot(dx, dy)
-        if dist <= r:
-            return []  # origin is inside an obstacle's shadow disc
-        if side * dx <= 0 or side * (gx - cx) < -r:
-            continue
-        centre = _atan2(dy, dx)
-        half_ang = _asin(min(1.0, r / dist))
-        a = centre - half_ang
-        c_a = _cos(a)
-        t = dxg / c_a if abs(c_a) > 1e-12 else -1.0
-        y1 = oy + t * _sin(a) if t > 0 else _copysign(1e9, _sin(a))
-        a = centre + half_ang
-        c_a = _cos(a)
-        t = dxg / c_a if abs(c_a) > 1e-12 else -1.0
-        y2 = oy + t * _sin(a) if t > 0 else _copysign(1e9, _sin(a))
-        shadows.append((y1, y2) if y1 <= y2 else (y2, y1))
-    shadows.sort()
-    free = []
-    cur = -half
-    for lo, hi in shadows:
-        if hi <= cur:
-            continue
-        if lo > cur:
-            free.append((cur, lo if lo < half else half))
-        if hi > cur:
-            cur = hi
-        if cur >= half:
-            break
-    if cur < half:
-        free.append((cur, half))
-    return free
-
-
-def open_goal_intervals_xy(
-    ox: float,
-    oy: float,
-    obstacles: Sequence[Sequence[float]],
+def open_goal_angles(
+    px: np.ndarray,
+    py: np.ndarray,
+    obstacles: np.ndarray | Sequence[Sequence[float]],
     obstacle_radius: float,
     field: FieldGeometry = FIELD_2015,
     side: int = 1,
     ball_radius: float = 0.0215,
-) -> list[tuple[float, float]]:
-    """:func:`open_goal_intervals` for an origin given as floats and obstacles as (x, y) pairs.
-
-    Same arithmetic in Python floats (no small numpy arrays), about 10x faster;
-    the answer agrees to rounding.
-    """
-    gx = side * field.half_length
-    if side * (gx - ox) <= 1e-6:
-        return []
-    free = _free_intervals_xy(
-        ox,
-        oy,
-        obstacles,
+) -> np.ndarray:
+    """:func:`open_goal_angle` for many origins (x and y arrays) in one call."""
+    return _widest_angles(
+        np.ascontiguousarray(px, dtype=float),
+        np.ascontiguousarray(py, dtype=float),
+        _obstacle_array(obstacles),
         obstacle_radius + ball_radius,
-        gx,
+        side * field.half_length,
         field.goal_width / 2 - ball_radius,
         side,
     )
-    free = [(a, b) for a, b in free if b - a > 1e-6]
-    free.sort(key=lambda ab: ab[1] - ab[0], reverse=True)
-    return free
-
-
-def open_goal_angle_xy(
-    ox: float,
-    oy: float,
-    obstacles: Sequence[Sequence[float]],
-    obstacle_radius: float,
-    field: FieldGeometry = FIELD_2015,
-    side: int = 1,
-    ball_radius: float = 0.0215,
-) -> float:
-    """:func:`open_goal_angle` for an origin given as floats and obstacles as (x, y) pairs."""
-    gx = side * field.half_length
-    dx = gx - ox
-    if side * dx <= 1e-6:
-        return 0.0
-    best = 0.0
-    atan2, two_pi = math.atan2, 2 * math.pi
-    free = _free_intervals_xy(
-        ox,
-        oy,
-        obstacles,
-        obstacle_radius + ball_radius,
-        gx,
-        field.goal_width / 2 - ball_radius,
-        side,
-    )
-    for lo, hi in free:
-        if hi - lo > 1e-6:
-            d = abs(atan2(hi - oy, dx) - atan2(lo - oy, dx))
-            if two_pi - d < d:
-                d = two_pi - d
-            if d > best:
-                best = d
-    return best

@@ -55,7 +55,7 @@ from fkmujoco.constants import (
     Rules,
 )
 from fkmujoco.errors import UserError
-from fkmujoco.geometry import goal_center, open_goal_angle, open_goal_angle_xy
+from fkmujoco.geometry import goal_center, open_goal_angle, open_goal_angles
 from fkmujoco.skills import defend
 from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL, BallModel
 from fkmujoco.state import Snapshot
@@ -382,9 +382,14 @@ class Defense:
             i: t_pass(hypot(xy[i][0] - bx, xy[i][1] - by)) + t_shot(hypot(gcx - xy[i][0], xy[i][1]))
             for i in opponents
         }
-        angles = {
-            i: open_goal_angle_xy(xy[i][0], xy[i][1], seen_by, ROBOT.radius, f) for i in opponents
-        }
+        opp_xy = snap.robot_pose[opponents, :2]
+        angles = dict(
+            zip(
+                opponents,
+                open_goal_angles(opp_xy[:, 0], opp_xy[:, 1], seen_by, ROBOT.radius, f).tolist(),
+                strict=True,
+            )
+        )
         ranking = rank_threats(self.measure, times, angles, set(self._marks.values()), self.phi_max)
         rank_of = {o: k + 1 for k, o in enumerate(ranking)}
         marked = ranking[: len(free)]

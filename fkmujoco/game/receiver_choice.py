@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fkmujoco.constants import BALL, CONTROL_DT, FIELD_2015, ROBOT, RULES, FieldGeometry
-from fkmujoco.geometry import distance_to_defense_area
+from fkmujoco.geometry import distance_to_defense_area, open_goal_angles
 from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL, BallModel
 from fkmujoco.skills.intercept import (
     BALL_REACH,
@@ -127,58 +127,6 @@ def candidate_points(
     return pts[_legal(pts[:, 0], pts[:, 1], float(b[0]), float(b[1]), field)]
 
 
-def _open_angles(
-    px: np.ndarray, py: np.ndarray, obs: np.ndarray, radius: float, field: FieldGeometry
-) -> np.ndarray:
-    """:func:`fkmujoco.geometry.open_goal_angle` (side +1) for origins (N,) at once.
-
-    Shadows of every obstacle on the goal line, sorted by their low end; the running
-    maximum of their high ends is where each gap starts; the widest gap (as an angle)
-    wins. Same arithmetic as the point-by-point version.
-    """
-    n = len(px)
-    r = radius + 0.0215  # open_goal_intervals' default ball radius
-    gx = field.half_length
-    half = field.goal_width / 2 - 0.0215
-    ox, oy = px[:, None], py[:, None]
-    cx, cy = obs[None, :, 0], obs[None, :, 1]
-    dx, dy = cx - ox, cy - oy
-    dist = np.hypot(dx, dy)
-    blocked = (dist <= r).any(axis=1)  # origin inside a shadow disc
-    valid = (dx > 0) & (gx - cx >= -r)
-    # both tangent directions at once: (2, n, m)
-    half_ang = np.arcsin(np.minimum(1.0, r / np.maximum(dist, 1e-300)))
-    a = np.arctan2(dy, dx) + half_ang * _PLUS_MINUS
-    c_a, s_a = np.cos(a), np.sin(a)
-    ahead = c_a > 1e-12  # the tangent meets the goal line in front (the goal is ahead)
-    t = (gx - ox) / np.where(ahead, c_a, 1.0)
-    y = np.where(ahead, oy + t * s_a, np.copysign(1e9, s_a))
-    lo = np.where(valid, np.minimum(y[0], y[1]), -math.inf)
-    hi = np.where(valid, np.maximum(y[0], y[1]), -math.inf)
-    m = lo.shape[1]
-    idx = np.argsort(lo, axis=1, kind="stable")
-    idx += np.arange(0, n * m, m)[:, None]
-    lo = lo.ravel()[idx]
-    hi = hi.ravel()[idx]
-    cur = np.empty((n, m + 1))  # gap k starts where the shadows before k end
-    cur[:, 0] = -half
-    np.maximum(np.maximum.accumulate(hi, axis=1), -half, out=cur[:, 1:])
-    g_hi = np.empty((n, m + 1))  # ... and ends at shadow k's low end (gap m at the post)
-    g_hi[:, :m] = np.where(lo > cur[:, :m], np.minimum(lo, half), -math.inf)
-    g_hi[:, m] = np.where(cur[:, m] < half, half, -math.inf)
-    wide = g_hi - cur > 1e-6
-    dxo = gx - ox
-    d = np.abs(np.arctan2(g_hi - oy, dxo) - np.arctan2(cur - oy, dxo))
-    d = np.minimum(d, 2 * math.pi - d)
-    d *= wide
-    ang = d.max(axis=1, initial=0.0)
-    ang[blocked | (gx - px <= 1e-6)] = 0.0
-    return ang
-
-
-_PLUS_MINUS = np.array([-1.0, 1.0])[:, None, None]
-
-
 def _lane(
     bx: float,
     by: float,
@@ -259,7 +207,7 @@ def _score(
     lane = np.where(finite, lane, -math.inf)
     t_recv = reach_times_grid(rx, ry, rvx, rvy, px, py, v_max, a_max, BALL_REACH)
     slack = np.where(finite, t_arr - t_recv, -math.inf)
-    angle = _open_angles(px, py, defs, ROBOT.radius, field)
+    angle = open_goal_angles(px, py, defs, ROBOT.radius, field)
     shot = np.hypot(field.half_length - px, -py)
     score = (
         _sigmoid(lane / TIME_SCALE)

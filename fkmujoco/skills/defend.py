@@ -20,7 +20,7 @@ import math
 import numpy as np
 
 from fkmujoco.constants import BALL, FIELD_2015, ROBOT, RULES, FieldGeometry, Rules
-from fkmujoco.geometry import distance_to_defense_area, open_goal_intervals_xy
+from fkmujoco.geometry import distance_to_defense_area, open_goal_intervals
 from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL, BallModel
 from fkmujoco.skills.intercept import ROBOT_MAX_ACCEL, ROBOT_MAX_SPEED, intercept
 
@@ -382,7 +382,7 @@ def blocker_target_xy(
     rules: Rules = RULES,
 ) -> tuple[Pose, float]:
     """:func:`blocker_target` on floats; obstacles and avoid are lists of (x, y)."""
-    iv = open_goal_intervals_xy(bx, by, obstacles, ROBOT.radius, field, side, BALL.radius)
+    iv = open_goal_intervals((bx, by), obstacles, ROBOT.radius, field, side, BALL.radius)
     gx = side * field.half_length
     if iv:
         lo, hi = iv[0]
