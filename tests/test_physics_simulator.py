@@ -114,3 +114,45 @@ def test_kicker_only_moves_the_ball_by_contact(sim):
     assert sim.kicks and sim.kicks[0][1] == 0
     assert s.ball_contact[0]
     assert s.ball_vel[0] == pytest.approx(4.0, rel=0.05)
+
+
+def test_compiled_firmware_matches_its_numpy_statement():
+    from fkmujoco.constants import ROBOT
+    from fkmujoco.physics.firmware import WheelFirmware
+
+    rng = np.random.default_rng(0)
+    ref, fast = WheelFirmware(ROBOT, 12), WheelFirmware(ROBOT, 12)
+    ids = np.arange(72).reshape(12, 6)[:, :4].copy()
+    for _ in range(100):
+        body_vel = rng.normal(0, 2, (12, 3))
+        wheel_speed = rng.normal(0, 3, (12, 4))
+        act_vel, ctrl = np.zeros(72), np.zeros(72)
+        act_vel[ids] = wheel_speed
+        expected = ref.setpoints(body_vel, wheel_speed)
+        fast.apply(body_vel, act_vel, ctrl, ids)
+        assert np.allclose(ctrl[ids], expected, rtol=1e-12, atol=1e-12)
+        assert np.allclose(fast._integral, ref._integral, atol=1e-14)
+
+
+def test_frames_out_of_touch_reach_step_identically():
+    # frames where no robot can reach the ball run the substeps in one call;
+    # with the bound disabled (every frame checked substep by substep) the
+    # trajectory and the touches are the same
+    from fkmujoco.physics.bench import WaypointDriver, _start
+
+    def run(check_every_substep):
+        s = Simulator()
+        if check_every_substep:
+            s._bound[0] = 1e3
+        _start(s)
+        driver, cmd, snap = WaypointDriver(np.random.default_rng(0)), Commands(), s.snapshot()
+        out = []
+        for _ in range(300):
+            driver(snap, cmd)
+            snap = s.step(cmd)
+            out.append(np.r_[snap.robot_pose.ravel(), snap.ball_pos, snap.ball_contact])
+        return np.array(out)
+
+    fast, full = run(False), run(True)
+    assert fast[:, -12:].any()  # the ball is touched in this run
+    assert np.array_equal(fast, full)

@@ -11,6 +11,7 @@ The MuJoCo velocity servos then apply the forces within the frame.
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 
 from fkmujoco.constants import CONTROL_DT, RobotParams
@@ -60,8 +61,39 @@ class WheelFirmware:
         # wheel acceleration per unit wheel force: J M^-1 J^T, times half a frame
         self._lead = (j @ np.diag(1.0 / self._mass) @ j.T).T * (CONTROL_DT / 2)
 
+        # the kernel's constants in one array: fewer arguments, cheaper dispatch
+        self._params = np.array(
+            [
+                robot.wheel_speed_max,
+                robot.wheel_force_max,
+                robot.wheel_kv,
+                TRACKING_TIME,
+                INTEGRAL_GAIN,
+                INTEGRAL_LIMIT,
+                CONTROL_DT,
+            ]
+        )
+        self._mats = np.ascontiguousarray(
+            np.stack([self._jt, self._alloc, self._pinv])
+        )  # (3, 3, 4): J^T, allocation, pseudo-inverse
+        self._lead_c = np.ascontiguousarray(self._lead)
+
     def reset(self) -> None:
         self._integral[:] = 0.0
+
+    def apply(
+        self,
+        body_vel: np.ndarray,
+        actuator_velocity: np.ndarray,
+        ctrl: np.ndarray,
+        wheel_ctrl: np.ndarray,
+    ) -> None:
+        """:meth:`setpoints` in place: rim speeds read from, set-points written to
+        MuJoCo's arrays at the (n, 4) actuator ids ``wheel_ctrl`` (one compiled call)."""
+        _frame(
+            body_vel, actuator_velocity, ctrl, wheel_ctrl, self._integral,
+            self._mats, self._lead_c, self._mass, self._params,
+        )  # fmt: skip
 
     def capped(self, body_vel: np.ndarray) -> np.ndarray:
         """Scale commands beyond the motors' speed down as a whole (keeps direction)."""
@@ -72,7 +104,10 @@ class WheelFirmware:
         return body_vel * scale[:, None]
 
     def setpoints(self, body_vel: np.ndarray, wheel_speed: np.ndarray) -> np.ndarray:
-        """Servo set-points for this frame from the command and the measured rim speeds."""
+        """Servo set-points for this frame from the command and the measured rim speeds.
+
+        The numpy statement of the control law; :meth:`apply` runs the same in
+        one compiled kernel (tests keep the two equal)."""
         target = self.capped(body_vel)
         measured = wheel_speed @ self._pinv.T
         err = target - measured
@@ -91,3 +126,57 @@ class WheelFirmware:
         # lead the set-point by the wheels' expected speed-up over half a frame,
         # so that the servo's force is on target mid-frame rather than at its start
         return wheel_speed + force / self.robot.wheel_kv + force @ self._lead
+
+
+@numba.njit(cache=True)
+def _frame(body_vel, act_vel, ctrl, wheel_ctrl, integral, mats, lead, mass, params):
+    """:meth:`WheelFirmware.setpoints` robot by robot, reading and writing MuJoCo's arrays.
+
+    At 12 robots numpy's cost is its ~1 us per call, not the arithmetic: the
+    same law in one loop is ten times cheaper.
+    """
+    vmax, fmax, kv, t_track, k_i, i_lim, dt = (
+        params[0], params[1], params[2], params[3], params[4], params[5], params[6],
+    )  # fmt: skip
+    jt, alloc, pinv = mats[0], mats[1], mats[2]
+    ws = np.empty(4)
+    force = np.empty(4)
+    err = np.empty(3)
+    for i in range(body_vel.shape[0]):
+        for k in range(4):
+            ws[k] = act_vel[wheel_ctrl[i, k]]
+        # speed cap keeping the direction
+        peak = 0.0
+        for k in range(4):
+            w = body_vel[i, 0] * jt[0, k] + body_vel[i, 1] * jt[1, k] + body_vel[i, 2] * jt[2, k]
+            peak = max(peak, abs(w))
+        cap = vmax / max(peak, 1e-12) if peak > vmax else 1.0
+        # velocity error -> wrench -> least-squares wheel forces
+        for a in range(3):
+            measured = pinv[a, 0] * ws[0] + pinv[a, 1] * ws[1] + pinv[a, 2] * ws[2]
+            measured += pinv[a, 3] * ws[3]
+            err[a] = body_vel[i, a] * cap - measured
+        for k in range(4):
+            f = 0.0
+            for a in range(3):
+                f += mass[a] * (err[a] / t_track + k_i * integral[i, a]) * alloc[a, k]
+            force[k] = f
+        # current limit, reduced by back-EMF when the force drives the wheel faster
+        scale = 1.0
+        for k in range(4):
+            speeding = np.sign(force[k]) * ws[k] / vmax
+            available = fmax * min(max(1.0 - speeding, 0.02), 1.0)
+            scale = min(scale, available / max(abs(force[k]), 1e-12))
+        # integrate only while the motors have force to spare (anti-windup)
+        if not scale < 0.5:
+            for a in range(3):
+                integral[i, a] += err[a] * dt
+        for a in range(3):
+            integral[i, a] = min(max(integral[i, a], -i_lim), i_lim)
+        for k in range(4):
+            force[k] *= scale
+        # lead the set-point by the wheels' expected speed-up over half a frame
+        for k in range(4):
+            led = force[0] * lead[0, k] + force[1] * lead[1, k] + force[2] * lead[2, k]
+            led += force[3] * lead[3, k]
+            ctrl[wheel_ctrl[i, k]] = ws[k] + force[k] / kv + led

@@ -15,6 +15,7 @@ import math
 from dataclasses import dataclass
 
 import mujoco
+import numba
 import numpy as np
 
 from fkmujoco.constants import (
@@ -28,13 +29,25 @@ from fkmujoco.physics.kicker import KickerModel
 from fkmujoco.physics.scene import SceneOptions, robot_name, scene_xml
 from fkmujoco.state import Commands, Snapshot
 
-_INSTABILITY = (
-    mujoco.mjtWarning.mjWARN_BADQACC,
-    mujoco.mjtWarning.mjWARN_BADQVEL,
-    mujoco.mjtWarning.mjWARN_BADQPOS,
-    mujoco.mjtWarning.mjWARN_CONTACTFULL,
-    mujoco.mjtWarning.mjWARN_CNSTRFULL,
+_INSTABILITY = np.array(
+    [
+        mujoco.mjtWarning.mjWARN_BADQACC,
+        mujoco.mjtWarning.mjWARN_BADQVEL,
+        mujoco.mjtWarning.mjWARN_BADQPOS,
+        mujoco.mjtWarning.mjWARN_CONTACTFULL,
+        mujoco.mjtWarning.mjWARN_CNSTRFULL,
+    ],
+    dtype=int,
 )
+
+TOUCH_SPEED_SLACK = 1.5
+"""Factor on the fastest robot's speed in the touch bound (an equal-mass
+collision can leave a robot with at most sqrt(2) of the faster speed)."""
+TOUCH_ACCEL_SLACK = 20.0
+"""m/s^2 of speed-up assumed within a frame (motors ~9 m/s^2, gravity on a
+flying ball) in the touch bound."""
+TOUCH_GAP = 0.01
+"""m of extra clearance in the touch bound."""
 
 
 @functools.lru_cache(maxsize=4)
@@ -55,6 +68,7 @@ class _Index:
     ball_qpos: int
     ball_qvel: int
     touch_sensor: int  # sensordata address of the first of 12 consecutive touch sensors
+    reach: float  # m from a robot's centre that its ball-touching geoms can reach
 
     @classmethod
     def of(cls, m: mujoco.MjModel) -> _Index:
@@ -70,6 +84,7 @@ class _Index:
             raise RuntimeError("touch sensors must be consecutive, in robot order")
         ball_j = m.joint("ball").id
         return cls(
+            reach=_reach(m, m.body(f"{names[0]}/base").id, m.geom("ball").id),
             pose_qpos=np.array([[jq(f"{n}/{j}") for j in ("x", "y", "yaw")] for n in names]),
             pose_qvel=np.array([[jv(f"{n}/{j}") for j in ("x", "y", "yaw")] for n in names]),
             wheel_ctrl=np.array(
@@ -81,6 +96,67 @@ class _Index:
             ball_qvel=int(m.jnt_dofadr[ball_j]),
             touch_sensor=touch[0],
         )
+
+
+def _reach(m: mujoco.MjModel, base: int, ball: int) -> float:
+    """Radius around the robot's centre outside which none of its geoms that
+    collide with the ball can be: bounding spheres and margins, at the
+    kicker's full stroke (from the compiled model, at the reference pose)."""
+    d = mujoco.MjData(m)
+    mujoco.mj_kinematics(m, d)
+
+    def under(b: int) -> bool:
+        while b > 0:
+            if b == base:
+                return True
+            b = m.body_parentid[b]
+        return False
+
+    reach, stroke = 0.0, 0.0
+    for g in range(m.ngeom):
+        collides = (m.geom_contype[g] & m.geom_conaffinity[ball]) or (
+            m.geom_conaffinity[g] & m.geom_contype[ball]
+        )
+        if collides and under(m.geom_bodyid[g]):
+            off = d.geom_xpos[g][:2] - d.xpos[base][:2]
+            reach = max(reach, math.hypot(*off) + m.geom_rbound[g] + m.geom_margin[g])
+    for j in range(m.njnt):
+        if m.jnt_type[j] == mujoco.mjtJoint.mjJNT_SLIDE and under(m.jnt_bodyid[j]):
+            if m.body_parentid[m.jnt_bodyid[j]] == base:  # the kicker plate
+                stroke = max(stroke, float(m.jnt_range[j].max()))
+    return reach + stroke + m.geom_rbound[ball] + m.geom_margin[ball]
+
+
+@numba.njit(cache=True)
+def _frame_start(body_vel, kick, qpos, qvel, pose_qpos, pose_qvel, ball_qpos, ball_qvel, bound):
+    """Per-frame checks in one compiled call.
+
+    Returns (first robot with a non-finite command or -1, any kick requested,
+    whether a robot might touch the ball within the frame). The last is a
+    conservative bound: every robot is farther from the ball than its reach
+    plus what ball and fastest robot can close in one frame (``bound``:
+    reach, frame time, speed slack, acceleration slack, gap)."""
+    bad = -1
+    kicking = False
+    for i in range(body_vel.shape[0]):
+        ok = math.isfinite(kick[i])
+        for a in range(body_vel.shape[1]):
+            ok = ok and math.isfinite(body_vel[i, a])
+        if not ok and bad < 0:
+            bad = i
+        kicking = kicking or kick[i] != 0.0
+    reach, dt, k_speed, accel, gap = bound[0], bound[1], bound[2], bound[3], bound[4]
+    v_robot = 0.0
+    for i in range(pose_qvel.shape[0]):
+        v_robot = max(v_robot, math.hypot(qvel[pose_qvel[i, 0]], qvel[pose_qvel[i, 1]]))
+    v_ball = math.sqrt(qvel[ball_qvel] ** 2 + qvel[ball_qvel + 1] ** 2 + qvel[ball_qvel + 2] ** 2)
+    closing = reach + dt * (v_ball + k_speed * v_robot + accel * dt) + gap
+    bx, by = qpos[ball_qpos], qpos[ball_qpos + 1]
+    near = False
+    for i in range(pose_qpos.shape[0]):
+        if math.hypot(bx - qpos[pose_qpos[i, 0]], by - qpos[pose_qpos[i, 1]]) <= closing:
+            near = True
+    return bad, kicking, near
 
 
 class Simulator:
@@ -106,6 +182,13 @@ class Simulator:
         a = self.idx.touch_sensor
         self._touch_now = self.data.sensordata[a : a + N_ROBOTS]  # a view, read every substep
         self._found = np.zeros(N_ROBOTS)
+        self._bound = np.array(
+            [self.idx.reach, CONTROL_DT, TOUCH_SPEED_SLACK, TOUCH_ACCEL_SLACK, TOUCH_GAP]
+        )
+        self._warning = self.data.warning
+        # MuJoCo's arrays, fetched once (each attribute access builds a new view)
+        self._qpos, self._qvel = self.data.qpos, self.data.qvel
+        self._ctrl, self._act_vel = self.data.ctrl, self.data.actuator_velocity
         self.frame = 0
         self.kicks: list[tuple[float, int, float]] = []  # (t, robot, commanded speed)
 
@@ -184,8 +267,8 @@ class Simulator:
         d, ix = self.data, self.idx
         return Snapshot(
             t=float(d.time),
-            robot_pose=d.qpos[ix.pose_qpos].copy(),
-            robot_vel=d.qvel[ix.pose_qvel].copy(),
+            robot_pose=d.qpos[ix.pose_qpos],  # fancy indexing copies
+            robot_vel=d.qvel[ix.pose_qvel],
             ball_pos=d.qpos[ix.ball_qpos : ix.ball_qpos + 3].copy(),
             ball_vel=d.qvel[ix.ball_qvel : ix.ball_qvel + 3].copy(),
             kicker_ready=(d.time - self._last_kick) >= self.options.robot.kick_recharge,
@@ -197,25 +280,31 @@ class Simulator:
         """Apply one frame of commands, run the physics substeps, return the state."""
         body_vel = np.asarray(commands.body_vel, dtype=float)
         kick = np.asarray(commands.kick_speed, dtype=float)
-        lo, hi = min(body_vel.min(), kick.min()), max(body_vel.max(), kick.max())
-        if not (math.isfinite(lo) and math.isfinite(hi)):
-            bad = np.argwhere(~np.isfinite(np.c_[body_vel, kick]))[0]
-            raise UserError(f"command for robot {bad[0]} is not finite")
-        m, d, ix = self.model, self.data, self.idx
-        d.ctrl[ix.wheel_ctrl] = self.firmware.setpoints(
-            body_vel, d.actuator_velocity[ix.wheel_ctrl]
-        )
         dribble = np.asarray(commands.dribble, dtype=bool)
-        d.ctrl[ix.dribbler_ctrl] = dribble * self.options.robot.dribbler_speed
-        pulse = self._fire_kickers(kick, dribble) if kick.max() > 0 or kick.min() < 0 else 0
-        found, touch_now = self._found, self._touch_now
-        found[:] = 0.0
-        for k in range(self.substeps):
-            if k == pulse and pulse:
-                d.ctrl[ix.kicker_ctrl] = 0.0
-            mujoco.mj_step(m, d)
-            np.add(found, touch_now, out=found)
-        np.greater(found, 0.0, out=self._touch)
+        m, d, ix = self.model, self.data, self.idx
+        bad, kicking, near = _frame_start(
+            body_vel, kick, self._qpos, self._qvel, ix.pose_qpos, ix.pose_qvel,
+            ix.ball_qpos, ix.ball_qvel, self._bound,
+        )  # fmt: skip
+        if bad >= 0:
+            raise UserError(f"command for robot {bad} is not finite")
+        self.firmware.apply(body_vel, self._act_vel, self._ctrl, ix.wheel_ctrl)
+        self._ctrl[ix.dribbler_ctrl] = dribble * self.options.robot.dribbler_speed
+        pulse = self._fire_kickers(kick, dribble) if kicking else 0
+        if pulse or near:
+            # a robot may touch the ball: look at every substep
+            found, touch_now = self._found, self._touch_now
+            found[:] = 0.0
+            for k in range(self.substeps):
+                if k == pulse and pulse:
+                    self._ctrl[ix.kicker_ctrl] = 0.0
+                mujoco.mj_step(m, d)
+                np.add(found, touch_now, out=found)
+            np.greater(found, 0.0, out=self._touch)
+        else:
+            # every robot is out of reach of the ball for the whole frame
+            mujoco.mj_step(m, d, self.substeps)
+            self._touch[:] = False
         self._check_stable()
         self.frame += 1
         return self.snapshot()
@@ -240,9 +329,9 @@ class Simulator:
 
     def _check_stable(self) -> None:
         """MuJoCo flags non-finite or exploding states (and resets them): raise instead."""
-        w = self.data.warning
-        for kind in _INSTABILITY:
-            if w[kind].number > 0:
-                raise SimulationError(
-                    f"MuJoCo warning {mujoco.mjtWarning(kind).name} at t = {self.data.time:.3f} s"
-                )
+        number = self._warning.number
+        if number[_INSTABILITY].any():
+            kind = int(_INSTABILITY[np.argmax(number[_INSTABILITY] > 0)])
+            raise SimulationError(
+                f"MuJoCo warning {mujoco.mjtWarning(kind).name} at t = {self.data.time:.3f} s"
+            )
