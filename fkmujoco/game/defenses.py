@@ -38,12 +38,14 @@ resets when time goes backwards (a new episode) or on :meth:`Defense.reset`.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 
 import numpy as np
+from numba import njit
 
 from fkmujoco.constants import (
     FIELD_2015,
@@ -187,6 +189,34 @@ def rank_threats(
 # the defense
 # ----------------------------------------------------------------------
 DEFENSE_NAMES = ("time", "angle", "combined", "none")
+
+
+@functools.cache
+def _permutations(n: int, k: int) -> np.ndarray:
+    """All orderings of k of n markers, in :func:`itertools.permutations` order (P, k)."""
+    return np.array(list(itertools.permutations(range(n), k)), dtype=np.int64).reshape(-1, k)
+
+
+@njit(cache=True)
+def _least_travel(
+    mxy: np.ndarray, txy: np.ndarray, inc: np.ndarray, hyst: float, perms: np.ndarray
+) -> int:
+    """Row of ``perms`` (markers for targets 0..k-1) of least travel, incumbents bonused.
+
+    Compiled: 24 orderings x 4 pairs at every frame are too many small Python steps.
+    A later ordering must be better by 1e-9 to win, so rounding never flips a tie.
+    """
+    best, best_cost = -1, math.inf
+    for p in range(perms.shape[0]):
+        cost = 0.0
+        for j in range(perms.shape[1]):
+            m = perms[p, j]
+            cost += math.hypot(mxy[m, 0] - txy[j, 0], mxy[m, 1] - txy[j, 1])
+            if inc[m, j]:
+                cost -= hyst
+        if best < 0 or cost < best_cost - 1e-9:
+            best, best_cost = p, cost
+    return best
 
 
 class Defense:
@@ -441,8 +471,8 @@ class Defense:
     ) -> tuple[dict[int, int], dict[int, tuple[float, float, float]]]:
         """(marker -> opponent pairing of least travel, incumbents favoured; marker targets).
 
-        Exhaustive over the (at most 4! = 24) orderings, as before: the first
-        ordering of least cost wins, so ties resolve exactly as they always did.
+        Exhaustive over the (at most 4! = 24) orderings in itertools order: the
+        first ordering of least cost wins, so ties resolve the same way every time.
         """
         if not markers or not opponents:
             return {}, {}
@@ -453,25 +483,12 @@ class Defense:
         }
         k = min(len(markers), len(opponents))
         opp = opponents[:k]
-        hyst = ROLE_HYSTERESIS
         marks = self._marks
-        # per (marker, opponent): travel, and whether the pair is an incumbent
-        dist = {
-            (m, o): math.hypot(xy[m][0] - targets[o][0], xy[m][1] - targets[o][1])
-            for m in markers
-            for o in opp
-        }
-        inc = {(m, o): marks.get(m) == o for m in markers for o in opp}
-        best_cost, best = math.inf, None
-        for chosen in itertools.permutations(markers, k):
-            cost = 0.0
-            for m, o in zip(chosen, opp, strict=True):
-                cost += dist[m, o]
-                if inc[m, o]:
-                    cost -= hyst
-            if best is None or cost < best_cost - 1e-9:
-                best_cost, best = cost, chosen
-        assert best is not None
+        mxy = np.array([xy[m] for m in markers])
+        txy = np.array([targets[o][:2] for o in opp])
+        inc = np.array([[marks.get(m) == o for o in opp] for m in markers])
+        perms = _permutations(len(markers), k)
+        best = [markers[j] for j in perms[_least_travel(mxy, txy, inc, ROLE_HYSTERESIS, perms)]]
         return dict(zip(best, opp, strict=True)), targets
 
     def _finish(

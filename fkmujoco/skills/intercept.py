@@ -16,6 +16,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from fkmujoco.constants import BALL, CONTROL_DT, FIELD_2015, ROBOT, FieldGeometry
 from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL, STOPPED_SPEED, BallModel
@@ -145,44 +146,53 @@ def _reach_time_xy(
     return t_brake + ((v_max - u0) / a_max + (d - d_ramp) / v_max)
 
 
-def _reach_times(
+@njit(cache=True)
+def _first_reached(
     rx: float,
     ry: float,
     vx: float,
     vy: float,
     px: np.ndarray,
     py: np.ndarray,
+    times: np.ndarray,
     v_max: float,
     a_max: float,
     reach: float,
-) -> np.ndarray:
-    """:func:`time_to_reach` for targets given as x and y arrays (no (N, 2) temporaries)."""
-    dx, dy = px - rx, py - ry
-    dist = np.hypot(dx, dy)
-    if dist.min() > 1e-9:
-        along = dx / dist * vx + dy / dist * vy
-    else:
-        far = dist > 1e-9
-        safe = np.where(far, dist, 1.0)
-        along = np.where(far, dx / safe, 0.0) * vx + np.where(far, dy / safe, 0.0) * vy
-    if math.hypot(vx, vy) >= v_max * (1.0 - 1e-9):  # else |along| < v_max: clip is a no-op
-        along = np.minimum(np.maximum(along, -v_max), v_max)
-    d = np.maximum(dist - reach, 0.0)
-    if (vx != 0.0 or vy != 0.0) and along.min() < 0:
-        neg = along < 0
-        t_brake = np.where(neg, -along / a_max, 0.0)
-        d = d + np.where(neg, along * along / (2 * a_max), 0.0)
-        u0 = np.maximum(along, 0.0)
-    else:
-        t_brake, u0 = None, along
-    u2 = u0 * u0
-    d_ramp = (v_max * v_max - u2) / (2 * a_max)
-    t_short = (np.sqrt(u2 + 2 * a_max * d) - u0) / a_max
-    t_long = (v_max - u0) / a_max + (d - d_ramp) / v_max
-    t = np.where(d <= d_ramp, t_short, t_long)
-    if t_brake is not None:
-        t = t_brake + t
-    return np.where(dist <= reach, 0.0, t)
+    delay: float,
+) -> tuple[int, float]:
+    """First path sample the robot reaches no later than the ball (-1 if none), and the
+    robot's time (:func:`time_to_reach` + ``delay``) to that sample, or to the last one.
+
+    Compiled and stopping at the first hit: the interceptor and the goalie ask this for a
+    path of up to 300 samples at every frame, where numpy's per-call overhead was most of
+    the cost.
+    """
+    t = 0.0
+    for i in range(px.shape[0]):
+        dx, dy = px[i] - rx, py[i] - ry
+        dist = math.hypot(dx, dy)
+        if dist <= reach:
+            t = 0.0
+        else:
+            along = dx / dist * vx + dy / dist * vy if dist > 1e-9 else 0.0
+            along = min(max(along, -v_max), v_max)
+            d = max(dist - reach, 0.0)
+            t_brake = 0.0
+            if along < 0:  # moving away: brake to zero first (time and ground lost)
+                t_brake = -along / a_max
+                d = d + along * along / (2 * a_max)
+                along = 0.0
+            u2 = along * along
+            d_ramp = (v_max * v_max - u2) / (2 * a_max)
+            if d <= d_ramp:
+                t = (math.sqrt(u2 + 2 * a_max * d) - along) / a_max
+            else:
+                t = (v_max - along) / a_max + (d - d_ramp) / v_max
+            t = t_brake + t
+        t = t + delay
+        if t <= times[i]:
+            return i, t
+    return -1, t
 
 
 class _Scratch:
@@ -406,14 +416,10 @@ def intercept(
         t_r = _reach_time_xy(rx, ry, rvx, rvy, bx, by, v_max, a_max, reach) + delay
         return Intercept(np.array([bx, by]), 0.0 if t_r <= 0.0 else t_r, True, 0.0)
     times, px, py = path
-    t_robot = _reach_times(rx, ry, rvx, rvy, px, py, v_max, a_max, reach)
-    if delay != 0.0:
-        t_robot = t_robot + delay
-    ok = np.flatnonzero(t_robot <= times)
-    if len(ok):
-        i = int(ok[0])
+    i, t_r = _first_reached(rx, ry, rvx, rvy, px, py, times, v_max, a_max, reach, delay)
+    if i >= 0:
         ti = float(times[i])
         return Intercept(np.array([px[i], py[i]]), ti, True, ti)
     if len(times) == 1:  # ball at rest: go to it
-        return Intercept(np.array([px[0], py[0]]), float(t_robot[0]), True, 0.0)
-    return Intercept(np.array([px[-1], py[-1]]), float(t_robot[-1]), False, float(times[-1]))
+        return Intercept(np.array([px[0], py[0]]), t_r, True, 0.0)
+    return Intercept(np.array([px[-1], py[-1]]), t_r, False, float(times[-1]))
