@@ -63,10 +63,10 @@
       <geom name="guard_left" class="hull_ball" type="box" size="0.0106 0.003 0.012" pos="0.0935 0.0285 0.014"/>
       <geom name="guard_right" class="hull_ball" type="box" size="0.0106 0.003 0.012" pos="0.0935 -0.0285 0.014"/>
 
-      <!-- visual -->
-      <geom name="shell" class="visual" type="mesh" mesh="hull" rgba="0.15 0.15 0.15 1"/>
-      <geom name="team_dot" class="visual" type="cylinder" size="0.025 0.001" pos="0 0 0.149" rgba="0.95 0.85 0.1 1"/>
-      <geom name="heading" class="visual" type="box" size="0.02 0.004 0.001" pos="0.055 0 0.149" rgba="1 1 1 1"/>
+      <!-- visual: one shell in the team colour (the scene builder sets it); the flat
+           mouth shows the heading. A single visual geom: each extra one is posed
+           at every physics step (three per robot cost 5 % of a step) -->
+      <geom name="shell" class="visual" type="mesh" mesh="hull" rgba="0.95 0.85 0.1 1"/>
 
       <!-- wheels: sites at the contact points, x axis along the rolling direction -->
       <site name="wheel1" class="wheel" pos="0.0390 0.0675 0.0" euler="0 0 150"/>

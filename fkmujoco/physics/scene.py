@@ -61,30 +61,76 @@ def robot_name(team: str, index: int) -> str:
     return f"{team}{index}"
 
 
-def _add_segment(body, name, p0, p1, width, z=_LINE_Z, rgba=_LINE_RGBA, height=0.0005):
-    """A line on the carpet from ``p0`` to ``p1``.
-
-    A site, not a geom: sites never enter collision detection, and 150 line
-    geoms cost a quarter of a physics step in the broad phase.
-    """
+def _segment_box(p0, p1, width, z=_LINE_Z, height=0.0005):
+    """Vertices (8, 3) and triangles (12, 3) of a line on the carpet from ``p0`` to ``p1``:
+    a flat box ``width`` wide, its ends squared off half a width beyond the points."""
     (x0, y0), (x1, y1) = p0, p1
     length = math.hypot(x1 - x0, y1 - y0)
-    yaw = math.atan2(y1 - y0, x1 - x0)
-    body.add(
-        "site",
-        name=name,
-        type="box",
-        size=[length / 2 + width / 2, width / 2, height],
-        pos=[(x0 + x1) / 2, (y0 + y1) / 2, z],
-        euler=[0, 0, math.degrees(yaw)],
-        group=2,
-        rgba=rgba,
+    ux, uy = (x1 - x0) / length, (y1 - y0) / length
+    hl, hw = length / 2 + width / 2, width / 2
+    cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+    verts = []
+    for zz in (z - height, z + height):
+        for a, b in ((-1, -1), (1, -1), (1, 1), (-1, 1)):
+            verts.append((cx + a * hl * ux - b * hw * uy, cy + a * hl * uy + b * hw * ux, zz))
+    faces = [
+        (0, 2, 1), (0, 3, 2), (4, 5, 6), (4, 6, 7),  # bottom, top
+        (0, 1, 5), (0, 5, 4), (1, 2, 6), (1, 6, 5),
+        (2, 3, 7), (2, 7, 6), (3, 0, 4), (3, 4, 7),
+    ]  # fmt: skip
+    return verts, faces
+
+
+def _line_segments(f: FieldGeometry) -> list[tuple[tuple[float, float], tuple[float, float]]]:
+    """Every straight piece of the field markings: boundary, halfway line, centre
+    circle (24 chords) and the two defense-area outlines."""
+    hx, hy = f.half_length, f.half_width
+
+    def chain(points):
+        return [(points[i], points[i + 1]) for i in range(len(points) - 1)]
+
+    n = 24
+    r = f.center_circle_radius
+    circle = [
+        (r * math.cos(2 * math.pi * i / n), r * math.sin(2 * math.pi * i / n)) for i in range(n + 1)
+    ]
+    segments = chain([(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy), (-hx, -hy)])
+    segments.append(((0.0, -hy), (0.0, hy)))
+    segments += chain(circle)
+    for side in (1, -1):
+        segments += chain(_defense_area_outline(f, side))
+    return segments
+
+
+def _add_lines(root: mjcf.RootElement, f: FieldGeometry) -> None:
+    """The field markings as one static mesh just above the carpet.
+
+    One visual geom, not a site or geom per segment: 63 line sites cost 4 %
+    of a physics step in the kinematics (sites are posed every step), and
+    line geoms would enter the broad phase. The mesh is written into the MJCF
+    (no texture file), so the composed scene stays one self-contained file.
+    """
+    verts, faces = [], []
+    for p0, p1 in _line_segments(f):
+        v, t = _segment_box(p0, p1, f.line_width)
+        faces += [tuple(len(verts) + k for k in tri) for tri in t]
+        verts += v
+    root.asset.add(
+        "mesh",
+        name="field_lines",
+        vertex=[c for v in verts for c in v],
+        face=[k for t in faces for k in t],
     )
-
-
-def _polyline(body, prefix, points, width):
-    for i in range(len(points) - 1):
-        _add_segment(body, f"{prefix}{i}", points[i], points[i + 1], width)
+    root.worldbody.add(
+        "geom",
+        name="field_lines",
+        type="mesh",
+        mesh="field_lines",
+        contype=0,
+        conaffinity=0,
+        group=2,
+        rgba=_LINE_RGBA,
+    )
 
 
 def _defense_area_outline(f: FieldGeometry, side: int) -> list[tuple[float, float]]:
@@ -128,22 +174,7 @@ def _build_field(root: mjcf.RootElement, f: FieldGeometry, ball: BallParams) -> 
         conaffinity=0,
         group=0,
     )
-    # field lines
-    w = f.line_width
-    hx, hy = f.half_length, f.half_width
-    _polyline(wb, "line_boundary", [(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy), (-hx, -hy)], w)
-    _add_segment(wb, "line_half", (0, -hy), (0, hy), w)
-    n = 24
-    circle = [
-        (
-            f.center_circle_radius * math.cos(2 * math.pi * i / n),
-            f.center_circle_radius * math.sin(2 * math.pi * i / n),
-        )
-        for i in range(n + 1)
-    ]
-    _polyline(wb, "line_centre", circle, w)
-    for side, tag in ((1, "right"), (-1, "left")):
-        _polyline(wb, f"line_defense_{tag}", _defense_area_outline(f, side), w)
+    _add_lines(root, f)
 
     # boundary walls
     t, h = f.wall_thickness, f.wall_height
@@ -253,7 +284,7 @@ def _robot_model(team: str, index: int, robot: RobotParams) -> mjcf.RootElement:
         # the firmware enforces the motor limits; these bounds only catch a runaway
         act.forcerange = [-1.5 * force, 1.5 * force]
         act.ctrlrange = [-2 * robot.wheel_speed_max, 2 * robot.wheel_speed_max]
-    model.find("geom", "team_dot").rgba = TEAM_RGBA[team]
+    model.find("geom", "shell").rgba = TEAM_RGBA[team]
     return model
 
 
