@@ -1,8 +1,7 @@
 """Drive every robot to a pose: speed profile, acceleration limit, avoidance.
 
-One :class:`MotionController` serves all 12 robots at once so that one
-frame of control is a few numpy operations on (12, .) arrays, not a Python
-loop over robots or pairs. Per frame and per robot it
+One :class:`MotionController` serves all 12 robots at once. Per frame and per
+robot it
 
 1. makes the target legal (on the field, outside a keep-out disc around the
    ball and outside the defense areas the robot must stay out of);
@@ -23,6 +22,15 @@ loop over robots or pairs. Per frame and per robot it
 Heading follows the same stop profile with its own rate and acceleration.
 The controller only outputs world-frame velocities; :func:`write_commands`
 turns them into the robots' body-frame radio commands.
+
+:meth:`MotionController.command_reference` is the reference behaviour, written
+as whole-array numpy steps on (12, 17) robot x obstacle arrays.
+:meth:`MotionController.command`, which the game calls every frame, runs the same
+steps as loops in a numba kernel (:mod:`fkmujoco.skills.motion_kernel`): at this
+size numpy's per-call overhead, not arithmetic, was the cost (~0.15 ms a frame,
+a fifth of an episode), and the kernel does a frame in ~0.01 ms. Both agree to
+rounding (``tests/test_skills_motion_regression.py``); a behaviour change has to
+be made in both.
 """
 
 from __future__ import annotations
@@ -42,6 +50,7 @@ from fkmujoco.constants import (
     FieldGeometry,
     RobotParams,
 )
+from fkmujoco.skills import motion_kernel as _k
 from fkmujoco.skills.intercept import ROBOT_MAX_SPEED
 from fkmujoco.state import Commands, Snapshot
 
@@ -212,14 +221,60 @@ class MotionPlan:
         }
 
 
+def _kernel_params(f: FieldGeometry) -> np.ndarray:
+    """Tunables and field dimensions for the kernel (see ``motion_kernel``'s docstring
+    for why they are passed, not compiled in)."""
+    p = np.zeros(_k.N_PARAMS)
+    p[_k.P_DT] = CONTROL_DT
+    p[_k.P_POSITION_GAIN] = POSITION_GAIN
+    p[_k.P_YAW_GAIN] = YAW_GAIN
+    p[_k.P_LAG] = LAG
+    p[_k.P_BRAKE_USE] = BRAKE_USE
+    p[_k.P_COMMAND_BAND] = COMMAND_BAND
+    p[_k.P_SAFETY_RADIUS] = SAFETY_RADIUS
+    p[_k.P_AVOID_MARGIN] = AVOID_MARGIN
+    p[_k.P_AVOID_DECEL] = AVOID_DECEL
+    p[_k.P_COURSE_MARGIN] = COURSE_MARGIN
+    p[_k.P_NEAR_GAP] = NEAR_GAP
+    p[_k.P_FULL_SHARE_GAP] = FULL_SHARE_GAP
+    p[_k.P_PUSH_OUT_GAIN] = PUSH_OUT_GAIN
+    p[_k.P_TIE_BIAS] = TIE_BIAS
+    p[_k.P_BALL_AVOID_RADIUS] = BALL_AVOID_RADIUS
+    p[_k.P_OWN_AREA_MARGIN] = OWN_AREA_MARGIN
+    p[_k.P_OPPONENT_AREA_MARGIN] = OPPONENT_AREA_MARGIN
+    p[_k.P_FIELD_HX] = f.half_length - FIELD_MARGIN
+    p[_k.P_FIELD_HY] = f.half_width - FIELD_MARGIN
+    p[_k.P_HALF_LENGTH] = f.half_length
+    p[_k.P_AREA_RECTANGLE] = 0.0 if f.defense_area == "quarter_circles" else 1.0
+    p[_k.P_DEFENSE_RADIUS] = f.defense_radius
+    p[_k.P_HALF_STRETCH] = f.defense_stretch / 2
+    p[_k.P_HALF_DEPTH] = f.defense_depth / 2
+    p[_k.P_HALF_WIDTH] = f.defense_width / 2
+    return p
+
+
+def _floats(a: np.ndarray) -> np.ndarray:
+    # no copy for the usual C-contiguous float64 arrays; anything else gets one, so the
+    # kernel sees one array type (one compilation)
+    return np.ascontiguousarray(a, dtype=np.float64)
+
+
+def _option(a: np.ndarray | None, dtype: type, default: np.ndarray) -> np.ndarray:
+    if a is None:
+        return default
+    a = np.asarray(a, dtype=dtype)
+    if a.shape != (N_ROBOTS,) or not a.flags.c_contiguous:
+        a = np.ascontiguousarray(np.broadcast_to(a, (N_ROBOTS,)))
+    return a
+
+
 class MotionController:
     """Velocity commands for all robots toward target poses (see the module docstring).
 
     Stateful only in its last command (for the acceleration limit); call
-    :meth:`reset` between episodes. Written in x/y components on preallocated
-    (12, 17) obstacle buffers (11 robots + self, the ball, two defense areas, two
-    field lines) because at this size numpy's per-call overhead, not arithmetic,
-    is the cost.
+    :meth:`reset` between episodes. The reference works on preallocated (12, 17)
+    obstacle buffers (11 robots + self, the ball, two defense areas, two field
+    lines); the kernel needs only its arguments, built once here.
     """
 
     def __init__(
@@ -260,6 +315,20 @@ class MotionController:
         self._area_y = np.zeros((2, 2, n))
         self._rad = np.full((n, n + 1), SAFETY_RADIUS)
         np.fill_diagonal(self._rad[:, :n], -np.inf)  # a robot is no obstacle to itself
+        # the kernel's inputs: tunables read now, so a cached kernel never holds stale ones
+        self._params = _kernel_params(field)
+        self._kernel_limits = np.ascontiguousarray(
+            np.stack(
+                [self._lim[k] for k in ("max_speed", "max_accel", "max_yaw_rate", "max_yaw_accel")]
+            )
+        )
+        self._kernel_share = np.ascontiguousarray(share[0, :n])
+        self._defaults = {
+            "nan": np.full(n, np.nan),
+            "avoid_ball": np.zeros(n, dtype=np.bool_),
+            "keep_out_defense": np.zeros(n, dtype=np.int64),
+            "arrive_speed": np.zeros(n),
+        }
 
     def reset(self) -> None:
         self._last[:] = 0.0
@@ -290,7 +359,50 @@ class MotionController:
         distance (NaN = :data:`BALL_AVOID_RADIUS`), used where ``avoid_ball``.
         ``keep_out_defense`` holds :data:`KEEP_OUT_OWN` | :data:`KEEP_OUT_OPPONENT`
         bits. ``max_speed`` / ``max_yaw_rate`` NaN = the limits' value.
+
+        Runs the compiled kernel; :meth:`command_reference` is the same in numpy.
+        Omitted options become the arrays that mean "default" so that the kernel
+        has one signature (one compilation) and no branches on ``None``.
         """
+        d = self._defaults
+        _k.motion_command(
+            _floats(snapshot.robot_pose),
+            _floats(snapshot.robot_vel),
+            _floats(snapshot.ball_pos),
+            _floats(snapshot.ball_vel),
+            _floats(target_pose),
+            _option(avoid_ball, np.bool_, d["avoid_ball"]),
+            _option(ball_clearance, np.float64, d["nan"]),
+            _option(keep_out_defense, np.int64, d["keep_out_defense"]),
+            _option(max_speed, np.float64, d["nan"]),
+            _option(arrive_speed, np.float64, d["arrive_speed"]),
+            _option(max_yaw_rate, np.float64, d["nan"]),
+            self._kernel_limits,
+            self._brake,
+            self._accel_table,
+            _TEAM_SIDE,
+            self._kernel_share,
+            self._params,
+            self._last,
+        )
+        return self._last.copy()
+
+    def command_reference(
+        self,
+        snapshot: Snapshot,
+        target_pose: np.ndarray,
+        *,
+        avoid_ball: np.ndarray | None = None,
+        ball_clearance: np.ndarray | None = None,
+        keep_out_defense: np.ndarray | None = None,
+        max_speed: np.ndarray | None = None,
+        arrive_speed: np.ndarray | None = None,
+        max_yaw_rate: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """:meth:`command` in vectorised numpy: the reference behaviour, readable as
+        whole-array steps, which the kernel must reproduce to rounding (tests check
+        it on fields and options the golden file does not cover). Shares the
+        controller's memory, so either can drive a sequence."""
         n = N_ROBOTS
         lim = self._lim
         f = self.field
@@ -464,8 +576,10 @@ def write_commands(
 def measure_command_time(calls: int = 1000, seed: int = 1) -> dict:
     """Median ms of :meth:`MotionController.command` (and with :func:`write_commands`)
     for 12 robots with episode-like options (every robot avoids the ball and both
-    defense areas, as in a free kick). A benchmark, not a test: timings depend on
-    the machine and its load."""
+    defense areas, as in a free kick), and of :meth:`~MotionController.command_reference`
+    interleaved with it, so the speed-up is read under the same load. A benchmark,
+    not a test: timings depend on the machine and its load. The first call (kernel
+    compile or cache load) is not timed."""
     import statistics
     import time
 
@@ -479,18 +593,24 @@ def measure_command_time(calls: int = 1000, seed: int = 1) -> dict:
     plan.ball_clearance[:] = 0.6
     plan.keep_out_defense[:] = KEEP_OUT_OWN | KEEP_OUT_OPPONENT
     kw = plan.kwargs()
-    mc, cmd = MotionController(), Commands()
-    t_cmd, t_both = [], []
+    mc, ref, cmd = MotionController(), MotionController(), Commands()
+    mc.command(snap, plan.target, **kw)
+    mc.reset()
+    t_cmd, t_both, t_ref = [], [], []
     for _ in range(calls):
         t0 = time.perf_counter()
         v = mc.command(snap, plan.target, **kw)
         t1 = time.perf_counter()
         write_commands(cmd, snap, v)
         t2 = time.perf_counter()
+        ref.command_reference(snap, plan.target, **kw)
+        t3 = time.perf_counter()
         t_cmd.append(t1 - t0)
         t_both.append(t2 - t0)
+        t_ref.append(t3 - t2)
     return {
         "command_ms": 1e3 * statistics.median(t_cmd),
         "command_and_write_ms": 1e3 * statistics.median(t_both),
+        "reference_command_ms": 1e3 * statistics.median(t_ref),
         "calls": calls,
     }
