@@ -32,6 +32,60 @@ def goal_center(field: FieldGeometry = FIELD_2015, side: int = 1) -> np.ndarray:
     return np.array([side * field.half_length, 0.0])
 
 
+@njit(cache=True)
+def _defense_area_distance(
+    x: float,
+    y: float,
+    side: int,
+    half_length: float,
+    circles: bool,
+    radius: float,
+    stretch: float,
+    width: float,
+    depth_: float,
+) -> float:
+    """:func:`distance_to_defense_area` on the field's numbers; compiled so that the
+    defenders' target legalisation (which pushes points out along its gradient) can
+    call it from compiled code too."""
+    gx = side * half_length
+    depth = side * (gx - x)  # distance in front of the goal line, > 0 in the field
+    if circles:
+        dy = max(abs(y) - stretch / 2, 0.0)
+        if depth >= 0:
+            return math.hypot(depth, dy) - radius
+        # behind the goal line: distance to the region {depth >= 0}
+        inner = math.hypot(0.0, dy) - radius
+        return max(inner, -depth) if inner < 0 else math.hypot(-depth, max(inner, 0.0))
+    half_w = width / 2
+    # rectangle [0, depth] x [-half_w, half_w] in (depth, y)
+    qx = max(-depth, depth - depth_)
+    qy = abs(y) - half_w
+    outside = math.hypot(max(qx, 0.0), max(qy, 0.0))
+    return outside if outside > 0 else max(qx, qy)
+
+
+_AREA_PARAMS: dict[int, tuple[FieldGeometry, tuple[float, bool, float, float, float, float]]] = {}
+
+
+def defense_area_params(field: FieldGeometry) -> tuple[float, bool, float, float, float, float]:
+    """The numbers :func:`_defense_area_distance` needs, after ``side``.
+
+    Cached by identity: hashing a frozen dataclass costs more than the distance.
+    """
+    hit = _AREA_PARAMS.get(id(field))
+    if hit is None or hit[0] is not field:
+        params = (
+            float(field.half_length),
+            field.defense_area == "quarter_circles",
+            float(field.defense_radius),
+            float(field.defense_stretch),
+            float(field.defense_width),
+            float(field.defense_depth),
+        )
+        hit = _AREA_PARAMS[id(field)] = (field, params)
+    return hit[1]
+
+
 def distance_to_defense_area(p: Point, field: FieldGeometry = FIELD_2015, side: int = 1) -> float:
     """Signed distance from ``p`` to the defense area of the goal at ``side``.
 
@@ -39,23 +93,7 @@ def distance_to_defense_area(p: Point, field: FieldGeometry = FIELD_2015, side: 
     ``defense_radius`` of the segment joining (goal line, +-stretch/2), cut
     by the goal line; the Division B area is a rectangle.
     """
-    x, y = float(p[0]), float(p[1])
-    gx = side * field.half_length
-    depth = side * (gx - x)  # distance in front of the goal line, > 0 in the field
-    if field.defense_area == "quarter_circles":
-        half = field.defense_stretch / 2
-        dy = max(abs(y) - half, 0.0)
-        if depth >= 0:
-            return math.hypot(depth, dy) - field.defense_radius
-        # behind the goal line: distance to the region {depth >= 0}
-        inner = math.hypot(0.0, dy) - field.defense_radius
-        return max(inner, -depth) if inner < 0 else math.hypot(-depth, max(inner, 0.0))
-    half_w = field.defense_width / 2
-    # rectangle [0, depth] x [-half_w, half_w] in (depth, y)
-    qx = max(-depth, depth - field.defense_depth)
-    qy = abs(y) - half_w
-    outside = math.hypot(max(qx, 0.0), max(qy, 0.0))
-    return outside if outside > 0 else max(qx, qy)
+    return _defense_area_distance(float(p[0]), float(p[1]), side, *defense_area_params(field))
 
 
 def on_field(p: Point, field: FieldGeometry = FIELD_2015, margin: float = 0.0) -> bool:

@@ -423,7 +423,7 @@ class Defense:
         ranking = rank_threats(self.measure, times, angles, set(self._marks.values()), self.phi_max)
         rank_of = {o: k + 1 for k, o in enumerate(ranking)}
         marked = ranking[: len(free)]
-        pairs, targets = self._pair_markers_xy(free, marked, xy, bx, by, kicked)
+        pairs, targets = self._pair_markers_xy(free, marked, pose[:, :2], bx, by, kicked)
         for i, o in pairs.items():
             out[i] = RoleAssignment(
                 i, MARKER, np.array(targets[o]), threat_rank=rank_of[o], marked=o
@@ -464,7 +464,7 @@ class Defense:
         self,
         markers: list[int],
         opponents: list[int],
-        xy: list,
+        xy: np.ndarray | list,
         bx: float,
         by: float,
         kicked: bool,
@@ -476,19 +476,19 @@ class Defense:
         """
         if not markers or not opponents:
             return {}, {}
-        f = self.field
-        targets = {
-            o: defend.marker_target_xy(xy[o][0], xy[o][1], bx, by, kicked, field=f)
-            for o in opponents
-        }
         k = min(len(markers), len(opponents))
         opp = opponents[:k]
+        pose = np.asarray(xy, dtype=float)
+        tgt = defend.marker_targets_xy(pose[opponents], bx, by, kicked, field=self.field)
+        targets = dict(zip(opponents, map(tuple, tgt.tolist()), strict=True))
         marks = self._marks
-        mxy = np.array([xy[m] for m in markers])
-        txy = np.array([targets[o][:2] for o in opp])
-        inc = np.array([[marks.get(m) == o for o in opp] for m in markers])
+        inc = np.zeros((len(markers), k), dtype=np.bool_)
+        for a, m in enumerate(markers):
+            if marks.get(m) in opp:
+                inc[a, opp.index(marks[m])] = True
         perms = _permutations(len(markers), k)
-        best = [markers[j] for j in perms[_least_travel(mxy, txy, inc, ROLE_HYSTERESIS, perms)]]
+        row = _least_travel(pose[markers], tgt[:k], inc, ROLE_HYSTERESIS, perms)
+        best = [markers[j] for j in perms[row].tolist()]
         return dict(zip(best, opp, strict=True)), targets
 
     def _finish(

@@ -18,9 +18,10 @@ import functools
 import math
 
 import numpy as np
+from numba import njit
 
 from fkmujoco.constants import BALL, FIELD_2015, ROBOT, RULES, FieldGeometry, Rules
-from fkmujoco.geometry import distance_to_defense_area, open_goal_intervals
+from fkmujoco.geometry import _defense_area_distance, defense_area_params, open_goal_intervals
 from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL, BallModel
 from fkmujoco.skills.intercept import ROBOT_MAX_ACCEL, ROBOT_MAX_SPEED, intercept
 
@@ -62,20 +63,19 @@ def _face(p: np.ndarray, look_at: np.ndarray) -> float:
     return math.atan2(float(d[1]), float(d[0])) if np.hypot(*d) > 1e-9 else 0.0
 
 
-def _push_out_xy(
-    x: float, y: float, field: FieldGeometry, side: int, clearance: float
-) -> tuple[float, float]:
+@njit(cache=True)
+def _push_out(x: float, y: float, side: int, area: tuple, clearance: float) -> tuple[float, float]:
     """Move (x, y) along the distance gradient until it is ``clearance`` outside."""
     for _ in range(4):
-        d = distance_to_defense_area((x, y), field, side)
+        d = _defense_area_distance(x, y, side, *area)
         if d >= clearance - 1e-9:
             break
         h = 1e-4
-        gx = distance_to_defense_area((x + h, y), field, side) - distance_to_defense_area(
-            (x - h, y), field, side
+        gx = _defense_area_distance(x + h, y, side, *area) - _defense_area_distance(
+            x - h, y, side, *area
         )
-        gy = distance_to_defense_area((x, y + h), field, side) - distance_to_defense_area(
-            (x, y - h), field, side
+        gy = _defense_area_distance(x, y + h, side, *area) - _defense_area_distance(
+            x, y - h, side, *area
         )
         n = math.hypot(gx, gy)
         if n > 1e-12:
@@ -84,6 +84,63 @@ def _push_out_xy(
             gx, gy = -side, 0.0
         x, y = x + gx * (clearance - d), y + gy * (clearance - d)
     return x, y
+
+
+@njit(cache=True)
+def _legalize(
+    x: float,
+    y: float,
+    bx: float,
+    by: float,
+    kicked: bool,
+    goalie: bool,
+    side: int,
+    area: tuple,
+    r_min: float,
+    hx: float,
+    hy: float,
+) -> tuple[float, float]:
+    """:func:`legalize` on the field's numbers. Compiled: every marker, blocker and
+    interceptor target of every frame passes through it."""
+    for _ in range(4):
+        x0, y0 = x, y
+        if not goalie:
+            x, y = _push_out(x, y, side, area, DEFENSE_AREA_MARGIN)
+        if not kicked:
+            dx, dy = x - bx, y - by
+            n = math.hypot(dx, dy)
+            if n < r_min:
+                if n > 1e-9:
+                    ux, uy = dx / n, dy / n
+                else:
+                    ux, uy = side * area[0] - bx, 0.0 - by
+                m = max(math.hypot(ux, uy), 1e-9)
+                ux, uy = ux / m, uy / m
+                x, y = bx + ux * r_min, by + uy * r_min
+        x = min(max(x, -hx), hx)
+        y = min(max(y, -hy), hy)
+        if x == x0 and y == y0:  # a fixed point: further rounds change nothing
+            break
+    return x, y
+
+
+_LEGAL_PARAMS: list = [None, None, None]
+"""[field, rules, (area, r_min, hx, hy)] of the last :func:`legalize_xy` call."""
+
+
+def _legal_params(field: FieldGeometry, rules: Rules) -> tuple:
+    if _LEGAL_PARAMS[0] is not field or _LEGAL_PARAMS[1] is not rules:
+        _LEGAL_PARAMS[:] = [
+            field,
+            rules,
+            (
+                defense_area_params(field),
+                min_ball_centre_distance(rules),
+                field.half_length - FIELD_MARGIN,
+                field.half_width - FIELD_MARGIN,
+            ),
+        ]
+    return _LEGAL_PARAMS[2]
 
 
 def legalize_xy(
@@ -98,28 +155,11 @@ def legalize_xy(
     rules: Rules = RULES,
 ) -> tuple[float, float]:
     """:func:`legalize` on floats: the same corrections, returned as (x, y)."""
-    r_min = min_ball_centre_distance(rules)
-    hx, hy = field.half_length - FIELD_MARGIN, field.half_width - FIELD_MARGIN
-    for _ in range(4):
-        x0, y0 = x, y
-        if not goalie:
-            x, y = _push_out_xy(x, y, field, side, DEFENSE_AREA_MARGIN)
-        if not kicked:
-            dx, dy = x - bx, y - by
-            n = math.hypot(dx, dy)
-            if n < r_min:
-                if n > 1e-9:
-                    ux, uy = dx / n, dy / n
-                else:
-                    ux, uy = side * field.half_length - bx, 0.0 - by
-                m = max(math.hypot(ux, uy), 1e-9)
-                ux, uy = ux / m, uy / m
-                x, y = bx + ux * r_min, by + uy * r_min
-        x = min(max(x, -hx), hx)
-        y = min(max(y, -hy), hy)
-        if x == x0 and y == y0:  # a fixed point: further rounds change nothing
-            break
-    return x, y
+    area, r_min, hx, hy = _legal_params(field, rules)
+    return _legalize(
+        float(x), float(y), float(bx), float(by), bool(kicked), bool(goalie), int(side),
+        area, r_min, hx, hy,
+    )  # fmt: skip
 
 
 def legalize(
@@ -452,15 +492,76 @@ def marker_target_xy(
     rules: Rules = RULES,
 ) -> Pose:
     """:func:`marker_target` on floats."""
-    ux, uy = side * field.half_length - ox, 0.0 - oy
+    area, r_min, hx, hy = _legal_params(field, rules)
+    return _marker_target(
+        float(ox), float(oy), float(bx), float(by), bool(kicked), float(distance), int(side),
+        area, r_min, hx, hy,
+    )  # fmt: skip
+
+
+def marker_targets_xy(
+    opponents_xy: np.ndarray,
+    bx: float,
+    by: float,
+    kicked: bool,
+    distance: float = MARK_DISTANCE,
+    field: FieldGeometry = FIELD_2015,
+    side: int = 1,
+    rules: Rules = RULES,
+) -> np.ndarray:
+    """:func:`marker_target` for opponents (N, 2) at once, (N, 3): one call per frame."""
+    area, r_min, hx, hy = _legal_params(field, rules)
+    return _marker_targets(
+        np.ascontiguousarray(opponents_xy, dtype=float), float(bx), float(by), bool(kicked),
+        float(distance), int(side), area, r_min, hx, hy,
+    )  # fmt: skip
+
+
+@njit(cache=True)
+def _marker_target(
+    ox: float,
+    oy: float,
+    bx: float,
+    by: float,
+    kicked: bool,
+    distance: float,
+    side: int,
+    area: tuple,
+    r_min: float,
+    hx: float,
+    hy: float,
+) -> Pose:
+    ux, uy = side * area[0] - ox, 0.0 - oy
     n = math.hypot(ux, uy)
     if n > 1e-9:
         ux, uy = ux / n, uy / n
     else:
-        ux, uy = side, 0.0
+        ux, uy = float(side), 0.0
     r = min(distance, n)
-    x, y = legalize_xy(ox + ux * r, oy + uy * r, bx, by, kicked, False, field, side, rules)
-    return x, y, _face_xy(x, y, bx, by)
+    x, y = _legalize(ox + ux * r, oy + uy * r, bx, by, kicked, False, side, area, r_min, hx, hy)
+    dx, dy = bx - x, by - y
+    return x, y, (math.atan2(dy, dx) if math.hypot(dx, dy) > 1e-9 else 0.0)
+
+
+@njit(cache=True)
+def _marker_targets(
+    oxy: np.ndarray,
+    bx: float,
+    by: float,
+    kicked: bool,
+    distance: float,
+    side: int,
+    area: tuple,
+    r_min: float,
+    hx: float,
+    hy: float,
+) -> np.ndarray:
+    out = np.empty((oxy.shape[0], 3))
+    for i in range(oxy.shape[0]):
+        out[i, 0], out[i, 1], out[i, 2] = _marker_target(
+            oxy[i, 0], oxy[i, 1], bx, by, kicked, distance, side, area, r_min, hx, hy
+        )
+    return out
 
 
 def formation_target(
