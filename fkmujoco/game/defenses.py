@@ -41,13 +41,14 @@ from __future__ import annotations
 import functools
 import itertools
 import math
-from collections.abc import Callable, Iterable
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 
 import numpy as np
 from numba import njit
 
 from fkmujoco.constants import (
+    BALL,
     FIELD_2015,
     N_ROBOTS,
     ROBOT,
@@ -57,9 +58,10 @@ from fkmujoco.constants import (
     Rules,
 )
 from fkmujoco.errors import UserError
-from fkmujoco.geometry import goal_center, open_goal_angle, open_goal_angles
+from fkmujoco.geometry import _widest_angle, goal_center, open_goal_angle
 from fkmujoco.skills import defend
 from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL, BallModel
+from fkmujoco.skills.defend import _marker_target
 from fkmujoco.state import Snapshot
 
 PASS_SPEED = 5.0
@@ -166,21 +168,19 @@ def rank_threats(
     Ties break by robot index so the order is deterministic.
     """
     inc = set(incumbents)
-
-    def t(i: int) -> float:
-        return times[i] - (THREAT_TIME_HYSTERESIS if i in inc else 0.0)
-
-    def a(i: int) -> float:
-        return angles[i] + (THREAT_ANGLE_HYSTERESIS if i in inc else 0.0)
-
     ids = sorted(times)
+    # stable sorts of index-ordered ids: equal keys stay in index order
+    if measure != "angle":
+        t = {i: times[i] - THREAT_TIME_HYSTERESIS if i in inc else times[i] for i in ids}
+    if measure != "time":
+        neg_a = {i: -(angles[i] + THREAT_ANGLE_HYSTERESIS) if i in inc else -angles[i] for i in ids}
     if measure == "time":
-        return sorted(ids, key=lambda i: (t(i), i))
+        return sorted(ids, key=t.__getitem__)
     if measure == "angle":
-        return sorted(ids, key=lambda i: (-a(i), i))
+        return sorted(ids, key=neg_a.__getitem__)
     if measure == "combined":
-        wide = sorted((i for i in ids if a(i) > phi_max), key=lambda i: (t(i), i))
-        narrow = sorted((i for i in ids if a(i) <= phi_max), key=lambda i: (-a(i), i))
+        wide = sorted((i for i in ids if -neg_a[i] > phi_max), key=t.__getitem__)
+        narrow = sorted((i for i in ids if -neg_a[i] <= phi_max), key=neg_a.__getitem__)
         return wide + narrow
     raise ValueError(f"unknown threat measure {measure!r}")
 
@@ -198,25 +198,64 @@ def _permutations(n: int, k: int) -> np.ndarray:
 
 
 @njit(cache=True)
-def _least_travel(
-    mxy: np.ndarray, txy: np.ndarray, inc: np.ndarray, hyst: float, perms: np.ndarray
-) -> int:
-    """Row of ``perms`` (markers for targets 0..k-1) of least travel, incumbents bonused.
+def _open_angles_of(
+    pose: np.ndarray, rows: np.ndarray, seen_by: np.ndarray, r: float, gx: float, half: float
+) -> np.ndarray:
+    """Open goal angle from each robot of ``rows``, robots ``seen_by`` as obstacles.
 
-    Compiled: 24 orderings x 4 pairs at every frame are too many small Python steps.
-    A later ordering must be better by 1e-9 to win, so rounding never flips a tie.
+    Indexes the snapshot inside compiled code: numpy's fancy indexing of a
+    few rows costs more than the angles themselves.
     """
+    obs = np.empty((seen_by.shape[0], 2))
+    for k in range(seen_by.shape[0]):
+        obs[k, 0], obs[k, 1] = pose[seen_by[k], 0], pose[seen_by[k], 1]
+    out = np.empty(rows.shape[0])
+    for k in range(rows.shape[0]):
+        out[k] = _widest_angle(pose[rows[k], 0], pose[rows[k], 1], obs, r, gx, half, 1)
+    return out
+
+
+@njit(cache=True)
+def _mark(
+    pose: np.ndarray,
+    opponents: np.ndarray,
+    markers: np.ndarray,
+    inc: np.ndarray,
+    hyst: float,
+    perms: np.ndarray,
+    bx: float,
+    by: float,
+    kicked: bool,
+    distance: float,
+    side: int,
+    area: tuple,
+    r_min: float,
+    hx: float,
+    hy: float,
+) -> tuple[np.ndarray, int]:
+    """Marker targets of ``opponents`` (N, 3), and the row of ``perms`` (markers for
+    opponents 0..k-1) of least travel, incumbent pairs ``inc`` bonused by ``hyst``.
+
+    A later ordering must be better by 1e-9 to win, so rounding never flips a tie.
+    Compiled: 24 orderings x 4 pairs at every frame are too many small Python steps.
+    """
+    tgt = np.empty((opponents.shape[0], 3))
+    for i in range(opponents.shape[0]):
+        o = opponents[i]
+        tgt[i, 0], tgt[i, 1], tgt[i, 2] = _marker_target(
+            pose[o, 0], pose[o, 1], bx, by, kicked, distance, side, area, r_min, hx, hy
+        )
     best, best_cost = -1, math.inf
     for p in range(perms.shape[0]):
         cost = 0.0
         for j in range(perms.shape[1]):
             m = perms[p, j]
-            cost += math.hypot(mxy[m, 0] - txy[j, 0], mxy[m, 1] - txy[j, 1])
+            cost += math.hypot(pose[markers[m], 0] - tgt[j, 0], pose[markers[m], 1] - tgt[j, 1])
             if inc[m, j]:
                 cost -= hyst
         if best < 0 or cost < best_cost - 1e-9:
             best, best_cost = p, cost
-    return best
+    return tgt, best
 
 
 class Defense:
@@ -258,14 +297,8 @@ class Defense:
             self._blocker_cache: dict[tuple[float, float, bool], tuple] = {}
 
     # -- helpers -----------------------------------------------------------
-    def _prev(self, role: str) -> list[int]:
-        return [i for i, r in self._roles.items() if r == role]
-
-    def _sticky(self, role: str, candidates: list[int], cost: Callable[[int], float]) -> int:
-        return self._sticky_costs(role, candidates, {i: cost(i) for i in candidates})
-
     def _sticky_costs(self, role: str, candidates: list[int], cost: dict[int, float]) -> int:
-        best = min(candidates, key=lambda i: (cost[i], i))
+        best = min(candidates, key=cost.__getitem__)  # candidates ascend: ties go to the lower
         limit = cost[best] + ROLE_HYSTERESIS
         for i, r in self._roles.items():
             if r == role and i in cost and cost[i] <= limit:
@@ -406,24 +439,20 @@ class Defense:
 
         # 4. markers
         opponents = [i for i in YELLOW if i != self._kicker]
-        seen_by = [xy[i] for i in out]
         t_pass, t_shot = self._t_pass, self._t_shot
         times = {
             i: t_pass(hypot(xy[i][0] - bx, xy[i][1] - by)) + t_shot(hypot(gcx - xy[i][0], xy[i][1]))
             for i in opponents
         }
-        opp_xy = snap.robot_pose[opponents, :2]
-        angles = dict(
-            zip(
-                opponents,
-                open_goal_angles(opp_xy[:, 0], opp_xy[:, 1], seen_by, ROBOT.radius, f).tolist(),
-                strict=True,
-            )
+        r = ROBOT.radius + BALL.radius
+        open_angles = _open_angles_of(
+            pose, np.array(opponents), np.array(list(out)), r, gcx, f.goal_width / 2 - BALL.radius
         )
+        angles = dict(zip(opponents, open_angles.tolist(), strict=True))
         ranking = rank_threats(self.measure, times, angles, set(self._marks.values()), self.phi_max)
         rank_of = {o: k + 1 for k, o in enumerate(ranking)}
         marked = ranking[: len(free)]
-        pairs, targets = self._pair_markers_xy(free, marked, pose[:, :2], bx, by, kicked)
+        pairs, targets = self._pair_markers_xy(free, marked, pose, bx, by, kicked)
         for i, o in pairs.items():
             out[i] = RoleAssignment(
                 i, MARKER, np.array(targets[o]), threat_rank=rank_of[o], marked=o
@@ -440,31 +469,11 @@ class Defense:
                 avoid.append((x, y))
         return self._finish(out, ranking, times, angles)
 
-    def _legal_after_kick(self, target: np.ndarray, ball: np.ndarray, kicked: bool) -> np.ndarray:
-        """Blocker targets are computed from x^b; keep them clear of the live ball too."""
-        p = defend.legalize(target[:2], ball, kicked, False, self.field, 1, self.rules)
-        return np.array([p[0], p[1], target[2]])
-
-    def _pair_markers(
-        self,
-        markers: list[int],
-        opponents: list[int],
-        pose: np.ndarray,
-        ball: np.ndarray,
-        kicked: bool,
-    ) -> dict[int, int]:
-        """Marker -> opponent pairing of least travel, incumbents favoured."""
-        xy = np.asarray(pose, dtype=float)[:, :2].tolist()
-        pairs, _ = self._pair_markers_xy(
-            markers, opponents, xy, float(ball[0]), float(ball[1]), kicked
-        )
-        return pairs
-
     def _pair_markers_xy(
         self,
         markers: list[int],
         opponents: list[int],
-        xy: np.ndarray | list,
+        pose: np.ndarray,
         bx: float,
         by: float,
         kicked: bool,
@@ -478,16 +487,19 @@ class Defense:
             return {}, {}
         k = min(len(markers), len(opponents))
         opp = opponents[:k]
-        pose = np.asarray(xy, dtype=float)
-        tgt = defend.marker_targets_xy(pose[opponents], bx, by, kicked, field=self.field)
-        targets = dict(zip(opponents, map(tuple, tgt.tolist()), strict=True))
         marks = self._marks
         inc = np.zeros((len(markers), k), dtype=np.bool_)
         for a, m in enumerate(markers):
             if marks.get(m) in opp:
                 inc[a, opp.index(marks[m])] = True
         perms = _permutations(len(markers), k)
-        row = _least_travel(pose[markers], tgt[:k], inc, ROLE_HYSTERESIS, perms)
+        area, r_min, hx, hy = defend._legal_params(self.field, self.rules)
+        tgt, row = _mark(
+            np.asarray(pose, dtype=float), np.array(opponents), np.array(markers), inc,
+            ROLE_HYSTERESIS, perms, bx, by, bool(kicked), defend.MARK_DISTANCE, 1,
+            area, r_min, hx, hy,
+        )  # fmt: skip
+        targets = dict(zip(opponents, map(tuple, tgt.tolist()), strict=True))
         best = [markers[j] for j in perms[row].tolist()]
         return dict(zip(best, opp, strict=True)), targets
 
