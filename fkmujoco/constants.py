@@ -225,14 +225,17 @@ class KickerCalibration:
     for a ball held by the spinning roller (it leaves with backspin and
     loses more to the roller). The tables are measured by
     ``fkmujoco physics --calibrate`` (fixed-point iteration on the kick
-    study); refit them whenever the contact, the timestep or a mass changes.
+    study); refit them whenever the contact, the solver, the timestep or a
+    mass changes. Fitted for the CG solver; the response jumps by ~4 % between
+    neighbouring forces near 5 m/s (plain) and 6 m/s (dribbling), where the
+    iteration oscillates, and those two entries were set by hand inside the jump.
     """
 
     pulse_steps: int = 2
     plate_mass: float = 0.1
     speeds: tuple[float, ...] = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0)
-    plain: tuple[float, ...] = (1.0681, 2.187, 3.2402, 4.3125, 5.3548, 6.328, 7.3185, 8.291)
-    dribbling: tuple[float, ...] = (1.1789, 2.189, 3.2597, 4.3328, 5.2645, 6.3381, 7.4311, 8.5168)
+    plain: tuple[float, ...] = (1.1578, 2.3192, 3.4481, 4.4971, 5.41, 6.3241, 7.3384, 8.3864)
+    dribbling: tuple[float, ...] = (1.3024, 2.2869, 3.3803, 4.4648, 5.5416, 6.58, 7.5573, 8.6297)
 
 
 KICKER = KickerCalibration()

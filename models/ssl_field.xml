@@ -1,6 +1,6 @@
 <mujoco model="ssl_field_2015">
   <compiler autolimits="true" angle="degree"/>
-  <option timestep="0.00185185" integrator="implicitfast" cone="elliptic" solver="PGS" iterations="20" ls_iterations="10"/>
+  <option timestep="0.00185185" integrator="implicitfast" cone="elliptic" solver="CG" iterations="20" ls_iterations="10"/>
   <visual>
     <global offwidth="1280" offheight="720"/>
     <headlight ambient="0.5 0.5 0.5"/>

@@ -51,9 +51,13 @@ class SceneOptions:
     ball: BallParams = BALL
     timestep: float = PHYSICS_DT
     robots_per_team: int = ROBOTS_PER_TEAM
-    solver: str = "PGS"
-    """PGS: with at most a few contacts active, the dual solver is 20% cheaper
-    than Newton's dense 66-dof factorisation; the physics report validates it."""
+    solver: str = "CG"
+    """CG: it solves the same (primal) problem as Newton, and the physics report
+    comes out as Newton's to 3-4 digits, without Newton's dense 66-dof
+    factorisation; with a few contacts active it converges in 1-2 iterations
+    and is 10 % cheaper a step than PGS (the dual solver, used before; its
+    kicks hop less but its roll-out and kick response differ from Newton's).
+    The kicker tables in ``constants.KICKER`` are fitted for this solver."""
 
 
 def robot_name(team: str, index: int) -> str:
