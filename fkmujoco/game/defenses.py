@@ -170,17 +170,20 @@ def rank_threats(
     inc = set(incumbents)
     ids = sorted(times)
     # stable sorts of index-ordered ids: equal keys stay in index order
-    if measure != "angle":
-        t = {i: times[i] - THREAT_TIME_HYSTERESIS if i in inc else times[i] for i in ids}
-    if measure != "time":
-        neg_a = {i: -(angles[i] + THREAT_ANGLE_HYSTERESIS) if i in inc else -angles[i] for i in ids}
     if measure == "time":
-        return sorted(ids, key=t.__getitem__)
+        return sorted(
+            ids, key=lambda i: times[i] - THREAT_TIME_HYSTERESIS if i in inc else times[i]
+        )
+    a = {i: angles[i] + THREAT_ANGLE_HYSTERESIS if i in inc else angles[i] for i in ids}
     if measure == "angle":
-        return sorted(ids, key=neg_a.__getitem__)
+        return sorted(ids, key=lambda i: -a[i])
     if measure == "combined":
-        wide = sorted((i for i in ids if -neg_a[i] > phi_max), key=t.__getitem__)
-        narrow = sorted((i for i in ids if -neg_a[i] <= phi_max), key=neg_a.__getitem__)
+        wide = [i for i in ids if a[i] > phi_max]
+        if len(wide) > 1:
+            wide.sort(key=lambda i: times[i] - THREAT_TIME_HYSTERESIS if i in inc else times[i])
+        narrow = [i for i in ids if a[i] <= phi_max]
+        if len(narrow) > 1:
+            narrow.sort(key=lambda i: -a[i])
         return wide + narrow
     raise ValueError(f"unknown threat measure {measure!r}")
 
@@ -220,7 +223,7 @@ def _mark(
     pose: np.ndarray,
     opponents: np.ndarray,
     markers: np.ndarray,
-    inc: np.ndarray,
+    incumbent: np.ndarray,
     hyst: float,
     perms: np.ndarray,
     bx: float,
@@ -234,7 +237,8 @@ def _mark(
     hy: float,
 ) -> tuple[np.ndarray, int]:
     """Marker targets of ``opponents`` (N, 3), and the row of ``perms`` (markers for
-    opponents 0..k-1) of least travel, incumbent pairs ``inc`` bonused by ``hyst``.
+    opponents 0..k-1) of least travel; a marker keeping its ``incumbent`` opponent
+    saves ``hyst``.
 
     A later ordering must be better by 1e-9 to win, so rounding never flips a tie.
     Compiled: 24 orderings x 4 pairs at every frame are too many small Python steps.
@@ -251,7 +255,7 @@ def _mark(
         for j in range(perms.shape[1]):
             m = perms[p, j]
             cost += math.hypot(pose[markers[m], 0] - tgt[j, 0], pose[markers[m], 1] - tgt[j, 1])
-            if inc[m, j]:
+            if incumbent[m] == opponents[j]:
                 cost -= hyst
         if best < 0 or cost < best_cost - 1e-9:
             best, best_cost = p, cost
@@ -290,6 +294,7 @@ class Defense:
         self._n_blockers = 1
         self._spot: np.ndarray | None = None
         self._kicker: int | None = None
+        self._wait: tuple | None = None  # (ball, interceptor wait pose): the ball rests
         # pure functions of the settings, kept across episodes
         self._t_pass = self.model.time_to_distance_fn(PASS_SPEED)
         self._t_shot = self.model.time_to_distance_fn(SHOT_SPEED)
@@ -310,8 +315,9 @@ class Defense:
         return self._find_kicker_xy(xy, float(snap.ball_xy[0]), float(snap.ball_xy[1]))
 
     def _find_kicker_xy(self, xy: list, bx: float, by: float) -> int | None:
-        d = [math.hypot(xy[i][0] - bx, xy[i][1] - by) for i in YELLOW]
-        i = min(range(len(d)), key=d.__getitem__)  # first of equals, like argmin
+        hypot = math.hypot
+        d = [hypot(xy[i][0] - bx, xy[i][1] - by) for i in YELLOW]
+        i = d.index(min(d))  # first of equals, like argmin
         if d[i] > KICKER_RADIUS:
             return None
         if self._kicker is not None and d[self._kicker] <= d[i] + ROLE_HYSTERESIS:
@@ -415,7 +421,9 @@ class Defense:
                 self.model,
             )
         else:
-            tgt = np.array(defend.interceptor_wait_xy(bx, by, f, side, self.rules))
+            if self._wait is None or self._wait[0] != (bx, by):
+                self._wait = ((bx, by), defend.interceptor_wait_xy(bx, by, f, side, self.rules))
+            tgt = np.array(self._wait[1])
         out[it] = RoleAssignment(it, INTERCEPTOR, tgt, may_touch_ball=kicked)
 
         # 3. blockers, from the free-kick spot (constant through the episode)
@@ -454,9 +462,7 @@ class Defense:
         marked = ranking[: len(free)]
         pairs, targets = self._pair_markers_xy(free, marked, pose, bx, by, kicked)
         for i, o in pairs.items():
-            out[i] = RoleAssignment(
-                i, MARKER, np.array(targets[o]), threat_rank=rank_of[o], marked=o
-            )
+            out[i] = RoleAssignment(i, MARKER, targets[o], threat_rank=rank_of[o], marked=o)
         left = [i for i in free if i not in pairs]
         if left:  # nobody left to mark: block what is left
             obstacles = list(all_obstacles[: 1 + n_blockers])
@@ -477,7 +483,7 @@ class Defense:
         bx: float,
         by: float,
         kicked: bool,
-    ) -> tuple[dict[int, int], dict[int, tuple[float, float, float]]]:
+    ) -> tuple[dict[int, int], dict[int, np.ndarray]]:
         """(marker -> opponent pairing of least travel, incumbents favoured; marker targets).
 
         Exhaustive over the (at most 4! = 24) orderings in itertools order: the
@@ -488,18 +494,15 @@ class Defense:
         k = min(len(markers), len(opponents))
         opp = opponents[:k]
         marks = self._marks
-        inc = np.zeros((len(markers), k), dtype=np.bool_)
-        for a, m in enumerate(markers):
-            if marks.get(m) in opp:
-                inc[a, opp.index(marks[m])] = True
+        incumbent = np.array([marks.get(m, -1) for m in markers])
         perms = _permutations(len(markers), k)
         area, r_min, hx, hy = defend._legal_params(self.field, self.rules)
         tgt, row = _mark(
-            np.asarray(pose, dtype=float), np.array(opponents), np.array(markers), inc,
+            np.asarray(pose, dtype=float), np.array(opponents), np.array(markers), incumbent,
             ROLE_HYSTERESIS, perms, bx, by, bool(kicked), defend.MARK_DISTANCE, 1,
             area, r_min, hx, hy,
         )  # fmt: skip
-        targets = dict(zip(opponents, map(tuple, tgt.tolist()), strict=True))
+        targets = dict(zip(opponents, tgt, strict=True))
         best = [markers[j] for j in perms[row].tolist()]
         return dict(zip(best, opp, strict=True)), targets
 
