@@ -330,7 +330,7 @@ class Simulator:
     def _check_stable(self) -> None:
         """MuJoCo flags non-finite or exploding states (and resets them): raise instead."""
         number = self._warning.number
-        if number[_INSTABILITY].any():
+        if number.any() and number[_INSTABILITY].any():
             kind = int(_INSTABILITY[np.argmax(number[_INSTABILITY] > 0)])
             raise SimulationError(
                 f"MuJoCo warning {mujoco.mjtWarning(kind).name} at t = {self.data.time:.3f} s"
