@@ -61,7 +61,7 @@ from fkmujoco.errors import UserError
 from fkmujoco.geometry import _widest_angle, goal_center, open_goal_angle
 from fkmujoco.skills import defend
 from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL, BallModel
-from fkmujoco.skills.defend import _marker_target
+from fkmujoco.skills.defend import MARK_DISTANCE, _marker_target
 from fkmujoco.state import Snapshot
 
 PASS_SPEED = 5.0
@@ -167,25 +167,56 @@ def rank_threats(
     Incumbents (opponents marked last frame) get the hysteresis bonus.
     Ties break by robot index so the order is deterministic.
     """
+    code = _MEASURE_CODES.get(measure)
+    if code is None:
+        raise ValueError(f"unknown threat measure {measure!r}")
     inc = set(incumbents)
     ids = sorted(times)
-    # stable sorts of index-ordered ids: equal keys stay in index order
-    if measure == "time":
-        return sorted(
-            ids, key=lambda i: times[i] - THREAT_TIME_HYSTERESIS if i in inc else times[i]
-        )
-    a = {i: angles[i] + THREAT_ANGLE_HYSTERESIS if i in inc else angles[i] for i in ids}
-    if measure == "angle":
-        return sorted(ids, key=lambda i: -a[i])
-    if measure == "combined":
-        wide = [i for i in ids if a[i] > phi_max]
-        if len(wide) > 1:
-            wide.sort(key=lambda i: times[i] - THREAT_TIME_HYSTERESIS if i in inc else times[i])
-        narrow = [i for i in ids if a[i] <= phi_max]
-        if len(narrow) > 1:
-            narrow.sort(key=lambda i: -a[i])
-        return wide + narrow
-    raise ValueError(f"unknown threat measure {measure!r}")
+    order = _rank(
+        np.array([times[i] for i in ids], dtype=float),
+        np.array([0.0 if code == 0 else angles[i] for i in ids], dtype=float),
+        np.array([i in inc for i in ids], dtype=np.bool_),
+        code,
+        phi_max,
+    )
+    return [ids[k] for k in order.tolist()]
+
+
+_MEASURE_CODES = {"time": 0, "angle": 1, "combined": 2}
+
+
+@njit(cache=True)
+def _rank(
+    times: np.ndarray, angles: np.ndarray, incumbent: np.ndarray, measure: int, phi_max: float
+) -> np.ndarray:
+    """Positions of the opponents (given in robot order), most threatening first.
+
+    ``measure`` 0 = time, 1 = angle, 2 = combined (wide angles by time, then the
+    rest by angle). A stable insertion sort: equal keys keep robot order, so ties
+    break by robot index. Compiled so that the per-frame marking is one call.
+    """
+    n = times.shape[0]
+    group = np.zeros(n, dtype=np.int64)
+    key = np.empty(n)
+    for i in range(n):
+        t = times[i] - THREAT_TIME_HYSTERESIS if incumbent[i] else times[i]
+        a = angles[i] + THREAT_ANGLE_HYSTERESIS if incumbent[i] else angles[i]
+        if measure == 0 or (measure == 2 and a > phi_max):
+            key[i] = t
+        else:
+            key[i] = -a
+            group[i] = 1 if measure == 2 else 0
+    order = np.arange(n)
+    for i in range(1, n):
+        j = i
+        while j > 0:
+            p, q = order[j - 1], order[j]
+            if group[p] > group[q] or (group[p] == group[q] and key[p] > key[q]):
+                order[j - 1], order[j] = q, p
+                j -= 1
+            else:
+                break
+    return order
 
 
 # ----------------------------------------------------------------------
@@ -260,6 +291,46 @@ def _mark(
         if best < 0 or cost < best_cost - 1e-9:
             best, best_cost = p, cost
     return tgt, best
+
+
+@njit(cache=True)
+def _threats_and_marks(
+    pose: np.ndarray,
+    opponents: np.ndarray,
+    seen_by: np.ndarray,
+    times: np.ndarray,
+    marked_before: np.ndarray,
+    measure: int,
+    phi_max: float,
+    markers: np.ndarray,
+    incumbent: np.ndarray,
+    perms: np.ndarray,
+    bx: float,
+    by: float,
+    kicked: bool,
+    area: tuple,
+    r_min: float,
+    hx: float,
+    hy: float,
+    r: float,
+    gx: float,
+    half: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """The marking stage of a frame in one compiled call: open angles of the
+    ``opponents``, their ranking (positions), the marker targets of the first k
+    ranked and the pairing row of ``perms`` (see :func:`_rank`, :func:`_mark`).
+    Each compiled call costs ~2 us of dispatch, more than the work in it."""
+    angles = _open_angles_of(pose, opponents, seen_by, r, gx, half)
+    order = _rank(times, angles, marked_before, measure, phi_max)
+    k = perms.shape[1]
+    ranked = np.empty(k, dtype=np.int64)
+    for j in range(k):
+        ranked[j] = opponents[order[j]]
+    tgt, row = _mark(
+        pose, ranked, markers, incumbent, ROLE_HYSTERESIS, perms, bx, by, kicked,
+        MARK_DISTANCE, 1, area, r_min, hx, hy,
+    )  # fmt: skip
+    return angles, order, tgt, row
 
 
 class Defense:
@@ -452,17 +523,28 @@ class Defense:
             i: t_pass(hypot(xy[i][0] - bx, xy[i][1] - by)) + t_shot(hypot(gcx - xy[i][0], xy[i][1]))
             for i in opponents
         }
-        r = ROBOT.radius + BALL.radius
-        open_angles = _open_angles_of(
-            pose, np.array(opponents), np.array(list(out)), r, gcx, f.goal_width / 2 - BALL.radius
-        )
+        marks = self._marks
+        before = set(marks.values())
+        k = min(len(free), len(opponents))
+        perms = _permutations(len(free), k)
+        area, r_min, hx, hy = defend._legal_params(f, self.rules)
+        open_angles, order, tgt, row = _threats_and_marks(
+            pose, np.array(opponents, dtype=np.int64), np.array(list(out), dtype=np.int64),
+            np.array([times[i] for i in opponents], dtype=float),
+            np.array([i in before for i in opponents], dtype=np.bool_),
+            _MEASURE_CODES[self.measure], self.phi_max, np.array(free, dtype=np.int64),
+            np.array([marks.get(m, -1) for m in free], dtype=np.int64), perms, bx, by, bool(kicked),
+            area, r_min, hx, hy, ROBOT.radius + BALL.radius, gcx, f.goal_width / 2 - BALL.radius,
+        )  # fmt: skip
         angles = dict(zip(opponents, open_angles.tolist(), strict=True))
-        ranking = rank_threats(self.measure, times, angles, set(self._marks.values()), self.phi_max)
-        rank_of = {o: k + 1 for k, o in enumerate(ranking)}
-        marked = ranking[: len(free)]
-        pairs, targets = self._pair_markers_xy(free, marked, pose, bx, by, kicked)
-        for i, o in pairs.items():
-            out[i] = RoleAssignment(i, MARKER, targets[o], threat_rank=rank_of[o], marked=o)
+        ranking = [opponents[j] for j in order.tolist()]
+        pairs = {}
+        if k:
+            for j, i in enumerate(perms[row].tolist()):
+                o = ranking[j]
+                m = free[i]
+                pairs[m] = o
+                out[m] = RoleAssignment(m, MARKER, tgt[j], threat_rank=j + 1, marked=o)
         left = [i for i in free if i not in pairs]
         if left:  # nobody left to mark: block what is left
             obstacles = list(all_obstacles[: 1 + n_blockers])
@@ -474,37 +556,6 @@ class Defense:
                 obstacles.append((x, y))
                 avoid.append((x, y))
         return self._finish(out, ranking, times, angles)
-
-    def _pair_markers_xy(
-        self,
-        markers: list[int],
-        opponents: list[int],
-        pose: np.ndarray,
-        bx: float,
-        by: float,
-        kicked: bool,
-    ) -> tuple[dict[int, int], dict[int, np.ndarray]]:
-        """(marker -> opponent pairing of least travel, incumbents favoured; marker targets).
-
-        Exhaustive over the (at most 4! = 24) orderings in itertools order: the
-        first ordering of least cost wins, so ties resolve the same way every time.
-        """
-        if not markers or not opponents:
-            return {}, {}
-        k = min(len(markers), len(opponents))
-        opp = opponents[:k]
-        marks = self._marks
-        incumbent = np.array([marks.get(m, -1) for m in markers])
-        perms = _permutations(len(markers), k)
-        area, r_min, hx, hy = defend._legal_params(self.field, self.rules)
-        tgt, row = _mark(
-            np.asarray(pose, dtype=float), np.array(opponents), np.array(markers), incumbent,
-            ROLE_HYSTERESIS, perms, bx, by, bool(kicked), defend.MARK_DISTANCE, 1,
-            area, r_min, hx, hy,
-        )  # fmt: skip
-        targets = dict(zip(opponents, tgt, strict=True))
-        best = [markers[j] for j in perms[row].tolist()]
-        return dict(zip(best, opp, strict=True)), targets
 
     def _finish(
         self,
