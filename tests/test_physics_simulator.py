@@ -156,3 +156,26 @@ def test_frames_out_of_touch_reach_step_identically():
     fast, full = run(False), run(True)
     assert fast[:, -12:].any()  # the ball is touched in this run
     assert np.array_equal(fast, full)
+
+
+@pytest.mark.parametrize(("heading", "ball_y"), [(0.0, 0.0), (2.5, 0.1)])
+def test_touch_bound_keeps_glancing_and_head_on_touches(heading, ball_y):
+    # a robot at 3.5 m/s into a ball rolling towards it, head-on and glancing
+    def run(check_every_substep):
+        s = Simulator()
+        if check_every_substep:
+            s._bound[0] = 1e3
+        pose = parked_pose()
+        pose[0] = (-1.0, 0.0, heading)
+        s.reset(pose, (0.0, ball_y), ball_vel=(-1.0, 0.0))
+        cmd = Commands()
+        cmd.body_vel[0] = (3.5 * math.cos(heading), -3.5 * math.sin(heading), 0.0)
+        out = []
+        for _ in range(60):
+            snap = s.step(cmd)
+            out.append(np.r_[snap.ball_pos, snap.ball_contact, snap.robot_pose.ravel()])
+        return np.array(out)
+
+    fast, full = run(False), run(True)
+    assert fast[:, 3:15].any()
+    assert np.array_equal(fast, full)

@@ -100,8 +100,9 @@ class _Index:
 
 def _reach(m: mujoco.MjModel, base: int, ball: int) -> float:
     """Radius around the robot's centre outside which none of its geoms that
-    collide with the ball can be: bounding spheres and margins, at the
-    kicker's full stroke (from the compiled model, at the reference pose)."""
+    collide with the ball can be: mesh vertices and the corners of the other
+    geoms' bounding boxes, plus margins, at the kicker's full stroke (from the
+    compiled model, at the reference pose), plus the ball's radius."""
     d = mujoco.MjData(m)
     mujoco.mj_kinematics(m, d)
 
@@ -118,8 +119,18 @@ def _reach(m: mujoco.MjModel, base: int, ball: int) -> float:
             m.geom_conaffinity[g] & m.geom_contype[ball]
         )
         if collides and under(m.geom_bodyid[g]):
-            off = d.geom_xpos[g][:2] - d.xpos[base][:2]
-            reach = max(reach, math.hypot(*off) + m.geom_rbound[g] + m.geom_margin[g])
+            mesh = m.geom_dataid[g]
+            if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH:  # its hull's vertices
+                start, n = m.mesh_vertadr[mesh], m.mesh_vertnum[mesh]
+                corners = m.mesh_vert[start : start + n]
+            else:
+                centre, half = m.geom_aabb[g][:3], m.geom_aabb[g][3:]
+                corners = centre + half * np.array(
+                    [[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]
+                )
+            world = d.geom_xpos[g] + corners @ d.geom_xmat[g].reshape(3, 3).T
+            off = np.hypot(*(world[:, :2] - d.xpos[base][:2]).T).max()
+            reach = max(reach, off + m.geom_margin[g])
     for j in range(m.njnt):
         if m.jnt_type[j] == mujoco.mjtJoint.mjJNT_SLIDE and under(m.jnt_bodyid[j]):
             if m.body_parentid[m.jnt_bodyid[j]] == base:  # the kicker plate
