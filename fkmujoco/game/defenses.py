@@ -293,18 +293,78 @@ def _mark(
     return tgt, best
 
 
+_ROLE_CODES = {GOALIE: 0, INTERCEPTOR: 1, BLOCKER: 2, MARKER: 3, IDLE: 4}
+
+
 @njit(cache=True)
-def _threats_and_marks(
-    pose: np.ndarray,
+def _sticky(
+    cost: np.ndarray, free: np.ndarray, prev_robot: np.ndarray, prev_role: np.ndarray, role: int
+) -> int:
+    """The free robot (``free[k]``, robot order) of least ``cost``, unless last frame's
+    holder of ``role`` is within ROLE_HYSTERESIS of it (the first such, in last
+    frame's order)."""
+    best = -1
+    for i in range(free.shape[0]):
+        if free[i] and (best < 0 or cost[i] < cost[best]):
+            best = i
+    limit = cost[best] + ROLE_HYSTERESIS
+    for k in range(prev_robot.shape[0]):
+        i = prev_robot[k]
+        if prev_role[k] == role and free[i] and cost[i] <= limit:
+            return i
+    return best
+
+
+@njit(cache=True)
+def _pick_goalie(xy: np.ndarray, prev_robot: np.ndarray, prev_role: np.ndarray, gx: float) -> int:
+    """The blue robot (6..11) closest to its goal centre (x = gx), sticky."""
+    n_blue = xy.shape[0] - 6
+    cost = np.empty(n_blue)
+    for i in range(n_blue):
+        cost[i] = math.hypot(xy[6 + i, 0] - gx, xy[6 + i, 1])
+    return 6 + _sticky(cost, np.ones(n_blue, dtype=np.bool_), prev_robot - 6, prev_role, 0)
+
+
+@njit(cache=True)
+def _k_permutations(n: int, k: int) -> np.ndarray:
+    """All orderings of k of range(n) in :func:`itertools.permutations` order (P, k):
+    lexicographic, so the first of equally good pairings is always the same."""
+    total = 1
+    for _ in range(k):
+        total *= n
+    out = np.empty((total, k), dtype=np.int64)
+    rows = 0
+    digits = np.zeros(k, dtype=np.int64)
+    for _ in range(total):
+        ok = True
+        for a in range(k):
+            for b in range(a):
+                if digits[a] == digits[b]:
+                    ok = False
+        if ok:
+            out[rows, :] = digits
+            rows += 1
+        for a in range(k - 1, -1, -1):  # next k-digit number in base n
+            digits[a] += 1
+            if digits[a] < n:
+                break
+            digits[a] = 0
+    return out[:rows]
+
+
+@njit(cache=True)
+def _frame(
+    xy: np.ndarray,
+    prev_robot: np.ndarray,
+    prev_role: np.ndarray,
+    prev_mark: np.ndarray,
+    n_blockers_before: int,
+    stage_xy: np.ndarray,
+    second_gap: float,
     opponents: np.ndarray,
-    seen_by: np.ndarray,
     times: np.ndarray,
-    marked_before: np.ndarray,
     measure: int,
     phi_max: float,
-    markers: np.ndarray,
-    incumbent: np.ndarray,
-    perms: np.ndarray,
     bx: float,
     by: float,
     kicked: bool,
@@ -315,22 +375,86 @@ def _threats_and_marks(
     r: float,
     gx: float,
     half: float,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
-    """The marking stage of a frame in one compiled call: open angles of the
-    ``opponents``, their ranking (positions), the marker targets of the first k
-    ranked and the pairing row of ``perms`` (see :func:`_rank`, :func:`_mark`).
-    Each compiled call costs ~2 us of dispatch, more than the work in it."""
-    angles = _open_angles_of(pose, opponents, seen_by, r, gx, half)
+) -> tuple[np.ndarray, int, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Who does what this frame, and the marking, in one compiled call.
+
+    ``xy`` are the 12 robot positions; blue robots are 6..11. Returns (robots in
+    role order: goalie, interceptor, blockers, then markers; how many blockers;
+    the markers' opponents; the opponents' open angles; their ranking
+    (positions in ``opponents``); the markers' targets). Each compiled call
+    costs ~2 us of dispatch, more than the work in it, hence one call.
+    """
+    n_blue = xy.shape[0] - 6
+    free = np.ones(n_blue, dtype=np.bool_)
+    prev = prev_robot - 6
+    cost = np.empty(n_blue)
+    chosen = np.full(n_blue, -1, dtype=np.int64)
+    g = _pick_goalie(xy, prev_robot, prev_role, gx) - 6
+    free[g] = False
+    chosen[0] = g
+    for i in range(n_blue):
+        cost[i] = math.hypot(xy[6 + i, 0] - bx, xy[6 + i, 1] - by)
+    it = _sticky(cost, free, prev, prev_role, 1)
+    free[it] = False
+    chosen[1] = it
+    n_chosen = 2
+    n_blockers = 0
+    while n_chosen < n_blue and n_blockers < 2:
+        if n_blockers == 1:
+            need = SECOND_BLOCKER_ANGLE * (0.5 if n_blockers_before >= 2 else 1.0)
+            if second_gap <= need:
+                break
+        tx, ty = stage_xy[n_blockers, 0], stage_xy[n_blockers, 1]
+        for i in range(n_blue):
+            cost[i] = math.hypot(xy[6 + i, 0] - tx, xy[6 + i, 1] - ty)
+        b = _sticky(cost, free, prev, prev_role, 2)
+        free[b] = False
+        chosen[n_chosen] = b
+        n_chosen += 1
+        n_blockers += 1
+    chosen += 6
+    # markers: the rest, in robot order
+    n_m = n_blue - n_chosen
+    markers = np.empty(n_m, dtype=np.int64)
+    j = 0
+    for i in range(n_blue):
+        if free[i]:
+            markers[j] = 6 + i
+            j += 1
+    # open angles seen past the goalie, the interceptor and the blockers
+    angles = _open_angles_of(xy, opponents, chosen[:n_chosen], r, gx, half)
+    marked_before = np.zeros(opponents.shape[0], dtype=np.bool_)
+    incumbent = np.full(n_m, -1, dtype=np.int64)
+    for k in range(prev_robot.shape[0]):
+        if prev_mark[k] >= 0:
+            for q in range(opponents.shape[0]):
+                if opponents[q] == prev_mark[k]:
+                    marked_before[q] = True
+            for q in range(n_m):
+                if markers[q] == prev_robot[k]:
+                    incumbent[q] = prev_mark[k]
     order = _rank(times, angles, marked_before, measure, phi_max)
-    k = perms.shape[1]
+    k = min(n_m, opponents.shape[0])
     ranked = np.empty(k, dtype=np.int64)
-    for j in range(k):
-        ranked[j] = opponents[order[j]]
+    for q in range(k):
+        ranked[q] = opponents[order[q]]
+    perms = _k_permutations(n_m, k)
     tgt, row = _mark(
-        pose, ranked, markers, incumbent, ROLE_HYSTERESIS, perms, bx, by, kicked,
+        xy, ranked, markers, incumbent, ROLE_HYSTERESIS, perms, bx, by, kicked,
         MARK_DISTANCE, 1, area, r_min, hx, hy,
     )  # fmt: skip
-    return angles, order, tgt, row
+    for q in range(k):
+        chosen[n_chosen + q] = markers[perms[row, q]]
+    left = 0
+    for i in range(n_m):  # markers without an opponent, in robot order
+        used = False
+        for q in range(k):
+            if perms[row, q] == i:
+                used = True
+        if not used:
+            chosen[n_chosen + k + left] = markers[i]
+            left += 1
+    return chosen, n_blockers, ranked, angles, order, tgt
 
 
 class Defense:
@@ -360,8 +484,8 @@ class Defense:
     def reset(self) -> None:
         """Forget roles: call between episodes (also automatic when t goes back)."""
         self._last_t: float | None = None
-        self._roles: dict[int, str] = {}
-        self._marks: dict[int, int] = {}  # blue robot -> yellow robot
+        # last frame's robots in role order, their role codes and marked opponents (-1)
+        self._prev = (np.empty(0, np.int64), np.empty(0, np.int64), np.empty(0, np.int64))
         self._n_blockers = 1
         self._spot: np.ndarray | None = None
         self._kicker: int | None = None
@@ -373,14 +497,6 @@ class Defense:
             self._blocker_cache: dict[tuple[float, float, bool], tuple] = {}
 
     # -- helpers -----------------------------------------------------------
-    def _sticky_costs(self, role: str, candidates: list[int], cost: dict[int, float]) -> int:
-        best = min(candidates, key=cost.__getitem__)  # candidates ascend: ties go to the lower
-        limit = cost[best] + ROLE_HYSTERESIS
-        for i, r in self._roles.items():
-            if r == role and i in cost and cost[i] <= limit:
-                return i
-        return best
-
     def _find_kicker(self, snap: Snapshot) -> int | None:
         xy = snap.robot_pose[: len(YELLOW), :2].tolist()
         return self._find_kicker_xy(xy, float(snap.ball_xy[0]), float(snap.ball_xy[1]))
@@ -446,106 +562,68 @@ class Defense:
         if not kicked:
             self._kicker = self._find_kicker_xy(xy, bx, by)
         sx, sy = float(self._spot[0]), float(self._spot[1])
-        out: dict[int, RoleAssignment] = {}
-        free = list(BLUE)
-        hypot = math.hypot
-
-        # 1. goalie
         gcx = side * f.half_length
-        g = self._sticky_costs(GOALIE, free, {i: hypot(xy[i][0] - gcx, xy[i][1]) for i in free})
-        free.remove(g)
-        gt = defend.goalie_target_xy(
-            bx,
-            by,
-            bvx,
-            bvy,
-            xy[g][0],
-            xy[g][1],
-            float(vel[g, 0]),
-            float(vel[g, 1]),
-            f,
-            side,
-            self.model,
-        )
-        out[g] = RoleAssignment(g, GOALIE, np.array(gt), may_touch_ball=kicked)
-
-        if self.measure is None:
-            for k, i in enumerate(free):
+        hypot = math.hypot
+        # roles (goalie, interceptor, blockers, markers) and the marking: one compiled call
+        prev_robot, prev_role, prev_mark = self._prev
+        if self.measure is None:  # goalie only, the others stand in a far formation
+            xy_arr = np.ascontiguousarray(pose[:, :2])
+            g = _pick_goalie(xy_arr, prev_robot, prev_role, gcx)
+            out = {g: self._goalie(g, xy, vel, bx, by, bvx, bvy, kicked)}
+            for k, i in enumerate(i for i in BLUE if i != g):
                 out[i] = RoleAssignment(i, IDLE, defend.formation_target(k, ball, f, side))
             return self._finish(out, [], {}, {})
-
-        # 2. interceptor
-        it = self._sticky_costs(
-            INTERCEPTOR, free, {i: hypot(xy[i][0] - bx, xy[i][1] - by) for i in free}
-        )
-        free.remove(it)
-        if kicked:
-            tgt = defend.interceptor_target(
-                pose[it, :2],
-                vel[it, :2],
-                ball,
-                snap.ball_vel,
-                True,
-                f,
-                side,
-                self.rules,
-                self.model,
-            )
-        else:
-            if self._wait is None or self._wait[0] != (bx, by):
-                self._wait = ((bx, by), defend.interceptor_wait_xy(bx, by, f, side, self.rules))
-            tgt = np.array(self._wait[1])
-        out[it] = RoleAssignment(it, INTERCEPTOR, tgt, may_touch_ball=kicked)
-
-        # 3. blockers, from the free-kick spot (constant through the episode)
         stages, all_obstacles, all_avoid = self._blocker_stages(sx, sy, kicked)
-        prev_n = self._n_blockers
-        n_blockers = 0
-        while free and n_blockers < 2:
-            target, gap = stages[n_blockers]
-            if n_blockers == 1:
-                need = SECOND_BLOCKER_ANGLE * (0.5 if prev_n >= 2 else 1.0)
-                if gap <= need:
-                    break
-            tx, ty = target[0], target[1]
-            b = self._sticky_costs(
-                BLOCKER, free, {i: hypot(xy[i][0] - tx, xy[i][1] - ty) for i in free}
-            )
-            free.remove(b)
-            out[b] = RoleAssignment(b, BLOCKER, np.array(target))
-            n_blockers += 1
-        self._n_blockers = max(n_blockers, 1)
-
-        # 4. markers
         opponents = [i for i in YELLOW if i != self._kicker]
         t_pass, t_shot = self._t_pass, self._t_shot
         times = {
             i: t_pass(hypot(xy[i][0] - bx, xy[i][1] - by)) + t_shot(hypot(gcx - xy[i][0], xy[i][1]))
             for i in opponents
         }
-        marks = self._marks
-        before = set(marks.values())
-        k = min(len(free), len(opponents))
-        perms = _permutations(len(free), k)
         area, r_min, hx, hy = defend._legal_params(f, self.rules)
-        open_angles, order, tgt, row = _threats_and_marks(
-            pose, np.array(opponents, dtype=np.int64), np.array(list(out), dtype=np.int64),
+        chosen, n_blockers, ranked, open_angles, order, tgt = _frame(
+            np.ascontiguousarray(pose[:, :2]), prev_robot, prev_role, prev_mark,
+            self._n_blockers, self._stage_xy(stages), stages[1][1],
+            np.array(opponents, dtype=np.int64),
             np.array([times[i] for i in opponents], dtype=float),
-            np.array([i in before for i in opponents], dtype=np.bool_),
-            _MEASURE_CODES[self.measure], self.phi_max, np.array(free, dtype=np.int64),
-            np.array([marks.get(m, -1) for m in free], dtype=np.int64), perms, bx, by, bool(kicked),
-            area, r_min, hx, hy, ROBOT.radius + BALL.radius, gcx, f.goal_width / 2 - BALL.radius,
+            _MEASURE_CODES[self.measure], self.phi_max,
+            bx, by, bool(kicked), area, r_min, hx, hy,
+            ROBOT.radius + BALL.radius, gcx, f.goal_width / 2 - BALL.radius,
         )  # fmt: skip
+        chosen = chosen.tolist()
+        out: dict[int, RoleAssignment] = {}
+
+        # 1. goalie
+        g = chosen[0]
+        out[g] = self._goalie(g, xy, vel, bx, by, bvx, bvy, kicked)
+
+        # 2. interceptor
+        it = chosen[1]
+        if kicked:
+            tgt_i = defend.interceptor_target(
+                pose[it, :2], vel[it, :2], ball, snap.ball_vel, True, f, side, self.rules,
+                self.model,
+            )  # fmt: skip
+        else:
+            if self._wait is None or self._wait[0] != (bx, by):
+                self._wait = ((bx, by), defend.interceptor_wait_xy(bx, by, f, side, self.rules))
+            tgt_i = np.array(self._wait[1])
+        out[it] = RoleAssignment(it, INTERCEPTOR, tgt_i, may_touch_ball=kicked)
+
+        # 3. blockers, from the free-kick spot (constant through the episode)
+        for k in range(n_blockers):
+            b = chosen[2 + k]
+            out[b] = RoleAssignment(b, BLOCKER, np.array(stages[k][0]))
+        self._n_blockers = max(n_blockers, 1)
+
+        # 4. markers
         angles = dict(zip(opponents, open_angles.tolist(), strict=True))
         ranking = [opponents[j] for j in order.tolist()]
-        pairs = {}
-        if k:
-            for j, i in enumerate(perms[row].tolist()):
-                o = ranking[j]
-                m = free[i]
-                pairs[m] = o
-                out[m] = RoleAssignment(m, MARKER, tgt[j], threat_rank=j + 1, marked=o)
-        left = [i for i in free if i not in pairs]
+        n_marked = len(ranked)
+        for j in range(n_marked):
+            m = chosen[2 + n_blockers + j]
+            out[m] = RoleAssignment(m, MARKER, tgt[j], threat_rank=j + 1, marked=ranking[j])
+        left = chosen[2 + n_blockers + n_marked :]
         if left:  # nobody left to mark: block what is left
             obstacles = list(all_obstacles[: 1 + n_blockers])
             avoid = list(all_avoid[: 2 + n_blockers])
@@ -557,6 +635,27 @@ class Defense:
                 avoid.append((x, y))
         return self._finish(out, ranking, times, angles)
 
+    def _goalie(
+        self,
+        g: int,
+        xy: list,
+        vel: np.ndarray,
+        bx: float,
+        by: float,
+        bvx: float,
+        bvy: float,
+        kicked: bool,
+    ) -> RoleAssignment:
+        gt = defend.goalie_target_xy(
+            bx, by, bvx, bvy, xy[g][0], xy[g][1], float(vel[g, 0]), float(vel[g, 1]),
+            self.field, 1, self.model,
+        )  # fmt: skip
+        return RoleAssignment(g, GOALIE, np.array(gt), may_touch_ball=kicked)
+
+    @staticmethod
+    def _stage_xy(stages: list) -> np.ndarray:
+        return np.array([stages[0][0][:2], stages[1][0][:2]])
+
     def _finish(
         self,
         out: dict[int, RoleAssignment],
@@ -564,8 +663,12 @@ class Defense:
         times: dict[int, float],
         angles: dict[int, float],
     ) -> DefenseDecision:
-        self._roles = {i: a.role for i, a in out.items()}
-        self._marks = {i: a.marked for i, a in out.items() if a.marked is not None}
+        codes = _ROLE_CODES
+        self._prev = (
+            np.array(list(out), dtype=np.int64),
+            np.array([codes[a.role] for a in out.values()], dtype=np.int64),
+            np.array([-1 if a.marked is None else a.marked for a in out.values()], dtype=np.int64),
+        )
         return DefenseDecision(
             dict(sorted(out.items())), ranking, times, angles, kicker=self._kicker
         )
