@@ -375,14 +375,15 @@ def _frame(
     r: float,
     gx: float,
     half: float,
-) -> tuple[np.ndarray, int, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, np.ndarray, np.ndarray, np.ndarray]:
     """Who does what this frame, and the marking, in one compiled call.
 
     ``xy`` are the 12 robot positions; blue robots are 6..11. Returns (robots in
-    role order: goalie, interceptor, blockers, then markers; how many blockers;
-    the markers' opponents; the opponents' open angles; their ranking
-    (positions in ``opponents``); the markers' targets). Each compiled call
-    costs ~2 us of dispatch, more than the work in it, hence one call.
+    role order: goalie, interceptor, blockers, markers, then those left; their
+    role codes; their marked opponents or -1; how many blockers; the opponents'
+    open angles; their ranking (positions in ``opponents``); the markers'
+    targets). Each compiled call costs ~2 us of dispatch, more than the work in
+    it, hence one call.
     """
     n_blue = xy.shape[0] - 6
     free = np.ones(n_blue, dtype=np.bool_)
@@ -443,8 +444,13 @@ def _frame(
         xy, ranked, markers, incumbent, ROLE_HYSTERESIS, perms, bx, by, kicked,
         MARK_DISTANCE, 1, area, r_min, hx, hy,
     )  # fmt: skip
+    roles = np.full(n_blue, 2, dtype=np.int64)  # those left block too
+    roles[0], roles[1] = 0, 1
+    marks = np.full(n_blue, -1, dtype=np.int64)
     for q in range(k):
         chosen[n_chosen + q] = markers[perms[row, q]]
+        roles[n_chosen + q] = 3
+        marks[n_chosen + q] = ranked[q]
     left = 0
     for i in range(n_m):  # markers without an opponent, in robot order
         used = False
@@ -454,7 +460,7 @@ def _frame(
         if not used:
             chosen[n_chosen + k + left] = markers[i]
             left += 1
-    return chosen, n_blockers, ranked, angles, order, tgt
+    return chosen, roles, marks, n_blockers, angles, order, tgt
 
 
 class Defense:
@@ -581,7 +587,7 @@ class Defense:
             for i in opponents
         }
         area, r_min, hx, hy = defend._legal_params(f, self.rules)
-        chosen, n_blockers, ranked, open_angles, order, tgt = _frame(
+        chosen, roles, marks, n_blockers, open_angles, order, tgt = _frame(
             np.ascontiguousarray(pose[:, :2]), prev_robot, prev_role, prev_mark,
             self._n_blockers, self._stage_xy(stages), stages[1][1],
             np.array(opponents, dtype=np.int64),
@@ -590,6 +596,7 @@ class Defense:
             bx, by, bool(kicked), area, r_min, hx, hy,
             ROBOT.radius + BALL.radius, gcx, f.goal_width / 2 - BALL.radius,
         )  # fmt: skip
+        self._prev = (chosen, roles, marks)
         chosen = chosen.tolist()
         out: dict[int, RoleAssignment] = {}
 
@@ -619,7 +626,7 @@ class Defense:
         # 4. markers
         angles = dict(zip(opponents, open_angles.tolist(), strict=True))
         ranking = [opponents[j] for j in order.tolist()]
-        n_marked = len(ranked)
+        n_marked = len(tgt)
         for j in range(n_marked):
             m = chosen[2 + n_blockers + j]
             out[m] = RoleAssignment(m, MARKER, tgt[j], threat_rank=j + 1, marked=ranking[j])
@@ -633,7 +640,9 @@ class Defense:
                 out[i] = RoleAssignment(i, BLOCKER, np.array([x, y, yaw]))
                 obstacles.append((x, y))
                 avoid.append((x, y))
-        return self._finish(out, ranking, times, angles)
+        return DefenseDecision(
+            dict(sorted(out.items())), ranking, times, angles, kicker=self._kicker
+        )
 
     def _goalie(
         self,
@@ -664,7 +673,7 @@ class Defense:
         angles: dict[int, float],
     ) -> DefenseDecision:
         codes = _ROLE_CODES
-        self._prev = (
+        self._prev = (  # what _frame returns on the full path
             np.array(list(out), dtype=np.int64),
             np.array([codes[a.role] for a in out.values()], dtype=np.int64),
             np.array([-1 if a.marked is None else a.marked for a in out.values()], dtype=np.int64),
