@@ -336,6 +336,8 @@ def _sampled_path(
     hx, hy = field.half_length + BALL.radius, field.half_width + BALL.radius
     if abs(bx) > hx or abs(by) > hy:
         return None
+    if rolling_only:  # the usual case after a kick: compiled, sample by sample
+        return _rolling_path(bx, by, ux, uy, vs, half_a, step, t_end, n, hx, hy)
     # samples up to just past the field exit suffice: the path is cut at the first one outside
     m = n
     t_exit = model.time_to_distance(
@@ -347,10 +349,7 @@ def _sampled_path(
         times = np.arange(m + 1, dtype=float) * step
         if m == n:
             times[-1] = t_end
-        if rolling_only:  # model.distance_at with t1 = d1 = 0 (and times <= t_roll)
-            dist = vs * times - half_a * times * times
-        else:
-            dist = model.distance_at(times, speed, fresh, kick_speed)
+        dist = model.distance_at(times, speed, fresh, kick_speed)
         px, py = bx + dist * ux, by + dist * uy
         # the path starts on the field and is straight: it leaves across the side it heads to
         if ux > 0:
@@ -370,6 +369,43 @@ def _sampled_path(
         if m == n:
             break
         m = n  # the exit bound was too tight (should not happen): the whole path
+    return times, px, py
+
+
+@njit(cache=True)
+def _rolling_path(
+    bx: float,
+    by: float,
+    ux: float,
+    uy: float,
+    vs: float,
+    half_a: float,
+    step: float,
+    t_end: float,
+    n: int,
+    hx: float,
+    hy: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`_sampled_path` for a ball that only rolls (``model.distance_at`` with
+    t1 = d1 = 0): samples k * step (the last at t_end) up to the first one outside
+    |x| <= hx, |y| <= hy, which is dropped unless it is the first. Same arithmetic
+    as the array version, without its dozen numpy calls per frame."""
+    times = np.empty(n + 1)
+    px = np.empty(n + 1)
+    py = np.empty(n + 1)
+    for i in range(n + 1):
+        t = t_end if i == n else i * step
+        d = vs * t - half_a * t * t
+        x, y = bx + d * ux, by + d * uy
+        times[i], px[i], py[i] = t, x, y
+        if (
+            (ux > 0 and x > hx)
+            or (ux < 0 and x < -hx)
+            or (uy > 0 and y > hy)
+            or (uy < 0 and y < -hy)
+        ):
+            keep = max(i, 1)
+            return times[:keep], px[:keep], py[:keep]
     return times, px, py
 
 
