@@ -212,3 +212,26 @@ def test_assign_is_fast():
     for k in range(30):
         defense.assign(snap(t=k / 60, ball_vel=(2.0, -1.0) if k > 10 else (0, 0)), k > 10)
     assert (time.perf_counter() - t0) / 30 < 0.02
+
+
+def test_compiled_pairing_orders_are_itertools_orders():
+    """The pairing keeps the first of equally good orderings: the order must not drift."""
+    import itertools
+
+    from fkmujoco.game.defenses import _k_permutations
+
+    for n in range(5):
+        for k in range(n + 1):
+            rows = list(itertools.permutations(range(n), k))
+            want = np.array(rows, dtype=np.int64).reshape(len(rows), k)
+            np.testing.assert_array_equal(_k_permutations(n, k), want)
+
+
+def test_open_goal_angles_is_open_goal_angle_per_origin():
+    from fkmujoco.geometry import open_goal_angle, open_goal_angles
+
+    rng = np.random.default_rng(3)
+    obs = np.c_[rng.uniform(3.0, 4.6, 6), rng.uniform(-1.0, 1.0, 6)]
+    px, py = rng.uniform(-1.0, 4.4, 50), rng.uniform(-3.0, 3.0, 50)
+    want = [open_goal_angle((x, y), obs, ROBOT.radius) for x, y in zip(px, py, strict=True)]
+    np.testing.assert_array_equal(open_goal_angles(px, py, obs, ROBOT.radius), want)

@@ -38,8 +38,6 @@ resets when time goes backwards (a new episode) or on :meth:`Defense.reset`.
 
 from __future__ import annotations
 
-import functools
-import itertools
 import math
 from collections.abc import Iterable
 from dataclasses import dataclass, field
@@ -223,12 +221,6 @@ def _rank(
 # the defense
 # ----------------------------------------------------------------------
 DEFENSE_NAMES = ("time", "angle", "combined", "none")
-
-
-@functools.cache
-def _permutations(n: int, k: int) -> np.ndarray:
-    """All orderings of k of n markers, in :func:`itertools.permutations` order (P, k)."""
-    return np.array(list(itertools.permutations(range(n), k)), dtype=np.int64).reshape(-1, k)
 
 
 @njit(cache=True)
@@ -503,10 +495,6 @@ class Defense:
             self._blocker_cache: dict[tuple[float, float, bool], tuple] = {}
 
     # -- helpers -----------------------------------------------------------
-    def _find_kicker(self, snap: Snapshot) -> int | None:
-        xy = snap.robot_pose[: len(YELLOW), :2].tolist()
-        return self._find_kicker_xy(xy, float(snap.ball_xy[0]), float(snap.ball_xy[1]))
-
     def _find_kicker_xy(self, xy: list, bx: float, by: float) -> int | None:
         hypot = math.hypot
         d = [hypot(xy[i][0] - bx, xy[i][1] - by) for i in YELLOW]
