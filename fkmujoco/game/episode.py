@@ -39,7 +39,15 @@ from fkmujoco.game.plans import Plan, get_plan, load_plans
 from fkmujoco.game.rules import RuleMonitor
 from fkmujoco.geometry import free_kick_spot_problem
 from fkmujoco.physics.simulator import Simulator
-from fkmujoco.skills.motion import KEEP_OUT_OWN, MotionController, MotionPlan, write_commands
+from fkmujoco.skills.defend import legalize_xy
+from fkmujoco.skills.motion import (
+    AVOID_MARGIN,
+    KEEP_OUT_OWN,
+    SAFETY_RADIUS,
+    MotionController,
+    MotionPlan,
+    write_commands,
+)
 from fkmujoco.state import Commands, EpisodeTrace, Event, Snapshot
 
 SETTLE_TIME = 0.5
@@ -52,6 +60,16 @@ vision, radio and decision latency of a real team)."""
 DEFENDER_BALL_CLEARANCE = 0.5 + 0.09 + 0.11
 """m centre to ball kept by defenders before the kick: the rule's 0.5 m from the robot's
 body plus 11 cm of margin for braking, vision latency and being jostled by other robots."""
+DEFENDER_SEPARATION = SAFETY_RADIUS + AVOID_MARGIN + 0.05
+"""m centre to centre between defenders' targets before the kick (0.30): the motion
+controller keeps robots SAFETY_RADIUS + AVOID_MARGIN (0.25) apart, so two targets closer
+than that (the defenses' blockers keep only 0.20 from the interceptor's spot) make the two
+robots push each other for the whole wait, and the one on the ball side is pushed inside
+the 0.5 m circle (81 of the 91 defender-distance fouls of the committed study)."""
+SEPARATION_STEP = 0.05
+"""m: a crowded defender steps back along its ray from the ball by this much."""
+SEPARATION_MAX_DISTANCE = 2.0
+"""m: no further from the ball than this, however crowded the ray is."""
 START_SEPARATION = 0.26
 """m centre to centre between robots at the start (0.18 is touching): the referee's
 placement leaves room, and robots placed in contact would spring apart."""
@@ -102,6 +120,37 @@ def _blue_start(
         if not moved:
             break
     return blue
+
+
+def _separate_defenders(decision, ball_xy: np.ndarray, field: FieldGeometry) -> None:
+    """Before the kick, make the defenders' targets DEFENDER_SEPARATION apart, in place.
+
+    The goalie's and the interceptor's targets stay; blockers, then markers, whose
+    target is too close to one already kept step back along their ray from the ball
+    (the paper's blocker rule: "further along the ray if that spot overlaps a
+    defender already placed"), so they wait beside, not against, the interceptor.
+    """
+    order = {"goalie": 0, "interceptor": 1, "blocker": 2, "marker": 3}
+    items = sorted(decision.assignments.items(), key=lambda ia: (order.get(ia[1].role, 4), ia[0]))
+    kept: list[np.ndarray] = []
+    bx, by = float(ball_xy[0]), float(ball_xy[1])
+    for _, a in items:
+        p = a.target[:2]
+        if a.role in ("goalie", "interceptor") or not kept:
+            kept.append(p.copy())
+            continue
+        d = p - (bx, by)
+        r = float(np.hypot(*d))
+        u = d / r if r > 1e-9 else np.array([1.0, 0.0])
+        x, y = float(p[0]), float(p[1])
+        while r < SEPARATION_MAX_DISTANCE and any(
+            math.hypot(k[0] - x, k[1] - y) < DEFENDER_SEPARATION for k in kept
+        ):
+            r += SEPARATION_STEP
+            x, y = legalize_xy(bx + u[0] * r, by + u[1] * r, bx, by, False, field=field)
+        if (x, y) != (float(p[0]), float(p[1])):
+            a.target = np.array([x, y, math.atan2(by - y, bx - x)])
+        kept.append(np.array([x, y]))
 
 
 def _ball_in_goal(ball: np.ndarray, f: FieldGeometry) -> bool:
@@ -180,6 +229,8 @@ def run_episode(
         cmd.kick_speed[:] = 0.0
         cmd.dribble[:] = False
         decision = dfn.assign(seen[0], monitor.kicked)
+        if not monitor.kicked:
+            _separate_defenders(decision, seen[0].ball_pos, field)
         for i, a in decision.assignments.items():
             mplan.target[i] = a.target
             if a.role != "goalie":
