@@ -114,3 +114,66 @@ def test_kick_cli_json_and_errors(capsys):
     assert "'x'" in err and "\n" not in err
     assert main(["kick", "--plan", "fk2", "--defense", "angle", "--ball", "9", "1"]) == 2
     assert "off the field" in capsys.readouterr().err
+
+
+# ---- rule audit: causes of the committed study's fouls, fixed in the behaviour ----------
+def test_defender_targets_are_kept_apart_before_the_kick():
+    """Blockers 0.20 m from the interceptor's spot (the motion keeps 0.25 m) pushed each
+    other inside the 0.5 m circle: targets are now DEFENDER_SEPARATION apart."""
+    from fkmujoco.constants import FIELD_2015
+    from fkmujoco.game.defenses import DefenseDecision, RoleAssignment
+    from fkmujoco.game.episode import DEFENDER_SEPARATION, _separate_defenders
+
+    ball = np.array([2.0, 0.5])
+    wait = np.array([2.7, 0.36, np.pi])
+    near = wait + [0.0, 0.2, 0.0]
+    dec = DefenseDecision(
+        {
+            6: RoleAssignment(6, "goalie", np.array([4.2, 0.1, np.pi])),
+            7: RoleAssignment(7, "interceptor", wait.copy()),
+            8: RoleAssignment(8, "blocker", near.copy()),
+            9: RoleAssignment(9, "marker", np.array([1.0, 2.0, 0.0])),
+        }
+    )
+    _separate_defenders(dec, ball, FIELD_2015)
+    t = {i: a.target[:2] for i, a in dec.assignments.items()}
+    assert np.allclose(t[7], wait[:2]) and np.allclose(t[6], [4.2, 0.1])
+    assert np.allclose(t[9], [1.0, 2.0])  # uncrowded: untouched
+    assert np.hypot(*(t[8] - t[7])) >= DEFENDER_SEPARATION
+    # stepped back along its own ray from the ball
+    u0, u1 = near[:2] - ball, t[8] - ball
+    assert abs(u0[0] * u1[1] - u0[1] * u1[0]) < 1e-9 and np.hypot(*u1) > np.hypot(*u0)
+
+
+def test_kick_waits_until_attackers_are_clear_of_the_area():
+    from fkmujoco.constants import ROBOT, RULES
+    from fkmujoco.game.attack import KICK_AREA_SLACK, attackers_clear_of_area
+    from fkmujoco.state import Snapshot
+
+    pose = np.zeros((12, 3))
+    pose[:6, :2] = [[1.9, 1.0], [2.5, 0.0], [1.0, 2.0], [1.0, -2.0], [0.0, 0.0], [-4.2, 0]]
+    vel = np.zeros((12, 3))
+    snap = Snapshot(0.0, pose, vel, np.array([2.0, 1.0, 0.02]), np.zeros(3))
+    assert attackers_clear_of_area(snap)
+    edge = 3.5 - RULES.attacker_defense_area_margin - ROBOT.radius  # body exactly 0.2 m out
+    pose[1, :2] = [edge - KICK_AREA_SLACK / 2, 0.0]  # legal, but within the slack
+    assert not attackers_clear_of_area(snap)
+    pose[1, :2] = [edge - 2 * KICK_AREA_SLACK, 0.0]
+    assert attackers_clear_of_area(snap)
+    vel[1, :2] = [1.0, 0.0]  # running at the area: in the slack 0.1 s ahead
+    assert not attackers_clear_of_area(snap)
+
+
+@pytest.mark.parametrize(
+    "plan, defense, ball, seed, kind",
+    [
+        ("fk1", "angle", (2.0, 0.5), 3973668217, "defender_distance"),
+        ("fk5", "combined", (0.5, 1.0), 1983221524, "attacker_defense_area"),
+        ("fk3", "time", (2.5, 1.0), 695820643, "double_touch"),
+    ],
+)
+def test_formerly_fouled_kicks_are_legal(sim, plan, defense, ball, seed, kind):
+    """Kicks of the committed study (or, for the double touch, of the study after the
+    two other fixes) that fouled; each comes back if its fix is undone."""
+    info = run_episode(plan, defense, ball, seed=seed, sim=sim).info
+    assert info["violations"] == [], (kind, info["violations"])

@@ -15,7 +15,11 @@ of the plan is robot k + 1), 5 keeps our goal. The two steps of the paper:
    small enough, else traps it and shoots at the widest open interval.
 
 The kicker never touches the ball before it commits (touching it puts it in
-play and frees the defenders) and never after its kick (double touch).
+play and frees the defenders) and never after its kick (double touch); it
+drives onto the ball aimed at the free-kick spot, not at the ball, so it cannot
+push the ball the 5 cm that would put it in play early; and it fires only
+while every attacker keeps the rule's 0.2 m from the opponent defense area
+(:func:`attackers_clear_of_area`).
 """
 
 from __future__ import annotations
@@ -24,10 +28,10 @@ import math
 
 import numpy as np
 
-from fkmujoco.constants import CONTROL_HZ, FIELD_2015, FieldGeometry
+from fkmujoco.constants import CONTROL_HZ, FIELD_2015, ROBOT, RULES, FieldGeometry
 from fkmujoco.game.plans import ConcretePlan
 from fkmujoco.game.receiver_choice import PassChoice, choose_receiver
-from fkmujoco.geometry import goal_center
+from fkmujoco.geometry import distance_to_defense_area, goal_center
 from fkmujoco.skills.ball_handling import (
     APPROACH_CLEARANCE,
     APPROACH_GAP,
@@ -61,6 +65,26 @@ sharper turns lose speed and accuracy off a flat plate, so the receiver traps an
 PASS_AIM_NOISE = math.radians(1.0)
 """rad (1 sigma): the pass point is jittered sideways by this much as seen from the ball
 (aiming, vision and kicker tolerance), from the episode's seeded generator."""
+
+KICK_AREA_SLACK = 0.03
+"""m beyond the rule's 0.2 m (robot body to the opponent defense area) that every
+attacker must have before the kicker may fire, now and KICK_LOOKAHEAD ahead: a receiver
+sliding along the area's keep-out line round a defender dips a few cm into it."""
+KICK_LOOKAHEAD = 0.1
+"""s: the kick is seen by the referee a frame or two after the order; positions are
+extrapolated this far at the robots' current velocity."""
+
+
+def attackers_clear_of_area(snap: Snapshot, field: FieldGeometry = FIELD_2015) -> bool:
+    """Whether every yellow robot keeps the rule's distance from the opponent defense area,
+    with KICK_AREA_SLACK, now and KICK_LOOKAHEAD ahead (the kick may fire)."""
+    need = RULES.attacker_defense_area_margin + ROBOT.radius + KICK_AREA_SLACK
+    for r in range(6):
+        p = snap.robot_pose[r, :2]
+        q = p + snap.robot_vel[r, :2] * KICK_LOOKAHEAD
+        if min(distance_to_defense_area(p, field, 1), distance_to_defense_area(q, field, 1)) < need:
+            return False
+    return True
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
@@ -188,7 +212,7 @@ class FreeKickAttack:
         side = np.array([-d[1], d[0]]) / max(dist, 1e-9)
         point = choice.point + side * dist * math.tan(self.rng.normal(0.0, PASS_AIM_NOISE))
         self.committed = choice
-        self.kick = KickAt(KICKER, point, choice.pass_speed)
+        self.kick = KickAt(KICKER, point, choice.pass_speed, anchor=ball)
         shot_aim = goal_center(self.field)
         incoming = _unit(ball - point)
         out = _unit(shot_aim - point)
@@ -217,6 +241,7 @@ class FreeKickAttack:
                 plan.target[r] = (xy[0], xy[1], self._face_ball(snap, xy))
         # kicker
         if not self.kick.done:
+            self.kick.hold_fire = not attackers_clear_of_area(snap, self.field)
             order = self.kick.update(snap)
             order.apply(KICKER, plan, cmd)
             if self.kick.done and self.kick.status == "kicked":

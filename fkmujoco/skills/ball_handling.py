@@ -55,6 +55,12 @@ slowly with the dribbler on, so the robot meets the ball instead of pushing it o
 APPROACH_CLEARANCE = HOLD_DISTANCE + 0.09
 """m centre to ball kept while going around the ball to the approach point: 9 cm of air,
 less than the approach point's HOLD_DISTANCE + APPROACH_GAP."""
+ANCHOR_RANGE = 0.03
+"""m: a free kick's dribble-in aims DRIBBLE_IN_OVERLAP into the ball as it lies on the spot
+while the ball is within this of the spot. Aimed into the ball where it is now, a robot
+whose roller has not caught the ball yet keeps pushing it ahead (seen: 5 cm in 1.4 s),
+and 5 cm puts the ball in play before the kick, so the kicker's next contact is a double
+touch."""
 DRIBBLE_IN_SPEED = 0.5
 """m/s: the dribbler holds the ball up to 0.5 m/s (physics study); faster pushes it away."""
 DRIBBLE_IN_OVERLAP = 0.01
@@ -191,14 +197,26 @@ class KickAt:
     after SKILL_TIMEOUT. A ball already in the mouth skips straight to "turn".
     """
 
-    def __init__(self, robot: int, aim: Sequence[float], speed: float):
+    def __init__(
+        self,
+        robot: int,
+        aim: Sequence[float],
+        speed: float,
+        anchor: Sequence[float] | None = None,
+    ):
         self.robot = int(robot)
         self.aim = np.asarray(aim, dtype=float)[:2].copy()
+        self.anchor = None if anchor is None else np.asarray(anchor, dtype=float)[:2].copy()
+        """A free kick's spot: driving onto the ball, the robot aims at a point fixed to the
+        spot, not to the ball, so it cannot push the ball along (see ANCHOR_RANGE)."""
         self.speed = float(min(speed, MAX_KICK))
         self.status = "approach"
         self.kick_time: float | None = None
         self._t0: float | None = None
         self._ordered = False
+        self.hold_fire = False
+        """Set by the caller each frame: aligned but not allowed to kick yet (the kick
+        would be a foul, e.g. a team-mate too close to the opponent's defense area)."""
 
     @property
     def done(self) -> bool:
@@ -240,6 +258,7 @@ class KickAt:
                 and fwd < HOLD_DISTANCE + FIRE_DEPTH
                 and _ball_speed_rel(snapshot, i) < FIRE_REL_SPEED
                 and abs(snapshot.ball_vel[2]) < FIRE_MAX_VZ
+                and not self.hold_fire
             )
             self.status = "aligned" if aligned else "turn"
             self._ordered = aligned
@@ -262,7 +281,10 @@ class KickAt:
             on_line = along > 0 and abs(side) < 2 * LINE_TOLERANCE and near
         if on_line and near:
             self.status = "dribble_in"
-            p = ball - u * (HOLD_DISTANCE - DRIBBLE_IN_OVERLAP)
+            ref = ball
+            if self.anchor is not None and float(np.hypot(*(ball - self.anchor))) < ANCHOR_RANGE:
+                ref = self.anchor
+            p = ref - u * (HOLD_DISTANCE - DRIBBLE_IN_OVERLAP)
             return SkillOrder(
                 target=np.array([p[0], p[1], aim_yaw]),
                 max_speed=DRIBBLE_IN_SPEED,
