@@ -164,16 +164,38 @@ def test_kick_waits_until_attackers_are_clear_of_the_area():
     assert not attackers_clear_of_area(snap)
 
 
+def test_free_kick_dribble_in_aims_at_the_spot_not_the_pushed_ball():
+    """Aimed into the ball where it is, a kicker whose roller has not caught the ball yet
+    pushes it along (5 cm puts it in play, then the next contact is a double touch)."""
+    from fkmujoco.skills.ball_handling import DRIBBLE_IN_OVERLAP, HOLD_DISTANCE, KickAt
+    from fkmujoco.state import Snapshot
+
+    spot = np.array([2.0, 1.0])
+    aim = np.array([3.0, 1.0])  # along +x
+    ball = spot + [0.015, 0.0]  # already pushed 1.5 cm
+    pose = np.zeros((12, 3))
+    pose[:, 0] = -3.0
+    pose[:, 1] = np.linspace(-2.5, 2.5, 12)
+    pose[0] = (ball[0] - 0.14, ball[1], 0.0)  # on the line, behind, not yet in the mouth
+    snap = Snapshot(0.0, pose, np.zeros((12, 3)), np.array([*ball, 0.0215]), np.zeros(3))
+    free_kick = KickAt(0, aim, 4.0, anchor=spot).update(snap)
+    assert free_kick.target[0] == pytest.approx(spot[0] - (HOLD_DISTANCE - DRIBBLE_IN_OVERLAP))
+    loose = KickAt(0, aim, 4.0).update(snap)  # a ball in play: follow it
+    assert loose.target[0] == pytest.approx(ball[0] - (HOLD_DISTANCE - DRIBBLE_IN_OVERLAP))
+
+
 @pytest.mark.parametrize(
     "plan, defense, ball, seed, kind",
     [
-        ("fk1", "angle", (2.0, 0.5), 3973668217, "defender_distance"),
-        ("fk5", "combined", (0.5, 1.0), 1983221524, "attacker_defense_area"),
-        ("fk3", "time", (2.5, 1.0), 695820643, "double_touch"),
+        # fouled in the committed study; fouls again without the targets' separation
+        ("fk5", "combined", (2.5, 1.0), 1406371295, "defender_distance"),
+        # fouls again with the 11 cm clearance margin (a fresh-sample kick)
+        ("fk2", "angle", (4.0, 2.0), 900078, "defender_distance"),
+        # fouled in the committed study; fouls again without the kick's keep-out gate
+        ("fk4", "combined", (3.0, 2.5), 312311729, "attacker_defense_area"),
     ],
 )
 def test_formerly_fouled_kicks_are_legal(sim, plan, defense, ball, seed, kind):
-    """Kicks of the committed study (or, for the double touch, of the study after the
-    two other fixes) that fouled; each comes back if its fix is undone."""
+    """Kicks that fouled before the rule audit's fixes replay legal."""
     info = run_episode(plan, defense, ball, seed=seed, sim=sim).info
     assert info["violations"] == [], (kind, info["violations"])

@@ -57,9 +57,11 @@ PLACEMENT_JITTER = 0.05
 DEFENSE_LATENCY_FRAMES = (1, 4)
 """The defense sees the world this many frames late, drawn per episode (17-50 ms:
 vision, radio and decision latency of a real team)."""
-DEFENDER_BALL_CLEARANCE = 0.5 + 0.09 + 0.11
+DEFENDER_BALL_CLEARANCE = 0.5 + 0.09 + 0.17
 """m centre to ball kept by defenders before the kick: the rule's 0.5 m from the robot's
-body plus 11 cm of margin for braking, vision latency and being jostled by other robots."""
+body plus 17 cm of margin for braking, vision latency and being jostled by other robots
+(with targets DEFENDER_SEPARATION apart the remaining pushes, by a robot coming past, reach
+15-17 cm; the 11 cm used before left 2 of 123 replayed fouls)."""
 DEFENDER_SEPARATION = SAFETY_RADIUS + AVOID_MARGIN + 0.05
 """m centre to centre between defenders' targets before the kick (0.30): the motion
 controller keeps robots SAFETY_RADIUS + AVOID_MARGIN (0.25) apart, so two targets closer
