@@ -68,6 +68,8 @@ controller keeps robots SAFETY_RADIUS + AVOID_MARGIN (0.25) apart, so two target
 than that (the defenses' blockers keep only 0.20 from the interceptor's spot) make the two
 robots push each other for the whole wait, and the one on the ball side is pushed inside
 the 0.5 m circle (81 of the 91 defender-distance fouls of the committed study)."""
+SEPARATED_ROLES = ("blocker", "marker")
+"""Roles whose targets step back; the goalie's and the interceptor's never move."""
 SEPARATION_STEP = 0.05
 """m: a crowded defender steps back along its ray from the ball by this much."""
 SEPARATION_MAX_DISTANCE = 2.0
@@ -138,7 +140,7 @@ def _separate_defenders(decision, ball_xy: np.ndarray, field: FieldGeometry) -> 
     bx, by = float(ball_xy[0]), float(ball_xy[1])
     for _, a in items:
         p = a.target[:2]
-        if a.role in ("goalie", "interceptor") or not kept:
+        if a.role not in SEPARATED_ROLES or not kept:
             kept.append(p.copy())
             continue
         d = p - (bx, by)
