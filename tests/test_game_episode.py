@@ -114,3 +114,88 @@ def test_kick_cli_json_and_errors(capsys):
     assert "'x'" in err and "\n" not in err
     assert main(["kick", "--plan", "fk2", "--defense", "angle", "--ball", "9", "1"]) == 2
     assert "off the field" in capsys.readouterr().err
+
+
+# ---- rule audit: causes of the committed study's fouls, fixed in the behaviour ----------
+def test_defender_targets_are_kept_apart_before_the_kick():
+    """Blockers 0.20 m from the interceptor's spot (the motion keeps 0.25 m) pushed each
+    other inside the 0.5 m circle: targets are now DEFENDER_SEPARATION apart."""
+    from fkmujoco.constants import FIELD_2015
+    from fkmujoco.game.defenses import DefenseDecision, RoleAssignment
+    from fkmujoco.game.episode import DEFENDER_SEPARATION, _separate_defenders
+
+    ball = np.array([2.0, 0.5])
+    wait = np.array([2.7, 0.36, np.pi])
+    near = wait + [0.0, 0.2, 0.0]
+    dec = DefenseDecision(
+        {
+            6: RoleAssignment(6, "goalie", np.array([4.2, 0.1, np.pi])),
+            7: RoleAssignment(7, "interceptor", wait.copy()),
+            8: RoleAssignment(8, "blocker", near.copy()),
+            9: RoleAssignment(9, "marker", np.array([1.0, 2.0, 0.0])),
+        }
+    )
+    _separate_defenders(dec, ball, FIELD_2015)
+    t = {i: a.target[:2] for i, a in dec.assignments.items()}
+    assert np.allclose(t[7], wait[:2]) and np.allclose(t[6], [4.2, 0.1])
+    assert np.allclose(t[9], [1.0, 2.0])  # uncrowded: untouched
+    assert np.hypot(*(t[8] - t[7])) >= DEFENDER_SEPARATION
+    # stepped back along its own ray from the ball
+    u0, u1 = near[:2] - ball, t[8] - ball
+    assert abs(u0[0] * u1[1] - u0[1] * u1[0]) < 1e-9 and np.hypot(*u1) > np.hypot(*u0)
+
+
+def test_kick_waits_until_attackers_are_clear_of_the_area():
+    from fkmujoco.constants import ROBOT, RULES
+    from fkmujoco.game.attack import KICK_AREA_SLACK, attackers_clear_of_area
+    from fkmujoco.state import Snapshot
+
+    pose = np.zeros((12, 3))
+    pose[:6, :2] = [[1.9, 1.0], [2.5, 0.0], [1.0, 2.0], [1.0, -2.0], [0.0, 0.0], [-4.2, 0]]
+    vel = np.zeros((12, 3))
+    snap = Snapshot(0.0, pose, vel, np.array([2.0, 1.0, 0.02]), np.zeros(3))
+    assert attackers_clear_of_area(snap)
+    edge = 3.5 - RULES.attacker_defense_area_margin - ROBOT.radius  # body exactly 0.2 m out
+    pose[1, :2] = [edge - KICK_AREA_SLACK / 2, 0.0]  # legal, but within the slack
+    assert not attackers_clear_of_area(snap)
+    pose[1, :2] = [edge - 2 * KICK_AREA_SLACK, 0.0]
+    assert attackers_clear_of_area(snap)
+    vel[1, :2] = [1.0, 0.0]  # running at the area: in the slack 0.1 s ahead
+    assert not attackers_clear_of_area(snap)
+
+
+def test_free_kick_dribble_in_aims_at_the_spot_not_the_pushed_ball():
+    """Aimed into the ball where it is, a kicker whose roller has not caught the ball yet
+    pushes it along (5 cm puts it in play, then the next contact is a double touch)."""
+    from fkmujoco.skills.ball_handling import DRIBBLE_IN_OVERLAP, HOLD_DISTANCE, KickAt
+    from fkmujoco.state import Snapshot
+
+    spot = np.array([2.0, 1.0])
+    aim = np.array([3.0, 1.0])  # along +x
+    ball = spot + [0.015, 0.0]  # already pushed 1.5 cm
+    pose = np.zeros((12, 3))
+    pose[:, 0] = -3.0
+    pose[:, 1] = np.linspace(-2.5, 2.5, 12)
+    pose[0] = (ball[0] - 0.14, ball[1], 0.0)  # on the line, behind, not yet in the mouth
+    snap = Snapshot(0.0, pose, np.zeros((12, 3)), np.array([*ball, 0.0215]), np.zeros(3))
+    free_kick = KickAt(0, aim, 4.0, anchor=spot).update(snap)
+    assert free_kick.target[0] == pytest.approx(spot[0] - (HOLD_DISTANCE - DRIBBLE_IN_OVERLAP))
+    loose = KickAt(0, aim, 4.0).update(snap)  # a ball in play: follow it
+    assert loose.target[0] == pytest.approx(ball[0] - (HOLD_DISTANCE - DRIBBLE_IN_OVERLAP))
+
+
+@pytest.mark.parametrize(
+    "plan, defense, ball, seed, kind",
+    [
+        # fouled in the committed study; fouls again without the targets' separation
+        ("fk5", "combined", (2.5, 1.0), 1406371295, "defender_distance"),
+        # fouls again with the 11 cm clearance margin (a fresh-sample kick)
+        ("fk2", "angle", (4.0, 2.0), 900078, "defender_distance"),
+        # fouled in the committed study; fouls again without the kick's keep-out gate
+        ("fk4", "combined", (3.0, 2.5), 312311729, "attacker_defense_area"),
+    ],
+)
+def test_formerly_fouled_kicks_are_legal(sim, plan, defense, ball, seed, kind):
+    """Kicks that fouled before the rule audit's fixes replay legal."""
+    info = run_episode(plan, defense, ball, seed=seed, sim=sim).info
+    assert info["violations"] == [], (kind, info["violations"])
