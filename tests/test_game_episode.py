@@ -199,3 +199,13 @@ def test_formerly_fouled_kicks_are_legal(sim, plan, defense, ball, seed, kind):
     """Kicks that fouled before the rule audit's fixes replay legal."""
     info = run_episode(plan, defense, ball, seed=seed, sim=sim).info
     assert info["violations"] == [], (kind, info["violations"])
+
+
+def test_attack_gives_up_when_the_defense_has_won_the_ball(sim):
+    """A defender held the ball 0.5 s uncontested, then our shooter stole it back and
+    scored (before the attack gave up, stopping early lost that goal): now the attack
+    stops in the full run too, so the early and the full reward agree."""
+    early = run_episode("fk2", "angle", (1.5, 1.0), 65, sim=sim)
+    full = run_episode("fk2", "angle", (1.5, 1.0), 65, sim=sim, early_stop=False)
+    assert any(e.kind == "attack_over" for e in early.events)
+    assert early.info["reward"] == full.info["reward_full"] == 0

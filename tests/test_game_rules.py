@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from fkmujoco.constants import BALL, ROBOT, RULES
-from fkmujoco.game.rules import POSSESSION_FRAMES, RuleMonitor
+from fkmujoco.game.rules import DEAD_BALL_FRAMES, POSSESSION_FRAMES, RuleMonitor
 from fkmujoco.state import Snapshot
 
 DT = 1 / 60
@@ -160,11 +160,26 @@ def test_no_goal_within_window_is_timeout():
     m = RuleMonitor(kicker=0)
     t = kick(m)
     k = 1
-    while not m.done:
-        m.update(frame(t + k * DT, ball=(3.0, 2.0)))
+    while not m.done:  # the attack keeps trying: only the clock ends play
+        m.update(frame(t + k * DT, ball=(3.0, 2.0)), attack_active=True)
         k += 1
-    assert m.outcome == "timeout"
+    assert m.outcome == "timeout" and m.rule_stop
     assert m.outcome_time - m.kick_time == pytest.approx(RULES.reward_window, abs=2 * DT)
+
+
+def test_a_still_ball_ends_play_once_the_attack_is_over():
+    m = RuleMonitor(kicker=0)
+    t = kick(m)
+    for k in range(1, 4 * DEAD_BALL_FRAMES):  # still ball, attack trying: play goes on
+        m.update(frame(t + k * DT, ball=(3.0, 2.0)), attack_active=True)
+    assert not m.done
+    t2 = t + 4 * DEAD_BALL_FRAMES * DT
+    k = 0
+    while not m.done:
+        m.update(frame(t2 + k * DT, ball=(3.0, 2.0)), attack_active=False)
+        k += 1
+    assert m.outcome == "timeout" and not m.rule_stop and m.reward == 0
+    assert k == DEAD_BALL_FRAMES
 
 
 def test_goalie_save_and_defender_interception():

@@ -116,11 +116,20 @@ class FreeKickAttack:
         self._frame = 0
         self._run_start: float | None = None
         self._events: list[Event] = []
+        self._gave_up = False
 
     @property
     def active(self) -> bool:
         """Still playing the ball: the shot (or the one-touch redirect) is not yet taken."""
         return self.phase != "done"
+
+    def give_up(self, t: float) -> list[Event]:
+        """The defense has won the ball: the free-kick play is over (see
+        :data:`fkmujoco.game.rules.ATTACK_GIVE_UP_FRAMES`). Returns its event."""
+        if self.phase == "done":
+            return []
+        self.phase, self._gave_up = "done", True
+        return [Event(t, "attack_over", "blue has won the ball; the free kick is over")]
 
     # ------------------------------------------------------------------ poses
     def initial_pose(self) -> np.ndarray:
@@ -160,6 +169,9 @@ class FreeKickAttack:
                 self._event(t, "setup_reached", "receivers at their setup points; run")
         elif self.phase == "run":
             self._run(snap, plan, cmd)
+        elif self._gave_up:  # stand where they are, clear of the ball
+            for r in (KICKER, *RECEIVERS):
+                plan.target[r] = snap.robot_pose[r]
         else:
             self._play(snap, plan, cmd)
         return self._events

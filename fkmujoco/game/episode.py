@@ -36,7 +36,7 @@ from fkmujoco.errors import UserError
 from fkmujoco.game.attack import GOALIE, FreeKickAttack
 from fkmujoco.game.defenses import DEFENSE_NAMES, Defense, make_defense
 from fkmujoco.game.plans import Plan, get_plan, load_plans
-from fkmujoco.game.rules import RuleMonitor
+from fkmujoco.game.rules import ATTACK_GIVE_UP_FRAMES, RuleMonitor
 from fkmujoco.geometry import free_kick_spot_problem
 from fkmujoco.physics.simulator import Simulator
 from fkmujoco.skills.defend import legalize_xy
@@ -261,6 +261,8 @@ def run_episode(
         write_commands(cmd, view, vel)
         snap = sim.step(cmd)
         events += monitor.update(snap, goalie=_goalie_of(decision), attack_active=attack.active)
+        if attack.active and monitor.kicked and monitor.blue_hold_frames >= ATTACK_GIVE_UP_FRAMES:
+            events += attack.give_up(snap.t)
         t = snap.t - t_start
         stopped = monitor.done and monitor.rule_stop and monitor.outcome != "goal"
         if (

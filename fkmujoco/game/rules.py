@@ -24,6 +24,16 @@ would have got by running on. What decides early:
   have no attacking behaviour, so nothing after it is credited to the
   plan). While an attacker still fights for the ball, contact is no
   possession: stopping then could miss a goal the full 10 s would see.
+  The attack itself gives up once a defender has held the ball for
+  ``ATTACK_GIVE_UP_FRAMES`` with no attacker touching it
+  (:attr:`RuleMonitor.blue_hold_frames`; the episode tells the attack):
+  the free-kick play is broken, and the study measures plans, not the
+  scramble after one. Because the attack gives up in the full 10 s run too,
+  stopping early cannot change the reward.
+* **dead ball**: the attack has nothing left to try and the ball has lain
+  still (slower than ``DEAD_BALL_SPEED``), touched by nobody, for
+  ``DEAD_BALL_FRAMES``: nothing is left that could score (labelled by the
+  last touch, as a timeout would be). Also our end-of-play model.
 * **timeout**: no kick within ``RULES.kick_time_limit``, or no goal within
   ``RULES.reward_window`` after the kick.
 
@@ -72,6 +82,13 @@ the 0.05 m of travel; this catches a kick one frame earlier, and it is high enou
 the kicker nudging the ball while it settles it against the plate is not a kick."""
 POSSESSION_FRAMES = 6
 """Frames (0.1 s) of continuous control that make a defender's possession, not a deflection."""
+ATTACK_GIVE_UP_FRAMES = 30
+"""Frames (0.5 s) of a defender's uncontested control after which the attack gives up:
+no attacker touched the ball in that time, so the defender has won it."""
+DEAD_BALL_SPEED = 0.05
+"""m/s: a ball slower than this, with nobody touching it, is lying still."""
+DEAD_BALL_FRAMES = 30
+"""Frames (0.5 s) a ball must lie still, after the attack is over, to end play."""
 CONTROL_DISTANCE = ROBOT.radius + BALL.radius + 0.02
 """m, centre to centre: a ball this close to a robot is at its body."""
 CONTROL_REL_SPEED = 0.3
@@ -124,6 +141,7 @@ class RuleMonitor:
         self._last_toucher: int | None = None
         self._last_toucher_goalie = False
         self._hold = np.zeros(N_ROBOTS, dtype=int)
+        self._still = 0
         self._goalie: int | None = None
         self._attack_active = False
         self.rule_stop = False
@@ -134,6 +152,11 @@ class RuleMonitor:
     @property
     def done(self) -> bool:
         return self.outcome is not None
+
+    @property
+    def blue_hold_frames(self) -> int:
+        """Frames the best-holding defender has controlled the ball, uncontested."""
+        return int(self._hold[ROBOTS_PER_TEAM:].max())
 
     @property
     def reward(self) -> int | None:
@@ -192,7 +215,8 @@ class RuleMonitor:
 
         ``goalie``: the blue goalie this frame (from the defense); default
         the blue robot closest to its goal centre. ``attack_active``: the
-        kicking team is still playing the ball (no possession ends play then).
+        kicking team is still playing the ball (no possession and no still
+        ball ends play then).
         """
         self._attack_active = attack_active
         self._new: list[Event] = []
@@ -346,6 +370,16 @@ class RuleMonitor:
                 who = "goalie" if outcome == "saved" else "defender"
                 self._decide(t, outcome, f"blue {who} (robot {i}) has the ball", i, by_rule=False)
                 return
+        # dead ball: the attack is over and the ball lies still, untouched
+        still = float(np.hypot(*bv)) < DEAD_BALL_SPEED and not contact.any()
+        self._still = self._still + 1 if still and not self._attack_active else 0
+        if self._still >= DEAD_BALL_FRAMES:
+            r = self._last_toucher
+            if r is not None and r in BLUE:
+                outcome = "saved" if self._last_toucher_goalie else "intercepted"
+            else:
+                outcome = "timeout"
+            self._decide(t, outcome, "the ball lies still and the attack is over", r, by_rule=False)
 
     def _check_ball_position(self, t: float, ball: np.ndarray) -> None:
         f, r = self.field, BALL.radius
