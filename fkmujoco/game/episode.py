@@ -35,7 +35,7 @@ from fkmujoco.constants import BALL, CONTROL_DT, FIELD_2015, N_ROBOTS, RULES, Fi
 from fkmujoco.errors import UserError
 from fkmujoco.game.attack import GOALIE, FreeKickAttack
 from fkmujoco.game.defenses import DEFENSE_NAMES, Defense, make_defense
-from fkmujoco.game.plans import Plan, get_plan, load_plans
+from fkmujoco.game.plans import Plan, default_plans_path, get_plan, load_plans
 from fkmujoco.game.rules import ATTACK_GIVE_UP_FRAMES, RuleMonitor
 from fkmujoco.geometry import free_kick_spot_problem
 from fkmujoco.physics.simulator import Simulator
@@ -126,6 +126,9 @@ def _blue_start(
     return blue
 
 
+_SEPARATION_ORDER = {"goalie": 0, "interceptor": 1, "blocker": 2, "marker": 3}
+
+
 def _separate_defenders(decision, ball_xy: np.ndarray, field: FieldGeometry) -> None:
     """Before the kick, make the defenders' targets DEFENDER_SEPARATION apart, in place.
 
@@ -133,28 +136,55 @@ def _separate_defenders(decision, ball_xy: np.ndarray, field: FieldGeometry) -> 
     target is too close to one already kept step back along their ray from the ball
     (the paper's blocker rule: "further along the ray if that spot overlaps a
     defender already placed"), so they wait beside, not against, the interceptor.
+
+    Runs every frame before the kick, and almost always nothing is crowded: the
+    crowding test (the same ``math.hypot`` on the same floats) comes first, and the
+    ray arithmetic, unchanged, only runs for a crowded target.
     """
-    order = {"goalie": 0, "interceptor": 1, "blocker": 2, "marker": 3}
+    order = _SEPARATION_ORDER
     items = sorted(decision.assignments.items(), key=lambda ia: (order.get(ia[1].role, 4), ia[0]))
-    kept: list[np.ndarray] = []
+    kept: list[tuple[float, float]] = []
     bx, by = float(ball_xy[0]), float(ball_xy[1])
+    hypot = math.hypot
     for _, a in items:
-        p = a.target[:2]
+        p = a.target
+        x, y = float(p[0]), float(p[1])
         if a.role not in SEPARATED_ROLES or not kept:
-            kept.append(p.copy())
+            kept.append((x, y))
             continue
-        d = p - (bx, by)
+        if not any(hypot(kx - x, ky - y) < DEFENDER_SEPARATION for kx, ky in kept):
+            kept.append((x, y))
+            continue
+        d = p[:2] - (bx, by)
         r = float(np.hypot(*d))
         u = d / r if r > 1e-9 else np.array([1.0, 0.0])
-        x, y = float(p[0]), float(p[1])
         while r < SEPARATION_MAX_DISTANCE and any(
-            math.hypot(k[0] - x, k[1] - y) < DEFENDER_SEPARATION for k in kept
+            hypot(kx - x, ky - y) < DEFENDER_SEPARATION for kx, ky in kept
         ):
             r += SEPARATION_STEP
             x, y = legalize_xy(bx + u[0] * r, by + u[1] * r, bx, by, False, field=field)
         if (x, y) != (float(p[0]), float(p[1])):
             a.target = np.array([x, y, math.atan2(by - y, bx - x)])
-        kept.append(np.array([x, y]))
+        kept.append((x, y))
+
+
+_PLANS_CACHE: dict[tuple, list[Plan]] = {}
+
+
+def _default_plans() -> list[Plan]:
+    """``load_plans()``, parsed again only when the file changes (by size and mtime):
+    parsing the TOML cost ~1 ms, 0.5 % of a short episode."""
+    path = default_plans_path()
+    try:
+        st = path.stat()
+    except OSError:
+        return load_plans()  # let it raise its own error
+    key = (str(path), st.st_mtime_ns, st.st_size)
+    hit = _PLANS_CACHE.get(key)
+    if hit is None:
+        _PLANS_CACHE.clear()
+        _PLANS_CACHE[key] = hit = load_plans()
+    return hit
 
 
 def _ball_in_goal(ball: np.ndarray, f: FieldGeometry) -> bool:
@@ -181,7 +211,7 @@ def run_episode(
     """Play one free kick and return its JSON result (and the trace if ``record``)."""
     wall0 = time.perf_counter()
     if isinstance(plan, str):
-        plan = get_plan(plans if plans is not None else load_plans(), plan)
+        plan = get_plan(plans if plans is not None else _default_plans(), plan)
     if defense not in DEFENSE_NAMES:
         raise UserError(f"unknown defense {defense!r} (choose from {', '.join(DEFENSE_NAMES)})")
     try:
@@ -217,35 +247,43 @@ def run_episode(
     t_start = snap.t
     horizon = RULES.kick_time_limit + RULES.reward_window + SETTLE_TIME
 
+    # the plan's arrays are filled in place every frame, so their keyword dict is built once
+    m_target, m_avoid, m_clear = mplan.target, mplan.avoid_ball, mplan.ball_clearance
+    m_keep, m_arrive = mplan.keep_out_defense, mplan.arrive_speed
+    m_kwargs = mplan.kwargs()
+    noisy = vision_noise != 0
     while True:
         if record:
             frames.append((snap.t, snap.robot_pose, snap.robot_vel, snap.ball_pos, snap.ball_vel))
-        view = snap if vision_noise == 0 else _noisy(snap, rng, vision_noise)
+        view = _noisy(snap, rng, vision_noise) if noisy else snap
         seen.append(view)
         # defense: sees the world `latency` frames late
-        mplan.target[:] = np.nan
-        mplan.avoid_ball[:] = False
-        mplan.ball_clearance[:] = np.nan
-        mplan.keep_out_defense[:] = 0
+        m_target[:] = np.nan
+        m_avoid[:] = False
+        m_clear[:] = np.nan
+        m_keep[:] = 0
         mplan.max_speed[:] = np.nan
-        mplan.arrive_speed[:] = 0.0
+        m_arrive[:] = 0.0
         mplan.max_yaw_rate[:] = np.nan
         cmd.kick_speed[:] = 0.0
         cmd.dribble[:] = False
-        decision = dfn.assign(seen[0], monitor.kicked)
-        if not monitor.kicked:
+        kicked = monitor.kicked
+        decision = dfn.assign(seen[0], kicked)
+        if not kicked:
             _separate_defenders(decision, seen[0].ball_pos, field)
         for i, a in decision.assignments.items():
-            mplan.target[i] = a.target
-            if a.role != "goalie":
-                mplan.keep_out_defense[i] = KEEP_OUT_OWN
-            if not monitor.kicked:
-                mplan.avoid_ball[i] = True
-                mplan.ball_clearance[i] = DEFENDER_BALL_CLEARANCE
-            elif not a.may_touch_ball:
-                mplan.avoid_ball[i] = True
-            if a.role in ("goalie", "interceptor") and monitor.kicked:
-                mplan.arrive_speed[i] = 0.5
+            m_target[i] = a.target
+            role = a.role
+            if role != "goalie":
+                m_keep[i] = KEEP_OUT_OWN
+            if not kicked:
+                m_avoid[i] = True
+                m_clear[i] = DEFENDER_BALL_CLEARANCE
+            else:
+                if not a.may_touch_ball:
+                    m_avoid[i] = True
+                if role == "goalie" or role == "interceptor":
+                    m_arrive[i] = 0.5
         # attack
         events += attack.update(view, mplan, cmd)
         if record:  # role labels only feed the recording
@@ -257,7 +295,7 @@ def run_episode(
             if labels != last_roles:
                 last_roles = labels
             roles.append(last_roles)
-        vel = motion.command(view, mplan.target, **mplan.kwargs())
+        vel = motion.command_view(view, m_target, **m_kwargs)
         write_commands(cmd, view, vel)
         snap = sim.step(cmd)
         events += monitor.update(snap, goalie=_goalie_of(decision), attack_active=attack.active)
@@ -328,8 +366,12 @@ def run_episode(
 
 
 def _goalie_of(decision) -> int | None:
-    g = decision.with_role("goalie")
-    return g[0] if g else None
+    """The lowest-numbered goalie (``decision.with_role("goalie")[0]``) without the sort."""
+    best = None
+    for i, a in decision.assignments.items():
+        if a.role == "goalie" and (best is None or i < best):
+            best = i
+    return best
 
 
 def _noisy(snap: Snapshot, rng: np.random.Generator, sigma: float) -> Snapshot:

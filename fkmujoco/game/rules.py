@@ -127,6 +127,7 @@ class RuleMonitor:
         self.kicker = kicker
         self.t0: float | None = None
         self.spot: np.ndarray | None = None
+        self._spot_xy = (0.0, 0.0)  # self.spot as floats, read every frame
         self.kicked = False
         self.kick_time: float | None = None
         self.outcome: str | None = None
@@ -227,6 +228,7 @@ class RuleMonitor:
         bxy = ball[:2]
         if self.t0 is None:
             self.t0, self.spot = t, bxy.copy()
+            self._spot_xy = (float(self.spot[0]), float(self.spot[1]))
         assert self.spot is not None
         pose = np.asarray(snap.robot_pose, dtype=float)
         contact = np.asarray(snap.ball_contact, dtype=bool)
@@ -234,7 +236,12 @@ class RuleMonitor:
             gc = goal_center(self.field, 1)
             goalie = min(BLUE, key=lambda i: float(np.hypot(*(pose[i, :2] - gc))))
         self._goalie = goalie
-        self._max_travel = max(self._max_travel, float(np.hypot(*(bxy - self.spot))))
+        # np.hypot on floats, not math.hypot: the same libm hypot as before (Python's
+        # own math.hypot rounds differently in ~0.1 % of cases)
+        sx, sy = self._spot_xy
+        travel = float(np.hypot(float(bxy[0]) - sx, float(bxy[1]) - sy))
+        if travel > self._max_travel:
+            self._max_travel = travel
 
         if not self.kicked:
             kicked_now = self._detect_kick(snap, pose, contact, bxy)
@@ -270,9 +277,16 @@ class RuleMonitor:
 
     # ------------------------------------------------------------------
     def _check_defender_distance(self, t: float, pose: np.ndarray, bxy: np.ndarray) -> None:
+        # all six distances in one ufunc call: elementwise the same libm hypot and the
+        # same subtraction as one robot at a time, at a fraction of the calls
+        blue = pose[ROBOTS_PER_TEAM:N_ROBOTS]
+        dist = np.hypot(blue[:, 0] - bxy[0], blue[:, 1] - bxy[1]) - ROBOT.radius
+        limit = self.rules.defender_ball_distance
+        if not (dist < limit).any():
+            return
         for i in BLUE:
-            d = float(np.hypot(*(pose[i, :2] - bxy))) - ROBOT.radius
-            if d < self.rules.defender_ball_distance:
+            d = float(dist[i - ROBOTS_PER_TEAM])
+            if d < limit:
                 v = self._distance_violation.get(i)
                 if v is None:
                     self._distance_violation[i] = self._violation(
@@ -289,8 +303,9 @@ class RuleMonitor:
     def _detect_kick(
         self, snap: Snapshot, pose: np.ndarray, contact: np.ndarray, bxy: np.ndarray
     ) -> bool:
-        speed = float(np.hypot(*np.asarray(snap.ball_vel, dtype=float)[:2]))
-        touching = [i for i in YELLOW if contact[i]]
+        bv = snap.ball_vel
+        speed = float(np.hypot(float(bv[0]), float(bv[1])))
+        touching = [i for i in YELLOW if contact[i]] if contact.any() else []
         if self.kicker is not None:
             by_kicker = bool(contact[self.kicker]) and speed > KICK_MOVING_SPEED
         else:
@@ -326,10 +341,10 @@ class RuleMonitor:
     ) -> None:
         k = self.kicker
         assert k is not None
+        any_contact = bool(contact.any())
         if not contact[k]:
             self._kicker_released = True
-        for i in np.nonzero(contact)[0]:
-            i = int(i)
+        for i in np.flatnonzero(contact).tolist() if any_contact else ():
             if i == k:
                 continue
             self._others_touched = True
@@ -359,19 +374,28 @@ class RuleMonitor:
         bv = np.asarray(snap.ball_vel, dtype=float)[:2]
         bxy = np.asarray(snap.ball_pos, dtype=float)[:2]
         vel = np.asarray(snap.robot_vel, dtype=float)
-        contested = bool(contact[list(YELLOW)].any())
-        for i in BLUE:
-            near = float(np.hypot(*(pose[i, :2] - bxy))) <= CONTROL_DISTANCE
-            slow = float(np.hypot(*(bv - vel[i, :2]))) < CONTROL_REL_SPEED
-            held = (bool(contact[i]) or (near and slow)) and not contested
-            self._hold[i] = self._hold[i] + 1 if held else 0
-            if self._hold[i] >= POSSESSION_FRAMES and not self._attack_active:
+        contested = bool(contact[:ROBOTS_PER_TEAM].any())
+        # the six defenders' tests in two ufunc calls (elementwise identical to the
+        # per-robot np.hypot), the state machine below still robot by robot
+        blue = slice(ROBOTS_PER_TEAM, N_ROBOTS)
+        near_all = (
+            np.hypot(pose[blue, 0] - bxy[0], pose[blue, 1] - bxy[1]) <= CONTROL_DISTANCE
+        ).tolist()
+        slow_all = (
+            np.hypot(bv[0] - vel[blue, 0], bv[1] - vel[blue, 1]) < CONTROL_REL_SPEED
+        ).tolist()
+        touch_all = contact[blue].tolist()
+        hold = self._hold
+        for j, i in enumerate(BLUE):
+            held = (touch_all[j] or (near_all[j] and slow_all[j])) and not contested
+            hold[i] = hold[i] + 1 if held else 0
+            if hold[i] >= POSSESSION_FRAMES and not self._attack_active:
                 outcome = "saved" if i == self._goalie else "intercepted"
                 who = "goalie" if outcome == "saved" else "defender"
                 self._decide(t, outcome, f"blue {who} (robot {i}) has the ball", i, by_rule=False)
                 return
         # dead ball: the attack is over and the ball lies still, untouched
-        still = float(np.hypot(*bv)) < DEAD_BALL_SPEED and not contact.any()
+        still = float(np.hypot(bv[0], bv[1])) < DEAD_BALL_SPEED and not any_contact
         self._still = self._still + 1 if still and not self._attack_active else 0
         if self._still >= DEAD_BALL_FRAMES:
             r = self._last_toucher

@@ -192,7 +192,6 @@ class Simulator:
         self._touch = np.zeros(N_ROBOTS, dtype=bool)
         a = self.idx.touch_sensor
         self._touch_now = self.data.sensordata[a : a + N_ROBOTS]  # a view, read every substep
-        self._found = np.zeros(N_ROBOTS)
         self._bound = np.array(
             [self.idx.reach, CONTROL_DT, TOUCH_SPEED_SLACK, TOUCH_ACCEL_SLACK, TOUCH_GAP]
         )
@@ -200,6 +199,15 @@ class Simulator:
         # MuJoCo's arrays, fetched once (each attribute access builds a new view)
         self._qpos, self._qvel = self.data.qpos, self.data.qvel
         self._ctrl, self._act_vel = self.data.ctrl, self.data.actuator_velocity
+        self._warning_number = self._warning.number  # a live view of the counters
+        # per-substep touch readings of one frame: the frame's touches are the robots with
+        # any reading > 0 (touch sensors are >= 0, so this is the old sum > 0)
+        self._touch_steps = np.zeros((self.substeps, N_ROBOTS))
+        self._dribbler_speed = float(self.options.robot.dribbler_speed)
+        self._kick_recharge = self.options.robot.kick_recharge
+        ix = self.idx
+        self._ball_pos_slice = slice(ix.ball_qpos, ix.ball_qpos + 3)
+        self._ball_vel_slice = slice(ix.ball_qvel, ix.ball_qvel + 3)
         self.frame = 0
         self.kicks: list[tuple[float, int, float]] = []  # (t, robot, commanded speed)
 
@@ -275,15 +283,20 @@ class Simulator:
         )
 
     def snapshot(self) -> Snapshot:
-        d, ix = self.data, self.idx
+        """The state now, in new arrays (a recording keeps every frame's snapshot).
+
+        Reads MuJoCo's arrays through the views fetched once in ``__init__``: each
+        ``data.qpos`` access would build a new view."""
+        ix, qpos, qvel = self.idx, self._qpos, self._qvel
+        t = self.data.time
         return Snapshot(
-            t=float(d.time),
-            robot_pose=d.qpos[ix.pose_qpos],  # fancy indexing copies
-            robot_vel=d.qvel[ix.pose_qvel],
-            ball_pos=d.qpos[ix.ball_qpos : ix.ball_qpos + 3].copy(),
-            ball_vel=d.qvel[ix.ball_qvel : ix.ball_qvel + 3].copy(),
-            kicker_ready=(d.time - self._last_kick) >= self.options.robot.kick_recharge,
-            ball_contact=self._touch.copy(),
+            float(t),
+            qpos[ix.pose_qpos],  # fancy indexing copies
+            qvel[ix.pose_qvel],
+            qpos[self._ball_pos_slice].copy(),
+            qvel[self._ball_vel_slice].copy(),
+            (t - self._last_kick) >= self._kick_recharge,
+            self._touch.copy(),
         )
 
     # ------------------------------------------------------------------- step
@@ -300,18 +313,23 @@ class Simulator:
         if bad >= 0:
             raise UserError(f"command for robot {bad} is not finite")
         self.firmware.apply(body_vel, self._act_vel, self._ctrl, ix.wheel_ctrl)
-        self._ctrl[ix.dribbler_ctrl] = dribble * self.options.robot.dribbler_speed
+        self._ctrl[ix.dribbler_ctrl] = dribble * self._dribbler_speed
         pulse = self._fire_kickers(kick, dribble) if kicking else 0
         if pulse or near:
-            # a robot may touch the ball: look at every substep
-            found, touch_now = self._found, self._touch_now
-            found[:] = 0.0
-            for k in range(self.substeps):
-                if k == pulse and pulse:
-                    self._ctrl[ix.kicker_ctrl] = 0.0
-                mujoco.mj_step(m, d)
-                np.add(found, touch_now, out=found)
-            np.greater(found, 0.0, out=self._touch)
+            # a robot may touch the ball: look at every substep (the readings are copied
+            # into one buffer, reduced once after the frame)
+            steps, touch_now, step = self._touch_steps, self._touch_now, mujoco.mj_step
+            if pulse:
+                for k in range(self.substeps):
+                    if k == pulse:
+                        self._ctrl[ix.kicker_ctrl] = 0.0
+                    step(m, d)
+                    steps[k] = touch_now
+            else:
+                for k in range(self.substeps):
+                    step(m, d)
+                    steps[k] = touch_now
+            np.greater(steps.max(axis=0), 0.0, out=self._touch)
         else:
             # every robot is out of reach of the ball for the whole frame
             mujoco.mj_step(m, d, self.substeps)
@@ -340,8 +358,8 @@ class Simulator:
 
     def _check_stable(self) -> None:
         """MuJoCo flags non-finite or exploding states (and resets them): raise instead."""
-        number = self._warning.number
-        if number.any() and number[_INSTABILITY].any():
+        number = self._warning_number
+        if np.count_nonzero(number) and number[_INSTABILITY].any():
             kind = int(_INSTABILITY[np.argmax(number[_INSTABILITY] > 0)])
             raise SimulationError(
                 f"MuJoCo warning {mujoco.mjtWarning(kind).name} at t = {self.data.time:.3f} s"

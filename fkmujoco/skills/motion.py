@@ -259,9 +259,25 @@ def _floats(a: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(a, dtype=np.float64)
 
 
+_DTYPES = {
+    np.bool_: np.dtype(np.bool_),
+    np.int64: np.dtype(np.int64),
+    np.float64: np.dtype(np.float64),
+}
+_SHAPE = (N_ROBOTS,)
+
+
 def _option(a: np.ndarray | None, dtype: type, default: np.ndarray) -> np.ndarray:
     if a is None:
         return default
+    # the usual case (a MotionPlan's own arrays) passes as is without conversion calls
+    if (
+        a.__class__ is np.ndarray
+        and a.dtype is _DTYPES[dtype]
+        and a.shape == _SHAPE
+        and a.flags.c_contiguous
+    ):
+        return a
     a = np.asarray(a, dtype=dtype)
     if a.shape != (N_ROBOTS,) or not a.flags.c_contiguous:
         a = np.ascontiguousarray(np.broadcast_to(a, (N_ROBOTS,)))
@@ -364,6 +380,32 @@ class MotionController:
         Omitted options become the arrays that mean "default" so that the kernel
         has one signature (one compilation) and no branches on ``None``.
         """
+        return self.command_view(
+            snapshot,
+            target_pose,
+            avoid_ball=avoid_ball,
+            ball_clearance=ball_clearance,
+            keep_out_defense=keep_out_defense,
+            max_speed=max_speed,
+            arrive_speed=arrive_speed,
+            max_yaw_rate=max_yaw_rate,
+        ).copy()
+
+    def command_view(
+        self,
+        snapshot: Snapshot,
+        target_pose: np.ndarray,
+        *,
+        avoid_ball: np.ndarray | None = None,
+        ball_clearance: np.ndarray | None = None,
+        keep_out_defense: np.ndarray | None = None,
+        max_speed: np.ndarray | None = None,
+        arrive_speed: np.ndarray | None = None,
+        max_yaw_rate: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """:meth:`command` without the copy: returns the controller's own memory (its
+        last command), valid until the next call. For a caller that uses the
+        velocities at once (the episode loop hands them to :func:`write_commands`)."""
         d = self._defaults
         _k.motion_command(
             _floats(snapshot.robot_pose),
@@ -385,7 +427,7 @@ class MotionController:
             self._params,
             self._last,
         )
-        return self._last.copy()
+        return self._last
 
     def command_reference(
         self,
