@@ -47,6 +47,9 @@ from fkmujoco.state import Commands, Event, Snapshot
 
 KICKER = 0
 RECEIVERS = (1, 2, 3, 4)
+_RECEIVER_ROWS = slice(RECEIVERS[0], RECEIVERS[-1] + 1)
+"""RECEIVERS as a slice of the pose array (a view, where a list index would copy)."""
+assert tuple(range(12)[_RECEIVER_ROWS]) == RECEIVERS
 GOALIE = 5
 OWN_GOAL_POSE = (-4.25, 0.0, 0.0)
 
@@ -117,6 +120,8 @@ class FreeKickAttack:
         self._run_start: float | None = None
         self._events: list[Event] = []
         self._gave_up = False
+        self._kicker_start: np.ndarray | None = None  # initial_pose()[KICKER], computed once
+        self._hover_memo: tuple | None = None  # (aim point as floats, hover pose)
 
     @property
     def active(self) -> bool:
@@ -147,10 +152,18 @@ class FreeKickAttack:
         return pose
 
     def _hover(self, point: np.ndarray) -> np.ndarray:
+        """Kicker pose behind the ball toward ``point``; the pass point changes only at
+        a new choice, so the last one is remembered (by value)."""
+        key = (float(point[0]), float(point[1]))
+        memo = self._hover_memo
+        if memo is not None and memo[0] == key:
+            return memo[1]
         ball = self.plan.ball
         aim = _unit(point - ball)
         p = ball - (HOLD_DISTANCE + APPROACH_GAP) * aim
-        return np.array([p[0], p[1], math.atan2(aim[1], aim[0])])
+        hover = np.array([p[0], p[1], math.atan2(aim[1], aim[0])])
+        self._hover_memo = (key, hover)
+        return hover
 
     # ----------------------------------------------------------------- update
     def update(self, snap: Snapshot, plan: MotionPlan, cmd: Commands) -> list[Event]:
@@ -158,9 +171,8 @@ class FreeKickAttack:
         self._events = []
         self._frame += 1
         t = snap.t
-        for r in range(6):
-            plan.keep_out_defense[r] = KEEP_OUT_OPPONENT
-            plan.avoid_ball[r] = True
+        plan.keep_out_defense[:6] = KEEP_OUT_OPPONENT
+        plan.avoid_ball[:6] = True
         plan.target[GOALIE] = OWN_GOAL_POSE
         if self.phase == "setup":
             self._setup(snap, plan)
@@ -183,30 +195,42 @@ class FreeKickAttack:
         d = snap.ball_pos[:2] - xy
         return math.atan2(d[1], d[0])
 
+    def _face_targets(
+        self, snap: Snapshot, plan: MotionPlan, points: np.ndarray, skip: int | None = None
+    ) -> None:
+        """Receivers (but ``skip``) to ``points``, facing the ball: :meth:`_face_ball` on
+        floats (the same subtraction and atan2) without a numpy call per receiver."""
+        bx, by = float(snap.ball_pos[0]), float(snap.ball_pos[1])
+        target = plan.target
+        for (x, y), r in zip(points.tolist(), RECEIVERS, strict=True):
+            if r != skip:
+                target[r] = (x, y, math.atan2(by - y, bx - x))
+
     def _setup(self, snap: Snapshot, plan: MotionPlan) -> None:
-        for k, r in enumerate(RECEIVERS):
-            xy = self.plan.setups[k]
-            plan.target[r] = (xy[0], xy[1], self._face_ball(snap, xy))
-        plan.target[KICKER] = self.initial_pose()[KICKER]
+        self._face_targets(snap, plan, self.plan.setups)
+        if self._kicker_start is None:
+            self._kicker_start = self.initial_pose()[KICKER]
+        plan.target[KICKER] = self._kicker_start
         plan.ball_clearance[KICKER] = APPROACH_CLEARANCE
 
     def _run(self, snap: Snapshot, plan: MotionPlan, cmd: Commands) -> None:
         t = snap.t
-        for k, r in enumerate(RECEIVERS):
-            xy = self.plan.targets[k]
-            plan.target[r] = (xy[0], xy[1], self._face_ball(snap, xy))
+        self._face_targets(snap, plan, self.plan.targets)
         if self.choice is None or self._frame % (CONTROL_HZ // DECIDE_HZ) == 0:
             self.choice = choose_receiver(snap, RECEIVERS, self.plan.targets, field=self.field)
         aim = self.choice.point if self.choice is not None else goal_center(self.field)
         hover = self._hover(aim)
         plan.target[KICKER] = hover
         plan.ball_clearance[KICKER] = APPROACH_CLEARANCE
-        k_pose = snap.robot_pose[KICKER]
+        kx, ky, kyaw = snap.robot_pose[KICKER].tolist()
+        hx, hy, hyaw = hover.tolist()
         in_place = (
-            float(np.hypot(*(k_pose[:2] - hover[:2]))) < HOVER_TOLERANCE[0]
-            and abs((k_pose[2] - hover[2] + math.pi) % (2 * math.pi) - math.pi) < HOVER_TOLERANCE[1]
+            float(np.hypot(kx - hx, ky - hy)) < HOVER_TOLERANCE[0]
+            and abs((kyaw - hyaw + math.pi) % (2 * math.pi) - math.pi) < HOVER_TOLERANCE[1]
         )
-        gaps = np.hypot(*(snap.robot_pose[list(RECEIVERS), :2] - self.plan.targets).T)
+        pose, targets = snap.robot_pose, self.plan.targets
+        rows = pose[_RECEIVER_ROWS]
+        gaps = np.hypot(rows[:, 0] - targets[:, 0], rows[:, 1] - targets[:, 1])
         arrived = bool((gaps < ARRIVED).all())
         assert self._run_start is not None
         if self.choice is not None and in_place and (arrived or t - self._run_start > MAX_RUN):
@@ -247,10 +271,7 @@ class FreeKickAttack:
         assert self.committed is not None and self.kick is not None and self.receive is not None
         t = snap.t
         rec = self.committed.robot
-        for k, r in enumerate(RECEIVERS):
-            if r != rec:
-                xy = self.plan.targets[k]
-                plan.target[r] = (xy[0], xy[1], self._face_ball(snap, xy))
+        self._face_targets(snap, plan, self.plan.targets, skip=rec)
         # kicker
         if not self.kick.done:
             self.kick.hold_fire = not attackers_clear_of_area(snap, self.field)

@@ -177,7 +177,20 @@ def ball_in_mouth(snapshot: Snapshot, robot: int) -> bool:
 
 
 def _ball_speed_rel(snapshot: Snapshot, robot: int) -> float:
-    return float(np.hypot(*(snapshot.ball_vel[:2] - snapshot.robot_vel[robot, :2])))
+    # the same subtractions and libm hypot as on the 2-vectors, on floats (Python's
+    # math.hypot would round differently now and then)
+    bv, rv = snapshot.ball_vel, snapshot.robot_vel
+    return float(np.hypot(float(bv[0]) - float(rv[robot, 0]), float(bv[1]) - float(rv[robot, 1])))
+
+
+def _in_mouth(fwd: float, side: float, z: float) -> bool:
+    """:func:`ball_in_mouth` from the ball's (forward, left) and height, computed once."""
+    lo, hi = MOUTH_DEPTH
+    return (
+        HOLD_DISTANCE + lo < fwd < HOLD_DISTANCE + hi
+        and abs(side) < MOUTH_HALF_WIDTH
+        and (z < 2 * BALL.radius)
+    )
 
 
 def _hold_order(snapshot: Snapshot, robot: int) -> SkillOrder:
@@ -234,67 +247,77 @@ class KickAt:
             self._t0 = snapshot.t
         if self.done:
             return _hold_order(snapshot, i)
-        ball = snapshot.ball_pos[:2]
-        ball_speed = float(np.hypot(*snapshot.ball_vel[:2]))
+        bvx, bvy, bvz = snapshot.ball_vel.tolist()
+        ball_speed = float(np.hypot(bvx, bvy))
         if self._ordered and ball_speed > KICKED_FRACTION * self.speed:
             self.status, self.kick_time = "kicked", snapshot.t
             return _hold_order(snapshot, i)
         if snapshot.t - self._t0 > SKILL_TIMEOUT:
             self.status = "failed"
             return _hold_order(snapshot, i)
-        pose = snapshot.robot_pose[i]
+        # scalars as Python floats: every expression below is the one the 2-vector
+        # code evaluated element by element (dot products stay numpy's, which rounds
+        # them its own way)
+        ball = snapshot.ball_pos[:2]
+        bx, by, bz = snapshot.ball_pos.tolist()
+        px, py, pyaw = snapshot.robot_pose[i].tolist()
         aim = self.aim_point(snapshot)
         u = _unit(aim - ball)
-        aim_yaw = math.atan2(u[1], u[0])
-        err = _wrap(aim_yaw - pose[2])
+        ux, uy = u.tolist()
+        aim_yaw = math.atan2(uy, ux)
+        err = _wrap(aim_yaw - pyaw)
         self._ordered = False
 
         holding = self.status in ("turn", "aligned")
-        fwd = ball_local(snapshot, i)[0]
-        if ball_in_mouth(snapshot, i) and (holding or fwd < HOLD_DISTANCE + GRAB_DEPTH):
+        c, s = math.cos(pyaw), math.sin(pyaw)  # ball_local()
+        dx, dy = bx - px, by - py
+        fwd, left = c * dx + s * dy, -s * dx + c * dy
+        if _in_mouth(fwd, left, bz) and (holding or fwd < HOLD_DISTANCE + GRAB_DEPTH):
             aligned = (
                 abs(err) < self.tolerance(snapshot)
                 and abs(snapshot.robot_vel[i, 2]) < KICK_MAX_YAW_RATE
                 and fwd < HOLD_DISTANCE + FIRE_DEPTH
                 and _ball_speed_rel(snapshot, i) < FIRE_REL_SPEED
-                and abs(snapshot.ball_vel[2]) < FIRE_MAX_VZ
+                and abs(bvz) < FIRE_MAX_VZ
                 and not self.hold_fire
             )
             self.status = "aligned" if aligned else "turn"
             self._ordered = aligned
-            h = np.array([math.cos(pose[2]), math.sin(pose[2])])
-            c = ball - h * (HOLD_DISTANCE - PRESS)
+            k = HOLD_DISTANCE - PRESS
             return SkillOrder(
-                target=np.array([c[0], c[1], aim_yaw]),
+                target=np.array([bx - math.cos(pyaw) * k, by - math.sin(pyaw) * k, aim_yaw]),
                 max_speed=DRIBBLE_IN_SPEED,
                 max_yaw_rate=DRIBBLE_TURN_RATE,
                 dribble=True,
                 kick_speed=self.speed if aligned else 0.0,
             )
         # where is the robot relative to the ball and the aim line?
-        rel = pose[:2] - ball
+        rel = snapshot.robot_pose[i, :2] - ball
         along = -float(rel @ u)  # > 0: robot behind the ball
-        side = float(rel[0] * -u[1] + rel[1] * u[0])
+        rx, ry = px - bx, py - by
+        side = float(rx * -uy + ry * ux)
         near = along < HOLD_DISTANCE + APPROACH_GAP + 0.05
         on_line = along > 0 and abs(side) < LINE_TOLERANCE and abs(err) < HEADING_TOLERANCE_IN
         if self.status in ("dribble_in", "turn", "aligned"):
             on_line = along > 0 and abs(side) < 2 * LINE_TOLERANCE and near
         if on_line and near:
             self.status = "dribble_in"
-            ref = ball
-            if self.anchor is not None and float(np.hypot(*(ball - self.anchor))) < ANCHOR_RANGE:
-                ref = self.anchor
-            p = ref - u * (HOLD_DISTANCE - DRIBBLE_IN_OVERLAP)
+            refx, refy = bx, by
+            if self.anchor is not None:
+                ax, ay = self.anchor.tolist()
+                if float(np.hypot(bx - ax, by - ay)) < ANCHOR_RANGE:
+                    refx, refy = ax, ay
+            k = HOLD_DISTANCE - DRIBBLE_IN_OVERLAP
             return SkillOrder(
-                target=np.array([p[0], p[1], aim_yaw]),
+                target=np.array([refx - ux * k, refy - uy * k, aim_yaw]),
                 max_speed=DRIBBLE_IN_SPEED,
                 max_yaw_rate=DRIBBLE_TURN_RATE,
                 dribble=True,
             )
         self.status = "approach"
-        p = ball - u * (HOLD_DISTANCE + APPROACH_GAP)
+        k = HOLD_DISTANCE + APPROACH_GAP
         return SkillOrder(
-            target=np.array([p[0], p[1], aim_yaw]),
+            target=np.array([bx - ux * k, by - uy * k, aim_yaw]),
             avoid_ball=True,
             ball_clearance=APPROACH_CLEARANCE,
             dribble=along > 0 and near,
