@@ -493,6 +493,11 @@ class Defense:
         self._t_shot = self.model.time_to_distance_fn(SHOT_SPEED)
         if not hasattr(self, "_blocker_cache"):
             self._blocker_cache: dict[tuple[float, float, bool], tuple] = {}
+        # per-frame constants of the compiled call, built when their inputs change
+        self._stage_memo: tuple | None = None  # (stages, their xy array, target arrays)
+        self._opponent_memo: tuple | None = None  # (kicker, opponents, as an array)
+        f = self.field
+        self._frame_consts = (ROBOT.radius + BALL.radius, f.goal_width / 2 - BALL.radius)
 
     # -- helpers -----------------------------------------------------------
     def _find_kicker_xy(self, xy: list, bx: float, by: float) -> int | None:
@@ -568,21 +573,34 @@ class Defense:
                 out[i] = RoleAssignment(i, IDLE, defend.formation_target(k, ball, f, side))
             return self._finish(out, [], {}, {})
         stages, all_obstacles, all_avoid = self._blocker_stages(sx, sy, kicked)
-        opponents = [i for i in YELLOW if i != self._kicker]
+        memo = self._stage_memo
+        if memo is None or memo[0] is not stages:
+            memo = self._stage_memo = (
+                stages,
+                self._stage_xy(stages),
+                [np.array(st[0]) for st in stages],
+            )
+        om = self._opponent_memo
+        if om is None or om[0] != self._kicker:
+            opp = [i for i in YELLOW if i != self._kicker]
+            om = self._opponent_memo = (self._kicker, opp, np.array(opp, dtype=np.int64))
+        opponents = om[1]
         t_pass, t_shot = self._t_pass, self._t_shot
-        times = {
-            i: t_pass(hypot(xy[i][0] - bx, xy[i][1] - by)) + t_shot(hypot(gcx - xy[i][0], xy[i][1]))
+        time_list = [
+            t_pass(hypot(xy[i][0] - bx, xy[i][1] - by)) + t_shot(hypot(gcx - xy[i][0], xy[i][1]))
             for i in opponents
-        }
+        ]
+        times = dict(zip(opponents, time_list, strict=True))
         area, r_min, hx, hy = defend._legal_params(f, self.rules)
+        r_obs, half = self._frame_consts
         chosen, roles, marks, n_blockers, open_angles, order, tgt = _frame(
             np.ascontiguousarray(pose[:, :2]), prev_robot, prev_role, prev_mark,
-            self._n_blockers, self._stage_xy(stages), stages[1][1],
-            np.array(opponents, dtype=np.int64),
-            np.array([times[i] for i in opponents], dtype=float),
+            self._n_blockers, memo[1], stages[1][1],
+            om[2],
+            np.array(time_list, dtype=float),
             _MEASURE_CODES[self.measure], self.phi_max,
             bx, by, bool(kicked), area, r_min, hx, hy,
-            ROBOT.radius + BALL.radius, gcx, f.goal_width / 2 - BALL.radius,
+            r_obs, gcx, half,
         )  # fmt: skip
         self._prev = (chosen, roles, marks)
         chosen = chosen.tolist()
@@ -608,7 +626,7 @@ class Defense:
         # 3. blockers, from the free-kick spot (constant through the episode)
         for k in range(n_blockers):
             b = chosen[2 + k]
-            out[b] = RoleAssignment(b, BLOCKER, np.array(stages[k][0]))
+            out[b] = RoleAssignment(b, BLOCKER, memo[2][k].copy())
         self._n_blockers = max(n_blockers, 1)
 
         # 4. markers
