@@ -129,7 +129,9 @@ def _blue_start(
 _SEPARATION_ORDER = {"goalie": 0, "interceptor": 1, "blocker": 2, "marker": 3}
 
 
-def _separate_defenders(decision, ball_xy: np.ndarray, field: FieldGeometry) -> None:
+def _separate_defenders(
+    decision, ball_xy: np.ndarray, field: FieldGeometry, memo: dict | None = None
+) -> None:
     """Before the kick, make the defenders' targets DEFENDER_SEPARATION apart, in place.
 
     The goalie's and the interceptor's targets stay; blockers, then markers, whose
@@ -137,35 +139,63 @@ def _separate_defenders(decision, ball_xy: np.ndarray, field: FieldGeometry) -> 
     (the paper's blocker rule: "further along the ray if that spot overlaps a
     defender already placed"), so they wait beside, not against, the interceptor.
 
-    Runs every frame before the kick, and almost always nothing is crowded: the
-    crowding test (the same ``math.hypot`` on the same floats) comes first, and the
-    ray arithmetic, unchanged, only runs for a crowded target.
+    Runs every frame before the kick with mostly the same numbers (the blockers'
+    targets are constant, the ball lies still), so the crowding test (the same
+    ``math.hypot`` on the same floats) comes first, and ``memo`` (one dict per
+    episode) remembers the step-back of a crowded target by its exact inputs: the
+    target, the ball and the targets kept before it. It is a pure function of
+    those, so a remembered result is the one the loop would compute.
     """
     order = _SEPARATION_ORDER
     items = sorted(decision.assignments.items(), key=lambda ia: (order.get(ia[1].role, 4), ia[0]))
     kept: list[tuple[float, float]] = []
     bx, by = float(ball_xy[0]), float(ball_xy[1])
-    hypot = math.hypot
     for _, a in items:
         p = a.target
         x, y = float(p[0]), float(p[1])
-        if a.role not in SEPARATED_ROLES or not kept:
+        if a.role not in SEPARATED_ROLES or not kept or not _crowded(x, y, kept):
             kept.append((x, y))
             continue
-        if not any(hypot(kx - x, ky - y) < DEFENDER_SEPARATION for kx, ky in kept):
-            kept.append((x, y))
-            continue
-        d = p[:2] - (bx, by)
-        r = float(np.hypot(*d))
-        u = d / r if r > 1e-9 else np.array([1.0, 0.0])
-        while r < SEPARATION_MAX_DISTANCE and any(
-            hypot(kx - x, ky - y) < DEFENDER_SEPARATION for kx, ky in kept
-        ):
-            r += SEPARATION_STEP
-            x, y = legalize_xy(bx + u[0] * r, by + u[1] * r, bx, by, False, field=field)
+        key = (x, y, bx, by, *kept)
+        hit = None if memo is None else memo.get(key)
+        if hit is None:
+            hit = _step_back(p, x, y, bx, by, kept, field)
+            if memo is not None:
+                if len(memo) > 4096:
+                    memo.clear()
+                memo[key] = hit
+        x, y = hit
         if (x, y) != (float(p[0]), float(p[1])):
             a.target = np.array([x, y, math.atan2(by - y, bx - x)])
         kept.append((x, y))
+
+
+def _crowded(x: float, y: float, kept: list[tuple[float, float]]) -> bool:
+    """Whether (x, y) is closer than DEFENDER_SEPARATION to a kept target."""
+    hypot = math.hypot
+    for kx, ky in kept:
+        if hypot(kx - x, ky - y) < DEFENDER_SEPARATION:
+            return True
+    return False
+
+
+def _step_back(
+    p: np.ndarray,
+    x: float,
+    y: float,
+    bx: float,
+    by: float,
+    kept: list[tuple[float, float]],
+    field: FieldGeometry,
+) -> tuple[float, float]:
+    """The crowded target ``p`` (= (x, y)) stepped back along its ray from the ball."""
+    d = p[:2] - (bx, by)
+    r = float(np.hypot(*d))
+    u = d / r if r > 1e-9 else np.array([1.0, 0.0])
+    while r < SEPARATION_MAX_DISTANCE and _crowded(x, y, kept):
+        r += SEPARATION_STEP
+        x, y = legalize_xy(bx + u[0] * r, by + u[1] * r, bx, by, False, field=field)
+    return x, y
 
 
 _PLANS_CACHE: dict[tuple, list[Plan]] = {}
@@ -252,6 +282,7 @@ def run_episode(
     m_keep, m_arrive = mplan.keep_out_defense, mplan.arrive_speed
     m_kwargs = mplan.kwargs()
     noisy = vision_noise != 0
+    separation_memo: dict = {}
     while True:
         if record:
             frames.append((snap.t, snap.robot_pose, snap.robot_vel, snap.ball_pos, snap.ball_vel))
@@ -270,7 +301,7 @@ def run_episode(
         kicked = monitor.kicked
         decision = dfn.assign(seen[0], kicked)
         if not kicked:
-            _separate_defenders(decision, seen[0].ball_pos, field)
+            _separate_defenders(decision, seen[0].ball_pos, field, separation_memo)
         for i, a in decision.assignments.items():
             m_target[i] = a.target
             role = a.role
