@@ -155,3 +155,28 @@ def test_benchmark_runs_and_columns_beat_per_frame_logging():
     assert r["frames"] == 120
     assert r["send_columns_s"] > 0 and r["per_frame_log_s"] > 0
     assert set(r) >= {"overhead_fraction", "within_budget", "speedup"}
+
+
+def test_prebuilt_blueprint_and_static_chunks_are_shared_but_not_their_ids(tmp_path, trace):
+    """The cached blueprint and field/style chunks reach every file, with fresh chunk ids."""
+    from rerun.chunk import RrdReader
+
+    from fkmujoco.recording.episode import episode_blueprint, prebuilt_blueprint
+
+    bp = prebuilt_blueprint(episode_blueprint())
+    assert bp is prebuilt_blueprint(episode_blueprint())
+    assert bp.chunks and all("log_time" not in c.timeline_names for c in bp.chunks)
+    ids, blueprints = [], []
+    for name in ("a.rrd", "b.rrd"):
+        write_episode_recording(trace, tmp_path / name)
+        reader = RrdReader(tmp_path / name)
+        stores = reader.blueprints()
+        assert len(stores) == 1
+        chunks = reader.stream(store=stores[0]).to_chunks()
+        blueprints.append(sorted(c.entity_path for c in chunks))
+        data = reader.stream(store=reader.recordings()[0]).to_chunks()
+        ids.append({c.id for c in [*chunks, *data]})
+    assert blueprints[0] == blueprints[1] == sorted(c.entity_path for c in bp.chunks)
+    assert not ids[0] & ids[1]
+    rec = read_recording(tmp_path / "b.rrd")
+    assert rec.static(f"{L.FIELD}/carpet", "Boxes3D:colors") is not None

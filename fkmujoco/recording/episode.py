@@ -6,6 +6,11 @@ episode, more than the 5 % of an episode's wall time that recording may
 take (see :mod:`fkmujoco.recording.bench`). Things that do not change
 (field, colours, sizes, the plan, the outcome document) are logged once,
 statically.
+
+What is the same in every episode (the blueprint, the field, the styles) is
+turned into Rerun chunks once per process and re-sent to each file (with
+fresh chunk ids): building the blueprint and the static archetypes again
+for every episode cost more than half of the writer's time.
 """
 
 from __future__ import annotations
@@ -13,13 +18,16 @@ from __future__ import annotations
 import functools
 import json
 import math
+import tempfile
 import uuid
+from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
+from rerun.chunk import Chunk, RrdReader
 
 from fkmujoco.constants import (
     BALL,
@@ -31,7 +39,7 @@ from fkmujoco.constants import (
 )
 from fkmujoco.errors import UserError
 from fkmujoco.recording import layout as L
-from fkmujoco.recording.field import log_field, rgba8
+from fkmujoco.recording.field import field_archetypes, rgba8
 from fkmujoco.state import EpisodeTrace
 
 TRAIL_FRAMES = 30
@@ -92,7 +100,9 @@ def info_document(kind: str, payload: dict) -> str:
     return json.dumps({"kind": kind, "format": L.FORMAT_VERSION, **payload}, indent=2)
 
 
-def open_recording(path: str | Path, application_id: str, blueprint: rrb.Blueprint):
+def open_recording(
+    path: str | Path, application_id: str, blueprint: rrb.Blueprint | PrebuiltBlueprint
+):
     """A stream saving to ``path``; a bad path is the user's error, not a traceback."""
     path = Path(path)
     if not path.parent.exists():
@@ -105,6 +115,62 @@ def open_recording(path: str | Path, application_id: str, blueprint: rrb.Bluepri
     rec.set_log_time_enabled(False)
     rec.save(path, default_blueprint=blueprint)
     return rec
+
+
+def fresh(chunks: Iterable[Chunk]) -> list[Chunk]:
+    """Copies of cached chunks with new chunk ids (row ids and data unchanged).
+
+    Two files then never share a chunk id, as they would not had each been
+    logged anew; a copy costs about a microsecond.
+    """
+    return [c.with_entity_path(c.entity_path) for c in chunks]
+
+
+def static_chunk(entity: str, archetype: Any) -> Chunk:
+    """What ``rec.log(entity, archetype, static=True)`` stores, as one ready chunk."""
+    batches = archetype.as_component_batches()
+    return Chunk.from_columns(entity, [], [b.partition([len(b.as_arrow_array())]) for b in batches])
+
+
+class PrebuiltBlueprint:
+    """A blueprint turned into its chunks once, to be sent with many recordings.
+
+    It stands in for the blueprint where Rerun takes a ``BlueprintLike``
+    (``RecordingStream.save(default_blueprint=...)``): Rerun converts a
+    blueprint by calling ``to_blueprint()._log_to_stream(stream)`` on a
+    fresh blueprint stream, and this one sends the chunks that the real
+    blueprint logged, read back from ``Blueprint.save``, so the file holds
+    the same blueprint data. Converting the real blueprint again for every
+    file cost ~1.5 ms of Python per episode.
+    """
+
+    def __init__(self, blueprint: rrb.Blueprint, application_id: str = "fkmujoco") -> None:
+        with tempfile.TemporaryDirectory() as tmp:
+            path = Path(tmp) / "blueprint.rbl"
+            blueprint.save(application_id, path)
+            reader = RrdReader(path)
+            chunks = reader.stream(store=reader.blueprints()[0]).to_chunks()
+        # the blueprint stream also stamps a wall-clock log_time the viewer never
+        # reads (blueprints live on their own "blueprint" timeline): one column
+        # per chunk less to encode
+        self.chunks: Sequence[Chunk] = [
+            Chunk.from_record_batch(c.to_record_batch().drop_columns(["log_time"]))[0]
+            if "log_time" in c.timeline_names
+            else c
+            for c in chunks
+        ]
+
+    def to_blueprint(self) -> PrebuiltBlueprint:
+        return self
+
+    def _log_to_stream(self, stream: rr.RecordingStream) -> None:
+        stream.send_chunks(fresh(self.chunks))
+
+
+@functools.lru_cache(maxsize=8)
+def prebuilt_blueprint(blueprint: rrb.Blueprint) -> PrebuiltBlueprint:
+    """The chunks of ``blueprint`` (cached by identity, as blueprints are built once)."""
+    return PrebuiltBlueprint(blueprint)
 
 
 @functools.cache
@@ -146,64 +212,61 @@ def _role_changes(roles: list[dict[int, str]]) -> list[int]:
     return out
 
 
-def _frame_of(t: np.ndarray, when: float) -> int:
-    return min(int(np.searchsorted(t, when - 1e-9)), len(t) - 1)
-
-
-def _log_plan(rec: rr.RecordingStream, trace: EpisodeTrace) -> None:
+def _plan_archetypes(trace: EpisodeTrace) -> list[tuple[str, Any]]:
     """Setup and target points, the moves between them, and the pass line (static)."""
     points = trace.plan_points or {int(k): v for k, v in trace.info.get("plan_points", {}).items()}
     if not points:
-        return
+        return []
     ids = sorted(points)
     z = 0.01
-    setup = np.array([(*points[i]["setup"], z) for i in ids], dtype=float)
-    target = np.array([(*points[i]["target"], z) for i in ids], dtype=float)
+    setup = np.array([(*points[i]["setup"], z) for i in ids], dtype=np.float32)
+    target = np.array([(*points[i]["target"], z) for i in ids], dtype=np.float32)
     names = [robot_name(i) for i in ids]
     yellow = rgba8(TEAM_RGBA["yellow"])
-    rec.log(
-        f"{L.PLAN}/setup",
-        rr.Points3D(
-            setup,
-            radii=0.04,
-            colors=(255, 255, 255, 200),
-            labels=[f"setup {n}" for n in names],
-            show_labels=False,
+    out: list[tuple[str, Any]] = [
+        (
+            f"{L.PLAN}/setup",
+            rr.Points3D(
+                setup,
+                radii=0.04,
+                colors=(255, 255, 255, 200),
+                labels=[f"setup {n}" for n in names],
+                show_labels=False,
+            ),
         ),
-        static=True,
-    )
-    rec.log(
-        f"{L.PLAN}/target",
-        rr.Points3D(
-            target,
-            radii=0.05,
-            colors=yellow,
-            labels=[f"target {n}" for n in names],
-            show_labels=False,
+        (
+            f"{L.PLAN}/target",
+            rr.Points3D(
+                target,
+                radii=0.05,
+                colors=yellow,
+                labels=[f"target {n}" for n in names],
+                show_labels=False,
+            ),
         ),
-        static=True,
-    )
-    rec.log(
-        f"{L.PLAN}/moves",
-        rr.LineStrips3D(
-            np.stack([setup, target], axis=1), radii=0.008, colors=(255, 255, 255, 160)
+        (
+            f"{L.PLAN}/moves",
+            rr.LineStrips3D(
+                np.stack([setup, target], axis=1), radii=0.008, colors=(255, 255, 255, 160)
+            ),
         ),
-        static=True,
-    )
+    ]
     receiver = trace.info.get("receiver")
     ball = trace.info.get("ball")
     if receiver is not None and int(receiver) in points and ball is not None:
         tgt = points[int(receiver)]["target"]
-        rec.log(
-            f"{L.PLAN}/pass",
-            rr.LineStrips3D(
-                [[(ball[0], ball[1], z), (tgt[0], tgt[1], z)]],
-                radii=0.015,
-                colors=ROLE_RGBA["receiver"],
-                labels=[f"pass to {robot_name(int(receiver))}"],
-            ),
-            static=True,
+        out.append(
+            (
+                f"{L.PLAN}/pass",
+                rr.LineStrips3D(
+                    np.array([[(ball[0], ball[1], z), (tgt[0], tgt[1], z)]], dtype=np.float32),
+                    radii=0.015,
+                    colors=ROLE_RGBA["receiver"],
+                    labels=[f"pass to {robot_name(int(receiver))}"],
+                ),
+            )
         )
+    return out
 
 
 @functools.cache
@@ -251,15 +314,20 @@ def _static_archetypes(n: int) -> tuple[tuple[str, object], ...]:
     )
 
 
-def _log_static(rec: rr.RecordingStream, trace: EpisodeTrace, field: FieldGeometry) -> None:
-    log_field(rec, field, L.FIELD)
-    for entity, arch in _static_archetypes(trace.robot_pose.shape[1]):
-        rec.log(entity, arch, static=True)
-    _log_plan(rec, trace)
+@functools.cache
+def _static_chunks(field: FieldGeometry, n: int) -> tuple[Chunk, ...]:
+    """The field and the styles of ``n`` robots as chunks, built once per process."""
+    parts = [(f"{L.FIELD}/{name}", arch) for name, arch in field_archetypes(field)]
+    parts += _static_archetypes(n)
+    return tuple(static_chunk(entity, arch) for entity, arch in parts)
 
 
-def _log_frames(rec: rr.RecordingStream, trace: EpisodeTrace) -> None:
-    """All time-varying data, one ``send_columns`` per entity."""
+def _frame_chunks(trace: EpisodeTrace) -> list[Chunk]:
+    """All time-varying data, one chunk per entity (two for the robots: centres, labels).
+
+    Arrays are handed over as contiguous float32, what Rerun stores, so it
+    converts nothing; the time columns are built once and shared.
+    """
     t = np.asarray(trace.t, dtype=float)
     n_t = len(t)
     pose = np.asarray(trace.robot_pose, dtype=float)
@@ -267,13 +335,15 @@ def _log_frames(rec: rr.RecordingStream, trace: EpisodeTrace) -> None:
     frames = np.arange(n_t)
     times = [rr.TimeColumn(L.SIM_TIME, duration=t), rr.TimeColumn(L.FRAME, sequence=frames)]
     per_frame = np.full(n_t, n)
+    out = []
 
-    centers = np.empty((n_t, n, 3))
+    def add(entity, columns, indexes=times):
+        out.append(Chunk.from_columns(entity, indexes, columns))
+
+    centers = np.empty((n_t, n, 3), dtype=np.float32)
     centers[..., :2] = pose[..., :2]
     centers[..., 2] = ROBOT.height / 2
-    rec.send_columns(
-        L.ROBOTS, times, rr.Cylinders3D.columns(centers=centers.reshape(-1, 3)).partition(per_frame)
-    )
+    add(L.ROBOTS, rr.Cylinders3D.columns(centers=centers.reshape(-1, 3)).partition(per_frame))
 
     yaw = pose[..., 2]
     origins = centers.copy()
@@ -281,42 +351,41 @@ def _log_frames(rec: rr.RecordingStream, trace: EpisodeTrace) -> None:
     vectors = np.zeros_like(origins)
     vectors[..., 0] = 1.4 * ROBOT.radius * np.cos(yaw)
     vectors[..., 1] = 1.4 * ROBOT.radius * np.sin(yaw)
-    rec.send_columns(
+    add(
         L.HEADING,
-        times,
         rr.Arrows3D.columns(
             origins=origins.reshape(-1, 3), vectors=vectors.reshape(-1, 3)
         ).partition(per_frame),
     )
 
-    ball = np.asarray(trace.ball_pos, dtype=float)
-    rec.send_columns(L.BALL, times, rr.Points3D.columns(positions=ball))
+    ball = np.ascontiguousarray(trace.ball_pos, dtype=np.float32)
+    add(L.BALL, rr.Points3D.columns(positions=ball))
 
     # fixed-length strips (early frames padded with the first position) take
     # rerun's numpy fast path; a list of ragged strips costs ~20 ms
     idx = np.maximum(frames[:, None] + np.arange(-TRAIL_FRAMES + 1, 1)[None], 0)
-    rec.send_columns(L.TRAIL, times, rr.LineStrips3D.columns(strips=ball[idx]))
+    add(L.TRAIL, rr.LineStrips3D.columns(strips=ball[idx]))
 
-    ball_speed = np.linalg.norm(np.asarray(trace.ball_vel, dtype=float)[:, :2], axis=1)
-    rec.send_columns(L.PLOT_BALL_SPEED, times, rr.Scalars.columns(scalars=ball_speed))
+    vel = np.asarray(trace.ball_vel, dtype=float)
+    ball_speed = np.hypot(vel[:, 0], vel[:, 1])
+    add(L.PLOT_BALL_SPEED, rr.Scalars.columns(scalars=ball_speed))
     robot_speed = np.hypot(trace.robot_vel[..., 0], trace.robot_vel[..., 1])
-    rec.send_columns(
+    add(
         L.PLOT_ROBOT_SPEED,
-        times,
         rr.Scalars.columns(scalars=robot_speed.reshape(-1)).partition(per_frame),
     )
 
-    _log_roles(rec, trace, t, centers)
-    _log_events(rec, trace, t, ball_speed)
+    out += _role_chunks(trace, t, times, centers)
+    out += _event_chunks(trace, t, ball_speed)
+    return out
 
 
-def _log_roles(
-    rec: rr.RecordingStream, trace: EpisodeTrace, t: np.ndarray, centers: np.ndarray
-) -> None:
+def _role_chunks(
+    trace: EpisodeTrace, t: np.ndarray, times: list, centers: np.ndarray
+) -> list[Chunk]:
     """Role discs under robots every frame; role labels only when roles change."""
     n_t, n = centers.shape[:2]
-    roles = list(trace.roles) + [{}] * max(0, n_t - len(trace.roles))
-    roles = roles[:n_t]
+    roles = list(trace.roles[:n_t]) + [{}] * max(0, n_t - len(trace.roles))
     changes = _role_changes(roles)
     # roles hold still for long stretches: build each stretch once and repeat it
     bounds = [*changes, n_t]
@@ -327,64 +396,71 @@ def _log_roles(
         if ids:
             rows.append(np.repeat(np.arange(k0, k1), len(ids)))
             cols.append(np.tile(ids, k1 - k0))
-            colors.append(np.tile(np.array([role_color(roles[k0][i]) for i in ids]), (k1 - k0, 1)))
+            stretch = np.array([role_color(roles[k0][i]) for i in ids], dtype=np.uint8)
+            colors.append(np.tile(stretch, (k1 - k0, 1)))
+    out = []
     if rows:
         disc = centers[np.concatenate(rows), np.concatenate(cols)]
         disc[:, 2] = 0.003
-        rec.send_columns(
-            L.ROLES,
-            [
-                rr.TimeColumn(L.SIM_TIME, duration=t),
-                rr.TimeColumn(L.FRAME, sequence=np.arange(n_t)),
-            ],
-            rr.Cylinders3D.columns(
-                centers=disc, colors=np.concatenate(colors).astype(np.uint8)
-            ).partition(counts),
+        out.append(
+            Chunk.from_columns(
+                L.ROLES,
+                times,
+                rr.Cylinders3D.columns(centers=disc, colors=np.concatenate(colors)).partition(
+                    counts
+                ),
+            )
         )
     labels = [
         f"{robot_name(i)} {roles[k][i]}" if i in roles[k] else robot_name(i)
         for k in changes
         for i in range(n)
     ]
-    rec.send_columns(
-        L.ROBOTS,
-        [
-            rr.TimeColumn(L.SIM_TIME, duration=t[changes]),
-            rr.TimeColumn(L.FRAME, sequence=np.array(changes)),
-        ],
-        rr.Cylinders3D.columns(labels=labels).partition(np.full(len(changes), n)),
+    out.append(
+        Chunk.from_columns(
+            L.ROBOTS,
+            [
+                rr.TimeColumn(L.SIM_TIME, duration=t[changes]),
+                rr.TimeColumn(L.FRAME, sequence=np.array(changes)),
+            ],
+            rr.Cylinders3D.columns(labels=labels).partition(np.full(len(changes), n)),
+        )
     )
+    return out
 
 
-def _log_events(
-    rec: rr.RecordingStream, trace: EpisodeTrace, t: np.ndarray, ball_speed: np.ndarray
-) -> None:
+def _event_chunks(trace: EpisodeTrace, t: np.ndarray, ball_speed: np.ndarray) -> list[Chunk]:
     if not trace.events:
-        return
+        return []
     ev = trace.events
     ev_t = np.array([float(e.t) for e in ev])
-    ev_f = np.array([_frame_of(t, e.t) for e in ev])
+    ev_f = np.minimum(np.searchsorted(t, ev_t - 1e-9), len(t) - 1)
     texts = [
         f"[{e.kind}] {e.text}" + (f" ({robot_name(e.robot)})" if e.robot is not None else "")
         for e in ev
     ]
-    rec.send_columns(
-        L.EVENTS,
-        [rr.TimeColumn(L.SIM_TIME, duration=ev_t), rr.TimeColumn(L.FRAME, sequence=ev_f)],
-        rr.TextLog.columns(text=texts, level=[EVENT_LEVEL.get(e.kind, "INFO") for e in ev]),
-    )
+    out = [
+        Chunk.from_columns(
+            L.EVENTS,
+            [rr.TimeColumn(L.SIM_TIME, duration=ev_t), rr.TimeColumn(L.FRAME, sequence=ev_f)],
+            rr.TextLog.columns(text=texts, level=[EVENT_LEVEL.get(e.kind, "INFO") for e in ev]),
+        )
+    ]
     kicks = [k for k, e in enumerate(ev) if e.kind in KICK_KINDS]
     if kicks:
         # the speed just after the kick: at the kick frame the ball is still at rest
         speed = [float(ball_speed[ev_f[k] : ev_f[k] + 7].max()) for k in kicks]
-        rec.send_columns(
-            L.PLOT_KICKS,
-            [
-                rr.TimeColumn(L.SIM_TIME, duration=ev_t[kicks]),
-                rr.TimeColumn(L.FRAME, sequence=ev_f[kicks]),
-            ],
-            rr.Scalars.columns(scalars=speed),
+        out.append(
+            Chunk.from_columns(
+                L.PLOT_KICKS,
+                [
+                    rr.TimeColumn(L.SIM_TIME, duration=ev_t[kicks]),
+                    rr.TimeColumn(L.FRAME, sequence=ev_f[kicks]),
+                ],
+                rr.Scalars.columns(scalars=speed),
+            )
         )
+    return out
 
 
 def episode_payload(trace: EpisodeTrace, field: FieldGeometry) -> dict:
@@ -418,7 +494,7 @@ def write_episode_recording(
     """
     if len(trace.t) == 0:
         raise UserError(f"cannot write recording {path}: the episode has no frames")
-    rec = open_recording(path, application_id, blueprint or episode_blueprint())
+    rec = open_recording(path, application_id, prebuilt_blueprint(blueprint or episode_blueprint()))
     try:
         info = trace.info
         ball = info.get("ball")
@@ -426,13 +502,15 @@ def write_episode_recording(
         rec.send_recording_name(
             f"episode {info.get('plan', '?')} vs {info.get('defense', '?')}{where}"
         )
-        rec.log(
-            L.EPISODE_INFO,
-            rr.TextDocument(info_document("episode", episode_payload(trace, field))),
-            static=True,
+        doc = rr.TextDocument(info_document("episode", episode_payload(trace, field)))
+        static = [(L.EPISODE_INFO, doc), *_plan_archetypes(trace)]
+        rec.send_chunks(
+            [
+                *fresh(_static_chunks(field, trace.robot_pose.shape[1])),
+                *(static_chunk(entity, arch) for entity, arch in static),
+                *_frame_chunks(trace),
+            ]
         )
-        _log_static(rec, trace, field)
-        _log_frames(rec, trace)
     finally:
         rec.flush()
         rec.disconnect()
