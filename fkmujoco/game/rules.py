@@ -50,9 +50,11 @@ plan. Distances robot-to-ball are from the robot's body (centre minus
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from fkmujoco.constants import (
     BALL,
@@ -98,6 +100,43 @@ BLUE = range(ROBOTS_PER_TEAM, N_ROBOTS)
 YELLOW = range(ROBOTS_PER_TEAM)
 
 
+@njit(cache=True)
+def _near_and_slow(
+    pose: np.ndarray,
+    vel: np.ndarray,
+    bx: float,
+    by: float,
+    bvx: float,
+    bvy: float,
+    first: int,
+    last: int,
+    control_distance: float,
+    rel_speed: float,
+) -> int:
+    """Bit ``i - first`` set for each robot ``first <= i < last`` whose centre is within
+    ``control_distance`` of the ball and that moves within ``rel_speed`` of it; one call
+    for what numpy did in eight (compiled ``math.hypot`` is libm's, as ``np.hypot``)."""
+    mask = 0
+    for i in range(first, last):
+        near = math.hypot(pose[i, 0] - bx, pose[i, 1] - by) <= control_distance
+        slow = math.hypot(bvx - vel[i, 0], bvy - vel[i, 1]) < rel_speed
+        if near and slow:
+            mask |= 1 << (i - first)
+    return mask
+
+
+@njit(cache=True)
+def _too_close(
+    pose: np.ndarray, bx: float, by: float, first: int, last: int, radius: float, limit: float
+) -> bool:
+    """Whether a robot ``first <= i < last`` has its body closer than ``limit`` to the ball
+    (``hypot - radius``, as the per-robot check computes it)."""
+    for i in range(first, last):
+        if math.hypot(pose[i, 0] - bx, pose[i, 1] - by) - radius < limit:
+            return True
+    return False
+
+
 @dataclass
 class Violation:
     t: float
@@ -141,7 +180,9 @@ class RuleMonitor:
         self._others_touched = False
         self._last_toucher: int | None = None
         self._last_toucher_goalie = False
-        self._hold = np.zeros(N_ROBOTS, dtype=int)
+        self._hold = [0] * N_ROBOTS
+        """Frames each robot has held the ball uncontested (a list: read and written
+        one robot at a time every frame, where numpy's per-item cost is the larger)."""
         self._still = 0
         self._goalie: int | None = None
         self._attack_active = False
@@ -157,7 +198,7 @@ class RuleMonitor:
     @property
     def blue_hold_frames(self) -> int:
         """Frames the best-holding defender has controlled the ball, uncontested."""
-        return int(self._hold[ROBOTS_PER_TEAM:].max())
+        return max(self._hold[ROBOTS_PER_TEAM:])
 
     @property
     def reward(self) -> int | None:
@@ -277,13 +318,14 @@ class RuleMonitor:
 
     # ------------------------------------------------------------------
     def _check_defender_distance(self, t: float, pose: np.ndarray, bxy: np.ndarray) -> None:
-        # all six distances in one ufunc call: elementwise the same libm hypot and the
-        # same subtraction as one robot at a time, at a fraction of the calls
+        limit = self.rules.defender_ball_distance
+        # one compiled test first (the same subtractions and libm hypot): almost every
+        # frame nobody is too close, and then numpy's calls are not needed
+        bx, by = float(bxy[0]), float(bxy[1])
+        if not _too_close(pose, bx, by, ROBOTS_PER_TEAM, N_ROBOTS, ROBOT.radius, limit):
+            return
         blue = pose[ROBOTS_PER_TEAM:N_ROBOTS]
         dist = np.hypot(blue[:, 0] - bxy[0], blue[:, 1] - bxy[1]) - ROBOT.radius
-        limit = self.rules.defender_ball_distance
-        if not (dist < limit).any():
-            return
         for i in BLUE:
             d = float(dist[i - ROBOTS_PER_TEAM])
             if d < limit:
@@ -341,11 +383,12 @@ class RuleMonitor:
     ) -> None:
         k = self.kicker
         assert k is not None
-        any_contact = bool(contact.any())
-        if not contact[k]:
+        touch = contact.tolist()  # Python bools: cheaper to test one by one than numpy's
+        any_contact = True in touch
+        if not touch[k]:
             self._kicker_released = True
-        for i in np.flatnonzero(contact).tolist() if any_contact else ():
-            if i == k:
+        for i in range(len(touch)) if any_contact else ():
+            if not touch[i] or i == k:
                 continue
             self._others_touched = True
             if self._last_toucher != i:
@@ -354,7 +397,7 @@ class RuleMonitor:
             self._last_toucher = i
             self._last_toucher_goalie = i == self._goalie
         if (
-            contact[k]
+            touch[k]
             and self._kicker_released
             and not self._others_touched
             and self._max_travel >= self.rules.kicked_distance - 1e-9
@@ -367,27 +410,23 @@ class RuleMonitor:
             )
             self._decide(t, "violation", v.text, k)
             return
-        if contact[k] and self._last_toucher != k:
+        if touch[k] and self._last_toucher != k:
             self._event(t, "touch", f"yellow robot {k} touches the ball", k)
             self._last_toucher, self._last_toucher_goalie = k, False
         # defender possession
         bv = np.asarray(snap.ball_vel, dtype=float)[:2]
         bxy = np.asarray(snap.ball_pos, dtype=float)[:2]
         vel = np.asarray(snap.robot_vel, dtype=float)
-        contested = bool(contact[:ROBOTS_PER_TEAM].any())
-        # the six defenders' tests in two ufunc calls (elementwise identical to the
-        # per-robot np.hypot), the state machine below still robot by robot
-        blue = slice(ROBOTS_PER_TEAM, N_ROBOTS)
-        near_all = (
-            np.hypot(pose[blue, 0] - bxy[0], pose[blue, 1] - bxy[1]) <= CONTROL_DISTANCE
-        ).tolist()
-        slow_all = (
-            np.hypot(bv[0] - vel[blue, 0], bv[1] - vel[blue, 1]) < CONTROL_REL_SPEED
-        ).tolist()
-        touch_all = contact[blue].tolist()
+        contested = True in touch[:ROBOTS_PER_TEAM]
+        # the six defenders' "ball at the body and slow" tests in one compiled call (the
+        # same subtractions and libm hypot as numpy's), the state machine robot by robot
+        near_slow = _near_and_slow(
+            pose, vel, float(bxy[0]), float(bxy[1]), float(bv[0]), float(bv[1]),
+            ROBOTS_PER_TEAM, N_ROBOTS, CONTROL_DISTANCE, CONTROL_REL_SPEED,
+        )  # fmt: skip
         hold = self._hold
-        for j, i in enumerate(BLUE):
-            held = (touch_all[j] or (near_all[j] and slow_all[j])) and not contested
+        for i in BLUE:
+            held = (touch[i] or (near_slow >> (i - ROBOTS_PER_TEAM)) & 1 == 1) and not contested
             hold[i] = hold[i] + 1 if held else 0
             if hold[i] >= POSSESSION_FRAMES and not self._attack_active:
                 outcome = "saved" if i == self._goalie else "intercepted"
