@@ -366,8 +366,9 @@ class Shoot(KickAt):
         return self.aim
 
     def tolerance(self, snapshot: Snapshot) -> float:
+        # np.clip's value (NaN included) without its ~3 us of dispatch on a scalar
         return float(
-            np.clip(SHOT_TOLERANCE_FRACTION * self._angle, KICK_TOLERANCE, SHOT_TOLERANCE_MAX)
+            min(max(SHOT_TOLERANCE_FRACTION * self._angle, KICK_TOLERANCE), SHOT_TOLERANCE_MAX)
         )
 
 
