@@ -504,12 +504,12 @@ def write_episode_recording(
         )
         doc = rr.TextDocument(info_document("episode", episode_payload(trace, field)))
         static = [(L.EPISODE_INFO, doc), *_plan_archetypes(trace)]
+        # what differs per episode goes through the batcher: its conversion in
+        # Rust is cheaper than building the chunks in Python
+        for entity, arch in static:
+            rec.log(entity, arch, static=True)
         rec.send_chunks(
-            [
-                *fresh(_static_chunks(field, trace.robot_pose.shape[1])),
-                *(static_chunk(entity, arch) for entity, arch in static),
-                *_frame_chunks(trace),
-            ]
+            [*fresh(_static_chunks(field, trace.robot_pose.shape[1])), *_frame_chunks(trace)]
         )
     finally:
         rec.flush()
