@@ -84,8 +84,11 @@ def attackers_clear_of_area(snap: Snapshot, field: FieldGeometry = FIELD_2015) -
     need = RULES.attacker_defense_area_margin + ROBOT.radius + KICK_AREA_SLACK
     for r in range(6):
         p = snap.robot_pose[r, :2]
+        # min(d(p), d(q)) < need, asking for d(q) only when d(p) does not decide it
+        if distance_to_defense_area(p, field, 1) < need:
+            return False
         q = p + snap.robot_vel[r, :2] * KICK_LOOKAHEAD
-        if min(distance_to_defense_area(p, field, 1), distance_to_defense_area(q, field, 1)) < need:
+        if distance_to_defense_area(q, field, 1) < need:
             return False
     return True
 

@@ -486,6 +486,7 @@ class Defense:
         self._prev = (np.empty(0, np.int64), np.empty(0, np.int64), np.empty(0, np.int64))
         self._n_blockers = 1
         self._spot: np.ndarray | None = None
+        self._spot_xy = (0.0, 0.0)  # self._spot as floats
         self._kicker: int | None = None
         self._wait: tuple | None = None  # (ball, interceptor wait pose): the ball rests
         # pure functions of the settings, kept across episodes
@@ -552,15 +553,16 @@ class Defense:
         self._last_t = snap.t
         f, side = self.field, 1
         pose, vel = snap.robot_pose, snap.robot_vel
-        xy = pose[:, :2].tolist()
+        xy = pose.tolist()  # rows (x, y, yaw) as floats; only x and y are read
         ball = np.asarray(snap.ball_xy, dtype=float)
-        bx, by = float(ball[0]), float(ball[1])
+        bx, by = ball.tolist()
         bvx, bvy = float(snap.ball_vel[0]), float(snap.ball_vel[1])
         if not kicked or self._spot is None:
             self._spot = ball.copy()
+            self._spot_xy = (bx, by)
         if not kicked:
             self._kicker = self._find_kicker_xy(xy, bx, by)
-        sx, sy = float(self._spot[0]), float(self._spot[1])
+        sx, sy = self._spot_xy
         gcx = side * f.half_length
         hypot = math.hypot
         # roles (goalie, interceptor, blockers, markers) and the marking: one compiled call
@@ -619,8 +621,9 @@ class Defense:
             )  # fmt: skip
         else:
             if self._wait is None or self._wait[0] != (bx, by):
-                self._wait = ((bx, by), defend.interceptor_wait_xy(bx, by, f, side, self.rules))
-            tgt_i = np.array(self._wait[1])
+                w = defend.interceptor_wait_xy(bx, by, f, side, self.rules)
+                self._wait = ((bx, by), w, np.array(w))
+            tgt_i = self._wait[2].copy()
         out[it] = RoleAssignment(it, INTERCEPTOR, tgt_i, may_touch_ball=kicked)
 
         # 3. blockers, from the free-kick spot (constant through the episode)

@@ -189,6 +189,7 @@ class Simulator:
         self.kicker = KickerModel.for_options(self.options, self.model.opt.timestep)
         self.firmware = WheelFirmware(self.options.robot, N_ROBOTS)
         self._last_kick = np.full(N_ROBOTS, -np.inf)
+        self._kicked_any = False  # whether any _last_kick is finite
         self._touch = np.zeros(N_ROBOTS, dtype=bool)
         a = self.idx.touch_sensor
         self._touch_now = self.data.sensordata[a : a + N_ROBOTS]  # a view, read every substep
@@ -254,6 +255,7 @@ class Simulator:
             )
         mujoco.mj_forward(m, d)
         self._last_kick[:] = -np.inf
+        self._kicked_any = False
         self._touch[:] = False
         self.firmware.reset()
         self.frame = 0
@@ -295,9 +297,16 @@ class Simulator:
             qvel[ix.pose_qvel],
             qpos[self._ball_pos_slice].copy(),
             qvel[self._ball_vel_slice].copy(),
-            (t - self._last_kick) >= self._kick_recharge,
+            self._ready(t),
             self._touch.copy(),
         )
+
+    def _ready(self, t: float) -> np.ndarray:
+        """(12,) kicker recharged: ``t - last kick >= recharge`` (all True before any kick,
+        when every last kick is -inf, without the two array operations)."""
+        if self._kicked_any:
+            return (t - self._last_kick) >= self._kick_recharge
+        return np.ones(N_ROBOTS, dtype=bool)
 
     # ------------------------------------------------------------------- step
     def step(self, commands: Commands) -> Snapshot:
@@ -353,6 +362,7 @@ class Simulator:
         for i in np.flatnonzero(fire):
             d.ctrl[ix.kicker_ctrl[i]] = self.kicker.force_for(kick[i], bool(dribble[i]))
             self._last_kick[i] = d.time
+            self._kicked_any = True
             self.kicks.append((float(d.time), int(i), float(kick[i])))
         return self.kicker.pulse_steps
 
