@@ -409,7 +409,7 @@ class Receive:
         pose = snapshot.robot_pose[i]
         ball = snapshot.ball_pos[:2]
         v = snapshot.ball_vel[:2]
-        speed = float(np.hypot(*v))
+        speed = float(np.hypot(v[0], v[1]))
         if ball_in_mouth(snapshot, i) and _ball_speed_rel(snapshot, i) < RECEIVED_SPEED:
             self._count += 1
         else:
@@ -479,13 +479,18 @@ def redirect_heading(
     want = math.atan2(out_dir[1], out_dir[0])
     k = REDIRECT_OUT_FACTOR * kick_speed
     h = want
+    vx, vy = vin.tolist()
     for _ in range(5):
-        hv = np.array([math.cos(h), math.sin(h)])
-        out = k * hv + tangent_keep * (vin - (vin @ hv) * hv)
-        h += _wrap(want - math.atan2(out[1], out[0]))
+        cx, cy = math.cos(h), math.sin(h)
+        # the 2-vector expression element by element; the dot product stays numpy's
+        dot = vin @ np.array([cx, cy])
+        out_x = k * cx + tangent_keep * (vx - dot * cx)
+        out_y = k * cy + tangent_keep * (vy - dot * cy)
+        h += _wrap(want - math.atan2(out_y, out_x))
     back = math.atan2(-vin[1], -vin[0])
     off = _wrap(h - back)
-    return _wrap(back + float(np.clip(off, -max_angle, max_angle)))
+    # np.clip's value on a scalar, NaN included
+    return _wrap(back + float(min(max(off, -max_angle), max_angle)))
 
 
 class Redirect:
@@ -533,7 +538,7 @@ class Redirect:
         pose = snapshot.robot_pose[i]
         ball = snapshot.ball_pos[:2]
         v = snapshot.ball_vel[:2]
-        speed = float(np.hypot(*v))
+        speed = float(np.hypot(v[0], v[1]))
         if self._ordered and speed > KICKED_FRACTION * self.kick_speed:
             self.status, self.kick_time = "kicked", snapshot.t
             return _hold_order(snapshot, i)
@@ -550,7 +555,7 @@ class Redirect:
             q = ball + u * max(float(rel @ u), 0.0)
             target = self._stand(q, v)
             self._target = target
-            close = float(np.hypot(*rel)) < REDIRECT_ARM_DISTANCE
+            close = float(np.hypot(rel[0], rel[1])) < REDIRECT_ARM_DISTANCE
             self._ordered = close
             return SkillOrder(
                 target=target,
@@ -558,7 +563,7 @@ class Redirect:
                 dribble=self.dribble,
             )
         if self.status == "position":
-            if float(np.hypot(*rel)) < REDIRECT_ARM_DISTANCE:
+            if float(np.hypot(rel[0], rel[1])) < REDIRECT_ARM_DISTANCE:
                 # at the plate or bounced off it: the kicker fires as soon as the ball
                 # is in its window at a frame start, so hold still and keep the order
                 self._ordered = True
