@@ -93,6 +93,11 @@ def attackers_clear_of_area(snap: Snapshot, field: FieldGeometry = FIELD_2015) -
     return True
 
 
+_HOLD_KICKER = SkillOrder(target=np.full(3, np.nan), avoid_ball=True)
+"""The kicker's order once it has passed: stay where it is, clear of the ball (the
+options of this one order, written with each frame's pose as the target)."""
+
+
 def _unit(v: np.ndarray) -> np.ndarray:
     n = float(np.hypot(v[0], v[1]))
     return v / n if n > 1e-9 else np.array([1.0, 0.0])
@@ -284,9 +289,7 @@ class FreeKickAttack:
                 self.kicked_at = t
                 self._event(t, "pass", f"yellow {KICKER} passes to yellow {rec}", KICKER)
         else:
-            SkillOrder(target=snap.robot_pose[KICKER].copy(), avoid_ball=True).apply(
-                KICKER, plan, cmd
-            )
+            _HOLD_KICKER.apply_target(KICKER, snap.robot_pose[KICKER], plan, cmd)
         # receiver, then shooter
         if self.shoot is not None:
             order = self.shoot.update(snap)

@@ -142,6 +142,20 @@ class SkillOrder:
         commands.kick_speed[robot] = self.kick_speed
         commands.dribble[robot] = self.dribble
 
+    def apply_target(
+        self, robot: int, target: np.ndarray, plan: MotionPlan, commands: Commands
+    ) -> None:
+        """:meth:`apply` with ``target`` in place of ``self.target``: one order object can
+        serve every frame without being built again."""
+        plan.target[robot] = target
+        plan.max_speed[robot] = self.max_speed
+        plan.max_yaw_rate[robot] = self.max_yaw_rate
+        plan.arrive_speed[robot] = self.arrive_speed
+        plan.avoid_ball[robot] = self.avoid_ball
+        plan.ball_clearance[robot] = self.ball_clearance
+        commands.kick_speed[robot] = self.kick_speed
+        commands.dribble[robot] = self.dribble
+
 
 def pass_speed(distance: float, model: BallModel = DEFAULT_BALL_MODEL) -> float:
     """Kick speed that brings a pass over ``distance`` at PASS_ARRIVE_SPEED (capped 8 m/s)."""
