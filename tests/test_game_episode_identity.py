@@ -7,15 +7,19 @@ shows up here. Each stored case holds the episode's ``info`` (minus its wall
 time) and a SHA-256 of its recorded trace: the state arrays' bytes, the role
 labels and the events.
 
-The hashes pin this environment (MuJoCo, numpy, the CPU's libm): after a
-deliberate behaviour change, or on another platform, regenerate them with
-``python tests/test_game_episode_identity.py --write`` and say why in the commit.
+The hashes pin this environment (MuJoCo, numpy, numba, the CPU's SIMD paths
+and libm), so the file stores that platform too and the test is skipped, not
+failed, elsewhere (a CI machine with another CPU would otherwise fail on a
+last-digit difference that says nothing about the code). After a deliberate
+behaviour change, regenerate with ``python tests/test_game_episode_identity.py
+--write`` and say why in the commit.
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
+import platform
 import sys
 from pathlib import Path
 
@@ -34,6 +38,26 @@ CASES = (  # plan, defense, ball, seed, options: every defense, pre- and post-ki
     ("fk6", "none", (2.0, 1.0), 4, {}),
     ("fk4", "time", (1.5, 2.0), 5, {"vision_noise": 0.01}),
 )
+
+
+def platform_fingerprint() -> dict:
+    """What the bits of an episode depend on besides the code."""
+    import mujoco
+    import numba
+
+    try:
+        from numpy._core._multiarray_umath import __cpu_features__
+    except ImportError:  # numpy < 2
+        from numpy.core._multiarray_umath import __cpu_features__
+
+    return {
+        "python": platform.python_version(),
+        "machine": platform.machine(),
+        "numpy": np.__version__,
+        "mujoco": mujoco.__version__,
+        "numba": numba.__version__,
+        "cpu_features": sorted(k for k, v in __cpu_features__.items() if v),
+    }
 
 
 def trace_hash(trace) -> str:
@@ -57,7 +81,10 @@ def play(case: tuple, sim: Simulator) -> dict:
 
 @pytest.fixture(scope="module")
 def stored() -> list[dict]:
-    return json.loads(DATA.read_text())["cases"]
+    data = json.loads(DATA.read_text())
+    if data.get("platform") != platform_fingerprint():
+        pytest.skip("identity hashes were recorded on another platform (see the module doc)")
+    return data["cases"]
 
 
 @pytest.mark.parametrize("k", range(len(CASES)))
@@ -75,5 +102,6 @@ def sim() -> Simulator:
 
 if __name__ == "__main__" and "--write" in sys.argv:
     s = Simulator()
-    DATA.write_text(json.dumps({"cases": [play(c, s) for c in CASES]}, indent=1) + "\n")
+    data = {"platform": platform_fingerprint(), "cases": [play(c, s) for c in CASES]}
+    DATA.write_text(json.dumps(data, indent=1) + "\n")
     print(f"wrote {DATA}")
