@@ -133,14 +133,7 @@ class SkillOrder:
 
     def apply(self, robot: int, plan: MotionPlan, commands: Commands) -> None:
         """Write this order into row ``robot`` of the frame's plan and commands."""
-        plan.target[robot] = self.target
-        plan.max_speed[robot] = self.max_speed
-        plan.max_yaw_rate[robot] = self.max_yaw_rate
-        plan.arrive_speed[robot] = self.arrive_speed
-        plan.avoid_ball[robot] = self.avoid_ball
-        plan.ball_clearance[robot] = self.ball_clearance
-        commands.kick_speed[robot] = self.kick_speed
-        commands.dribble[robot] = self.dribble
+        self.apply_target(robot, self.target, plan, commands)
 
     def apply_target(
         self, robot: int, target: np.ndarray, plan: MotionPlan, commands: Commands
