@@ -112,6 +112,7 @@ def figure6(results: Mapping[str, Mapping], out: str | Path, title: str = "") ->
     plt = _plt()
     n = len(results)
     fig, axes = plt.subplots(1, n, figsize=(4.6 * n, 3.6), squeeze=False, sharey=True)
+    top = 0.0
     for ax, (defense, r) in zip(axes[0], results.items(), strict=True):
         k = np.arange(1, len(r["regret_mean"]) + 1)
         for key, label, colour in (
@@ -123,10 +124,13 @@ def figure6(results: Mapping[str, Mapping], out: str | Path, title: str = "") ->
             ci = np.array(r[f"{key}_ci95"], dtype=float)
             ax.plot(k, m, color=colour, label=label)
             ax.fill_between(k, m - ci, m + ci, color=colour, alpha=0.2, lw=0)
+            top = max(top, float(np.nanmax(m + ci)))
         ax.set_title(f"{defense} defense ({r.get('policy', '')}, {r.get('runs', '?')} runs)")
         ax.set_xlabel("free kick")
         ax.grid(alpha=0.3)
-        ax.set_ylim(bottom=0)
+    # one range for the shared axis, set after every panel is drawn: a limit set
+    # inside the loop would freeze the first panel's range and clip the others
+    axes[0][0].set_ylim(0.0, 1.05 * top if top > 0 else 1.0)
     axes[0][0].set_ylabel("expected reward / regret")
     axes[0][0].legend(fontsize=8)
     if title:
