@@ -358,40 +358,9 @@ class MotionController:
     def command_plan(self, snapshot: Snapshot, plan: MotionPlan) -> np.ndarray:
         return self.command(snapshot, plan.target, **plan.kwargs())
 
-    def command(
-        self,
-        snapshot: Snapshot,
-        target_pose: np.ndarray,
-        *,
-        avoid_ball: np.ndarray | None = None,
-        ball_clearance: np.ndarray | None = None,
-        keep_out_defense: np.ndarray | None = None,
-        max_speed: np.ndarray | None = None,
-        arrive_speed: np.ndarray | None = None,
-        max_yaw_rate: np.ndarray | None = None,
-    ) -> np.ndarray:
-        """World-frame (vx, vy, omega) for every robot, (12, 3).
-
-        ``target_pose`` (12, 3): NaN x or y = robot not controlled (zero command);
-        NaN yaw = keep the current heading. ``ball_clearance`` is a centre-to-centre
-        distance (NaN = :data:`BALL_AVOID_RADIUS`), used where ``avoid_ball``.
-        ``keep_out_defense`` holds :data:`KEEP_OUT_OWN` | :data:`KEEP_OUT_OPPONENT`
-        bits. ``max_speed`` / ``max_yaw_rate`` NaN = the limits' value.
-
-        Runs the compiled kernel; :meth:`command_reference` is the same in numpy.
-        Omitted options become the arrays that mean "default" so that the kernel
-        has one signature (one compilation) and no branches on ``None``.
-        """
-        return self.command_view(
-            snapshot,
-            target_pose,
-            avoid_ball=avoid_ball,
-            ball_clearance=ball_clearance,
-            keep_out_defense=keep_out_defense,
-            max_speed=max_speed,
-            arrive_speed=arrive_speed,
-            max_yaw_rate=max_yaw_rate,
-        ).copy()
+    def command(self, snapshot: Snapshot, target_pose: np.ndarray, **options) -> np.ndarray:
+        """:meth:`command_view`, copied: the caller may keep the result."""
+        return self.command_view(snapshot, target_pose, **options).copy()
 
     def command_view(
         self,
@@ -405,9 +374,21 @@ class MotionController:
         arrive_speed: np.ndarray | None = None,
         max_yaw_rate: np.ndarray | None = None,
     ) -> np.ndarray:
-        """:meth:`command` without the copy: returns the controller's own memory (its
-        last command), valid until the next call. For a caller that uses the
-        velocities at once (the episode loop hands them to :func:`write_commands`)."""
+        """World-frame (vx, vy, omega) for every robot, (12, 3), as a view of the
+        controller's own memory (its last command), valid until the next call: for a
+        caller that uses the velocities at once (the episode loop hands them to
+        :func:`write_commands`); :meth:`command` returns a copy.
+
+        ``target_pose`` (12, 3): NaN x or y = robot not controlled (zero command);
+        NaN yaw = keep the current heading. ``ball_clearance`` is a centre-to-centre
+        distance (NaN = :data:`BALL_AVOID_RADIUS`), used where ``avoid_ball``.
+        ``keep_out_defense`` holds :data:`KEEP_OUT_OWN` | :data:`KEEP_OUT_OPPONENT`
+        bits. ``max_speed`` / ``max_yaw_rate`` NaN = the limits' value.
+
+        Runs the compiled kernel; :meth:`command_reference` is the same in numpy.
+        Omitted options become the arrays that mean "default" so that the kernel
+        has one signature (one compilation) and no branches on ``None``.
+        """
         d = self._defaults
         _k.motion_command(
             _floats(snapshot.robot_pose),
