@@ -129,7 +129,6 @@ class FreeKickAttack:
         self._events: list[Event] = []
         self._gave_up = False
         self._kicker_start: np.ndarray | None = None  # initial_pose()[KICKER], computed once
-        self._hover_memo: tuple | None = None  # (aim point as floats, hover pose)
 
     @property
     def active(self) -> bool:
@@ -160,18 +159,11 @@ class FreeKickAttack:
         return pose
 
     def _hover(self, point: np.ndarray) -> np.ndarray:
-        """Kicker pose behind the ball toward ``point``; the pass point changes only at
-        a new choice, so the last one is remembered (by value)."""
-        key = (float(point[0]), float(point[1]))
-        memo = self._hover_memo
-        if memo is not None and memo[0] == key:
-            return memo[1]
+        """Kicker pose behind the ball toward ``point``."""
         ball = self.plan.ball
         aim = _unit(point - ball)
         p = ball - (HOLD_DISTANCE + APPROACH_GAP) * aim
-        hover = np.array([p[0], p[1], math.atan2(aim[1], aim[0])])
-        self._hover_memo = (key, hover)
-        return hover
+        return np.array([p[0], p[1], math.atan2(aim[1], aim[0])])
 
     # ----------------------------------------------------------------- update
     def update(self, snap: Snapshot, plan: MotionPlan, cmd: Commands) -> list[Event]:
@@ -199,15 +191,11 @@ class FreeKickAttack:
     def _event(self, t: float, kind: str, text: str, robot: int | None = None) -> None:
         self._events.append(Event(t, kind, text, robot))
 
-    def _face_ball(self, snap: Snapshot, xy: np.ndarray) -> float:
-        d = snap.ball_pos[:2] - xy
-        return math.atan2(d[1], d[0])
-
     def _face_targets(
         self, snap: Snapshot, plan: MotionPlan, points: np.ndarray, skip: int | None = None
     ) -> None:
-        """Receivers (but ``skip``) to ``points``, facing the ball: :meth:`_face_ball` on
-        floats (the same subtraction and atan2) without a numpy call per receiver."""
+        """Receivers (but ``skip``) to ``points``, facing the ball: the heading
+        from each point to the ball, on floats without a numpy call per receiver."""
         bx, by = float(snap.ball_pos[0]), float(snap.ball_pos[1])
         target = plan.target
         for (x, y), r in zip(points.tolist(), RECEIVERS, strict=True):

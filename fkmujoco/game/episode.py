@@ -35,7 +35,7 @@ from fkmujoco.constants import BALL, CONTROL_DT, FIELD_2015, N_ROBOTS, RULES, Fi
 from fkmujoco.errors import UserError
 from fkmujoco.game.attack import GOALIE, FreeKickAttack
 from fkmujoco.game.defenses import DEFENSE_NAMES, Defense, make_defense
-from fkmujoco.game.plans import Plan, default_plans_path, get_plan, load_plans
+from fkmujoco.game.plans import Plan, default_plans, get_plan
 from fkmujoco.game.rules import ATTACK_GIVE_UP_FRAMES, RuleMonitor
 from fkmujoco.geometry import free_kick_spot_problem
 from fkmujoco.physics.simulator import Simulator
@@ -129,22 +129,13 @@ def _blue_start(
 _SEPARATION_ORDER = {"goalie": 0, "interceptor": 1, "blocker": 2, "marker": 3}
 
 
-def _separate_defenders(
-    decision, ball_xy: np.ndarray, field: FieldGeometry, memo: dict | None = None
-) -> None:
+def _separate_defenders(decision, ball_xy: np.ndarray, field: FieldGeometry) -> None:
     """Before the kick, make the defenders' targets DEFENDER_SEPARATION apart, in place.
 
     The goalie's and the interceptor's targets stay; blockers, then markers, whose
     target is too close to one already kept step back along their ray from the ball
     (the paper's blocker rule: "further along the ray if that spot overlaps a
     defender already placed"), so they wait beside, not against, the interceptor.
-
-    Runs every frame before the kick with mostly the same numbers (the blockers'
-    targets are constant, the ball lies still), so the crowding test (the same
-    ``math.hypot`` on the same floats) comes first, and ``memo`` (one dict per
-    episode) remembers the step-back of a crowded target by its exact inputs: the
-    target, the ball and the targets kept before it. It is a pure function of
-    those, so a remembered result is the one the loop would compute.
     """
     order = _SEPARATION_ORDER
     items = sorted(decision.assignments.items(), key=lambda ia: (order.get(ia[1].role, 4), ia[0]))
@@ -156,15 +147,7 @@ def _separate_defenders(
         if a.role not in SEPARATED_ROLES or not kept or not _crowded(x, y, kept):
             kept.append((x, y))
             continue
-        key = (x, y, bx, by, *kept)
-        hit = None if memo is None else memo.get(key)
-        if hit is None:
-            hit = _step_back(p, x, y, bx, by, kept, field)
-            if memo is not None:
-                if len(memo) > 4096:
-                    memo.clear()
-                memo[key] = hit
-        x, y = hit
+        x, y = _step_back(p, x, y, bx, by, kept, field)
         if (x, y) != (float(p[0]), float(p[1])):
             a.target = np.array([x, y, math.atan2(by - y, bx - x)])
         kept.append((x, y))
@@ -198,25 +181,6 @@ def _step_back(
     return x, y
 
 
-_PLANS_CACHE: dict[tuple, list[Plan]] = {}
-
-
-def _default_plans() -> list[Plan]:
-    """``load_plans()``, parsed again only when the file changes (by size and mtime):
-    parsing the TOML cost ~1 ms, 0.5 % of a short episode."""
-    path = default_plans_path()
-    try:
-        st = path.stat()
-    except OSError:
-        return load_plans()  # let it raise its own error
-    key = (str(path), st.st_mtime_ns, st.st_size)
-    hit = _PLANS_CACHE.get(key)
-    if hit is None:
-        _PLANS_CACHE.clear()
-        _PLANS_CACHE[key] = hit = load_plans()
-    return hit
-
-
 def _ball_in_goal(ball: np.ndarray, f: FieldGeometry) -> bool:
     return (
         ball[0] > f.half_length + BALL.radius
@@ -241,7 +205,7 @@ def run_episode(
     """Play one free kick and return its JSON result (and the trace if ``record``)."""
     wall0 = time.perf_counter()
     if isinstance(plan, str):
-        plan = get_plan(plans if plans is not None else _default_plans(), plan)
+        plan = get_plan(plans if plans is not None else default_plans(), plan)
     if defense not in DEFENSE_NAMES:
         raise UserError(f"unknown defense {defense!r} (choose from {', '.join(DEFENSE_NAMES)})")
     try:
@@ -282,7 +246,6 @@ def run_episode(
     m_keep, m_arrive = mplan.keep_out_defense, mplan.arrive_speed
     m_kwargs = mplan.kwargs()
     noisy = vision_noise != 0
-    separation_memo: dict = {}
     while True:
         if record:
             frames.append((snap.t, snap.robot_pose, snap.robot_vel, snap.ball_pos, snap.ball_vel))
@@ -301,7 +264,7 @@ def run_episode(
         kicked = monitor.kicked
         decision = dfn.assign(seen[0], kicked)
         if not kicked:
-            _separate_defenders(decision, seen[0].ball_pos, field, separation_memo)
+            _separate_defenders(decision, seen[0].ball_pos, field)
         for i, a in decision.assignments.items():
             m_target[i] = a.target
             role = a.role
@@ -397,12 +360,8 @@ def run_episode(
 
 
 def _goalie_of(decision) -> int | None:
-    """The lowest-numbered goalie (``decision.with_role("goalie")[0]``) without the sort."""
-    best = None
-    for i, a in decision.assignments.items():
-        if a.role == "goalie" and (best is None or i < best):
-            best = i
-    return best
+    g = decision.with_role("goalie")
+    return g[0] if g else None
 
 
 def _noisy(snap: Snapshot, rng: np.random.Generator, sigma: float) -> Snapshot:

@@ -155,6 +155,25 @@ def default_plans_path() -> Path:
     return Path(str(resources.files("fkmujoco") / "data" / "plans.toml"))
 
 
+_DEFAULT_CACHE: dict[tuple, list[Plan]] = {}
+
+
+def default_plans() -> list[Plan]:
+    """:func:`load_plans` of the package's file, parsed again only when the file changes
+    (by size and mtime): every episode asks for it, and parsing costs ~1 ms."""
+    path = default_plans_path()
+    try:
+        st = path.stat()
+    except OSError:
+        return load_plans()  # let it raise its own error
+    key = (str(path), st.st_mtime_ns, st.st_size)
+    hit = _DEFAULT_CACHE.get(key)
+    if hit is None:
+        _DEFAULT_CACHE.clear()
+        _DEFAULT_CACHE[key] = hit = load_plans()
+    return hit
+
+
 def _point(value: object, where: str) -> np.ndarray:
     ok = (
         isinstance(value, list)

@@ -235,13 +235,20 @@ class RuleMonitor:
         self.rule_stop = by_rule
         self._event(t, EVENT_OF[outcome], reason, robot)
 
-    def _decide_by_last_touch(self, t: float, default: str, reason: str) -> None:
+    def _last_touch_outcome(self, default: str) -> str:
+        """ "saved" / "intercepted" when the goalie / another defender touched the ball
+        last, else ``default``."""
         r = self._last_toucher
         if r is not None and r in BLUE:
-            outcome = "saved" if self._last_toucher_goalie else "intercepted"
-            self._decide(t, outcome, f"{reason}; last touched by blue robot {r}", r)
-        else:
-            self._decide(t, default, reason, r)
+            return "saved" if self._last_toucher_goalie else "intercepted"
+        return default
+
+    def _decide_by_last_touch(self, t: float, default: str, reason: str) -> None:
+        r = self._last_toucher
+        outcome = self._last_touch_outcome(default)
+        if outcome != default:
+            reason = f"{reason}; last touched by blue robot {r}"
+        self._decide(t, outcome, reason, r)
 
     def _violation(self, t: float, kind: str, robot: int, text: str, dist: float | None = None):
         v = Violation(t, kind, robot, text, dist)
@@ -437,12 +444,9 @@ class RuleMonitor:
         still = float(np.hypot(bv[0], bv[1])) < DEAD_BALL_SPEED and not any_contact
         self._still = self._still + 1 if still and not self._attack_active else 0
         if self._still >= DEAD_BALL_FRAMES:
-            r = self._last_toucher
-            if r is not None and r in BLUE:
-                outcome = "saved" if self._last_toucher_goalie else "intercepted"
-            else:
-                outcome = "timeout"
-            self._decide(t, outcome, "the ball lies still and the attack is over", r, by_rule=False)
+            outcome = self._last_touch_outcome("timeout")
+            reason = "the ball lies still and the attack is over"
+            self._decide(t, outcome, reason, self._last_toucher, by_rule=False)
 
     def _check_ball_position(self, t: float, ball: np.ndarray) -> None:
         f, r = self.field, BALL.radius

@@ -328,16 +328,11 @@ class Simulator:
             # a robot may touch the ball: look at every substep (the readings are copied
             # into one buffer, reduced once after the frame)
             steps, touch_now, step = self._touch_steps, self._touch_now, mujoco.mj_step
-            if pulse:
-                for k in range(self.substeps):
-                    if k == pulse:
-                        self._ctrl[ix.kicker_ctrl] = 0.0
-                    step(m, d)
-                    steps[k] = touch_now
-            else:
-                for k in range(self.substeps):
-                    step(m, d)
-                    steps[k] = touch_now
+            for k in range(self.substeps):
+                if pulse and k == pulse:  # the kick pulse ends
+                    self._ctrl[ix.kicker_ctrl] = 0.0
+                step(m, d)
+                steps[k] = touch_now
             np.greater(steps.max(axis=0), 0.0, out=self._touch)
         else:
             # every robot is out of reach of the ball for the whole frame

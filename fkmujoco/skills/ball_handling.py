@@ -175,12 +175,7 @@ def ball_local(snapshot: Snapshot, robot: int) -> tuple[float, float]:
 def ball_in_mouth(snapshot: Snapshot, robot: int) -> bool:
     """Whether the ball sits against the robot's kicker plate (its break-beam)."""
     fwd, side = ball_local(snapshot, robot)
-    lo, hi = MOUTH_DEPTH
-    return (
-        HOLD_DISTANCE + lo < fwd < HOLD_DISTANCE + hi
-        and abs(side) < MOUTH_HALF_WIDTH
-        and snapshot.ball_pos[2] < 2 * BALL.radius
-    )
+    return _in_mouth(fwd, side, float(snapshot.ball_pos[2]))
 
 
 def _ball_speed_rel(snapshot: Snapshot, robot: int) -> float:
