@@ -16,7 +16,7 @@ from collections.abc import Sequence
 import numpy as np
 from numba import njit
 
-from fkmujoco.constants import FIELD_2015, RULES, FieldGeometry, Rules
+from fkmujoco.constants import BALL, FIELD_2015, RULES, FieldGeometry, Rules
 
 Point = Sequence[float] | np.ndarray
 
@@ -260,13 +260,31 @@ def _obstacle_array(obstacles: np.ndarray | Sequence[Sequence[float]]) -> np.nda
     return obs
 
 
+def _goal_view(
+    obstacles: np.ndarray | Sequence[Sequence[float]],
+    obstacle_radius: float,
+    field: FieldGeometry,
+    side: int,
+    ball_radius: float,
+) -> tuple[np.ndarray, float, float, float, int]:
+    """The open-goal kernels' arguments after the origin: obstacles (N, 2), their
+    shadow radius, the goal line's x, the half-width open to the ball's centre, side."""
+    return (
+        _obstacle_array(obstacles),
+        obstacle_radius + ball_radius,
+        side * field.half_length,
+        field.goal_width / 2 - ball_radius,
+        side,
+    )
+
+
 def open_goal_intervals(
     origin: Point,
     obstacles: np.ndarray | Sequence[Sequence[float]],
     obstacle_radius: float,
     field: FieldGeometry = FIELD_2015,
     side: int = 1,
-    ball_radius: float = 0.0215,
+    ball_radius: float = BALL.radius,
 ) -> list[tuple[float, float]]:
     """Open intervals of the goal mouth seen from ``origin``, widest first.
 
@@ -280,11 +298,7 @@ def open_goal_intervals(
     free, m = _free_intervals(
         float(origin[0]),
         float(origin[1]),
-        _obstacle_array(obstacles),
-        obstacle_radius + ball_radius,
-        side * field.half_length,
-        field.goal_width / 2 - ball_radius,
-        side,
+        *_goal_view(obstacles, obstacle_radius, field, side, ball_radius),
     )
     iv = [(a, b) for a, b in free[:m].tolist() if b - a > 1e-6]
     iv.sort(key=lambda ab: ab[1] - ab[0], reverse=True)
@@ -307,17 +321,13 @@ def open_goal_angle(
     obstacle_radius: float,
     field: FieldGeometry = FIELD_2015,
     side: int = 1,
-    ball_radius: float = 0.0215,
+    ball_radius: float = BALL.radius,
 ) -> float:
     """Widest open angle on the goal from ``origin`` (rad); 0 if none."""
     return _widest_angle(
         float(origin[0]),
         float(origin[1]),
-        _obstacle_array(obstacles),
-        obstacle_radius + ball_radius,
-        side * field.half_length,
-        field.goal_width / 2 - ball_radius,
-        side,
+        *_goal_view(obstacles, obstacle_radius, field, side, ball_radius),
     )
 
 
@@ -328,15 +338,11 @@ def open_goal_angles(
     obstacle_radius: float,
     field: FieldGeometry = FIELD_2015,
     side: int = 1,
-    ball_radius: float = 0.0215,
+    ball_radius: float = BALL.radius,
 ) -> np.ndarray:
     """:func:`open_goal_angle` for many origins (x and y arrays) in one call."""
     return _widest_angles(
         np.ascontiguousarray(px, dtype=float),
         np.ascontiguousarray(py, dtype=float),
-        _obstacle_array(obstacles),
-        obstacle_radius + ball_radius,
-        side * field.half_length,
-        field.goal_width / 2 - ball_radius,
-        side,
+        *_goal_view(obstacles, obstacle_radius, field, side, ball_radius),
     )
