@@ -477,6 +477,8 @@ class Defense:
         self.rules = rules
         self.model = model
         self.phi_max = phi_max
+        # blocker targets per (spot, kicked): pure functions of the settings, kept across episodes
+        self._blocker_cache: dict[tuple[float, float, bool], tuple] = {}
         self.reset()
 
     def reset(self) -> None:
@@ -492,8 +494,6 @@ class Defense:
         # pure functions of the settings, kept across episodes
         self._t_pass = self.model.time_to_distance_fn(PASS_SPEED)
         self._t_shot = self.model.time_to_distance_fn(SHOT_SPEED)
-        if not hasattr(self, "_blocker_cache"):
-            self._blocker_cache: dict[tuple[float, float, bool], tuple] = {}
         # per-frame constants of the compiled call, built when their inputs change
         self._stage_memo: tuple | None = None  # (stages, their xy array, target arrays)
         self._opponent_memo: tuple | None = None  # (kicker, opponents, as an array)
