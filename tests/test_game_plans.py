@@ -5,9 +5,9 @@ import pytest
 
 from fkmujoco.errors import UserError
 from fkmujoco.game.plans import (
+    BALL_DISTANCE,
     DEFENSE_AREA_CLEARANCE,
     RECEIVERS,
-    SETUP_BALL_DISTANCE,
     get_plan,
     load_plans,
 )
@@ -40,12 +40,23 @@ def test_setup_near_ball_pushed_out_radially():
     ball = np.array([2.5, 1.4])  # 0.2 m from receiver 1's setup (2.5, 1.2)
     c = fk1.for_ball(ball)
     s = c.setups[0]
-    assert np.hypot(*(s - ball)) == pytest.approx(SETUP_BALL_DISTANCE, abs=1e-6)
+    assert np.hypot(*(s - ball)) == pytest.approx(BALL_DISTANCE, abs=1e-6)
     # radially: same direction from the ball as the original point
     assert s[0] == pytest.approx(2.5) and s[1] < ball[1]
     assert any("receiver 1 setup" in n for n in c.adjustments)
-    # targets are not pushed away from the ball
+    # a target far from the ball stays where the plan has it
     assert c.targets[0] == pytest.approx(fk1.targets[0])
+
+
+def test_target_near_ball_pushed_out_radially():
+    fk3 = get_plan(load_plans(), "fk3")
+    ball = np.array([2.5, 1.0])  # 0.36 m from receiver 3's target (2.3, 1.3)
+    c = fk3.for_ball(ball)
+    t = c.targets[2]
+    assert np.hypot(*(t - ball)) == pytest.approx(BALL_DISTANCE, abs=1e-6)
+    u, v = t - ball, fk3.targets[2] - ball
+    assert u @ v / np.hypot(*u) / np.hypot(*v) == pytest.approx(1.0)
+    assert any("receiver 3 target" in n for n in c.adjustments)
 
 
 def test_all_points_legal_on_the_study_grid():
@@ -56,8 +67,8 @@ def test_all_points_legal_on_the_study_grid():
                 for q in np.vstack([c.setups, c.targets]):
                     assert distance_to_defense_area(q) >= DEFENSE_AREA_CLEARANCE - 1e-6
                     assert abs(q[0]) <= 4.5 and abs(q[1]) <= 3.0
-                for q in c.setups:
-                    assert np.hypot(*(q - b)) >= SETUP_BALL_DISTANCE - 1e-6
+                for q in np.vstack([c.setups, c.targets]):
+                    assert np.hypot(*(q - b)) >= BALL_DISTANCE - 1e-6
 
 
 def test_point_near_defense_area_pushed_out(tmp_path):

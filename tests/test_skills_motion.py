@@ -183,3 +183,28 @@ def test_uncontrolled_rows_get_zero_and_targets_stay_on_field():
         w = mc.command(s, plan.target, keep_out_defense=keep)
     assert np.all(w[1:] == 0.0)
     assert abs(w[0, 0]) < 1e-6 and abs(w[0, 1]) < 1e-6
+
+
+@pytest.mark.parametrize("method", ["command", "command_reference"])
+def test_ball_keep_out_wins_over_robot_avoidance(method):
+    """A defender just inside its ball clearance, with a robot coming straight at it
+    from outside: dodging that robot alone would send the defender toward the ball
+    (in the committed study such squeezes put defenders inside the 0.5 m circle);
+    the ball's keep-out is applied last, so the defender still moves out."""
+    pose = parked_pose()
+    vel = np.zeros((N_ROBOTS, 3))
+    pose[6] = (0.75, 0.0, math.pi)
+    pose[1] = (0.97, 0.0, math.pi)
+    vel[1] = (-1.0, 0.0, 0.0)
+    s = Snapshot(0.0, pose, vel, np.array([0.0, 0.0, 0.0215]), np.zeros(3))
+    avoid = np.zeros(N_ROBOTS, bool)
+    avoid[6] = True
+    clear = np.full(N_ROBOTS, np.nan)
+    clear[6] = 0.76
+    tgt = targets(r6=(0.76, 0.0, math.pi))
+    mc = MotionController()
+    free = getattr(mc, method)(s, tgt)
+    mc.reset()
+    v = getattr(mc, method)(s, tgt, avoid_ball=avoid, ball_clearance=clear)
+    assert free[6, 0] < -0.1  # without the keep-out it dodges toward the ball
+    assert v[6, 0] >= 0.0  # with it, it does not

@@ -20,8 +20,8 @@ Validation at load time (errors name the file, the plan, the receiver and
 the field): every point two finite numbers inside the field of play, and
 not inside either defense area (a plan that puts a robot there is a
 mistake, not something to repair). Repairs at :meth:`Plan.for_ball`, where
-they depend on the ball: a setup point closer than ``SETUP_BALL_DISTANCE``
-to the ball is pushed out radially to it, and any point closer than
+they depend on the ball: a setup or target point closer than
+``BALL_DISTANCE`` to the ball is pushed out radially to it, and any point closer than
 ``DEFENSE_AREA_CLEARANCE`` to the opponent defense area is pushed straight
 out to it (so that attackers are legal at the kick); every repair is listed
 in ``ConcretePlan.adjustments``.
@@ -47,8 +47,12 @@ except ModuleNotFoundError:  # pragma: no cover - 3.10
 
 RECEIVERS = 4
 """Receivers per plan: six robots minus the kicker and the goalie."""
-SETUP_BALL_DISTANCE = 0.6
-"""m: setup points are pushed out to this distance from the ball (free-kick-plans.md)."""
+BALL_DISTANCE = 0.6
+"""m: setup points are pushed out to this distance from the ball (free-kick-plans.md), and
+so are targets (our addition): a receiver running to a target 0.3 m from the ball stands
+in the kicker's way round the ball, and in the committed study 80 of 17280 kicks never
+happened, 40 of them fk3 from (2.5, 1.0) with receiver 3's target 0.36 m from the ball.
+A pass over less than 0.6 m is no pass anyway."""
 DEFENSE_AREA_CLEARANCE = RULES.attacker_defense_area_margin + ROBOT.radius + 0.02
 """m from the defense area to a receiver's centre: the 0.2 m rule measured from the body,
 plus 2 cm for tracking error."""
@@ -98,8 +102,8 @@ class Plan:
         targets = mirror_y(self.targets) if mirrored else self.targets.copy()
         notes: list[str] = []
         for k in range(len(setups)):
-            setups[k] = _repair(setups[k], b, True, field, notes, f"receiver {k + 1} setup")
-            targets[k] = _repair(targets[k], b, False, field, notes, f"receiver {k + 1} target")
+            setups[k] = _repair(setups[k], b, field, notes, f"receiver {k + 1} setup")
+            targets[k] = _repair(targets[k], b, field, notes, f"receiver {k + 1} target")
         return ConcretePlan(self.id, b.copy(), mirrored, setups, targets, notes)
 
 
@@ -127,7 +131,6 @@ def _push_from_area(p: np.ndarray, field: FieldGeometry) -> np.ndarray:
 def _repair(
     p: np.ndarray,
     ball: np.ndarray,
-    is_setup: bool,
     field: FieldGeometry,
     notes: list[str],
     what: str,
@@ -135,12 +138,11 @@ def _repair(
     q = np.asarray(p, dtype=float).copy()
     for _ in range(4):
         q = _push_from_area(q, field)
-        if is_setup:
-            d = q - ball
-            n = float(np.hypot(*d))
-            if n < SETUP_BALL_DISTANCE - 1e-9:
-                u = d / n if n > 1e-9 else np.array([-1.0, 0.0])
-                q = ball + u * SETUP_BALL_DISTANCE
+        d = q - ball
+        n = float(np.hypot(*d))
+        if n < BALL_DISTANCE - 1e-9:
+            u = d / n if n > 1e-9 else np.array([-1.0, 0.0])
+            q = ball + u * BALL_DISTANCE
         hx, hy = field.half_length - FIELD_MARGIN, field.half_width - FIELD_MARGIN
         q = np.array([np.clip(q[0], -hx, hx), np.clip(q[1], -hy, hy)])
     if float(np.hypot(*(q - p))) > 1e-6:

@@ -63,6 +63,17 @@ and 5 cm puts the ball in play before the kick, so the kicker's next contact is 
 touch."""
 DRIBBLE_IN_SPEED = 0.5
 """m/s: the dribbler holds the ball up to 0.5 m/s (physics study); faster pushes it away."""
+CONTACT_SPEED = 0.1
+"""m/s: the dribble-in meets the ball at this speed. Met at 0.3 m/s, the ball springs off
+the plate at 0.4 m/s before the roller can catch it and rolls 5 cm, which puts it in play
+(seen twice in 17280 kicks: the kicker's next touch was a double touch)."""
+CONTACT_DECEL = 1.0
+"""m/s^2: the dribble-in's speed limit falls toward CONTACT_SPEED at this rate as the gap
+between mouth and ball closes (from 0.5 m/s at 12 cm of gap), well inside what the robot
+can brake."""
+CONTACT_LAG_GAP = 0.02
+"""m of gap between mouth and ball inside which the speed limit is CONTACT_SPEED itself:
+room for the 50 ms command-to-motion lag."""
 DRIBBLE_IN_OVERLAP = 0.01
 """m: the dribble-in target sits this far into the ball so the plate meets it for sure."""
 LINE_TOLERANCE = 0.01
@@ -310,9 +321,12 @@ class KickAt:
                 if float(np.hypot(bx - ax, by - ay)) < ANCHOR_RANGE:
                     refx, refy = ax, ay
             k = HOLD_DISTANCE - DRIBBLE_IN_OVERLAP
+            gap = max(fwd - HOLD_DISTANCE - CONTACT_LAG_GAP, 0.0)
             return SkillOrder(
                 target=np.array([refx - ux * k, refy - uy * k, aim_yaw]),
-                max_speed=DRIBBLE_IN_SPEED,
+                max_speed=min(
+                    DRIBBLE_IN_SPEED, math.sqrt(CONTACT_SPEED**2 + 2 * CONTACT_DECEL * gap)
+                ),
                 max_yaw_rate=DRIBBLE_TURN_RATE,
                 dribble=True,
             )

@@ -547,6 +547,13 @@ class MotionController:
         sl = np.where(side >= -TIE_BIAS, excess, -excess) * self._slide
         wx = wx + (sl * ny - excess * nx).sum(axis=1)
         wy = wy + (-sl * nx - excess * ny).sum(axis=1)
+        # the ball's keep-out is a hard limit: capped again on the summed command, since
+        # the robots' corrections may push toward the ball (a defender squeezed by
+        # attackers running past entered the 0.5 m circle); no slide, only the cap
+        closing_ball = (wx - ovx[:, n]) * nx[:, n] + (wy - ovy[:, n]) * ny[:, n]
+        hard = np.maximum(closing_ball - cap[:, n], 0.0)
+        wx = wx - hard * nx[:, n]
+        wy = wy - hard * ny[:, n]
         sp = np.hypot(wx, wy)
         cut = np.minimum(1.0, vmax / np.maximum(sp, 1e-9))
         wx *= cut

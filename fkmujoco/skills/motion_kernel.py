@@ -157,6 +157,30 @@ def _avoid_body(
 
 
 @njit(cache=True)
+def _ball_first(
+    rx: float,
+    ry: float,
+    wx: float,
+    wy: float,
+    bvx: float,
+    bvy: float,
+    clear: float,
+    p: np.ndarray,
+) -> tuple[float, float]:
+    """The ball's keep-out as a hard limit on the summed command: the closing speed
+    toward the ball is capped again after the other obstacles' corrections, which
+    were summed independently and may push the robot toward the ball."""
+    r = math.hypot(rx, ry)
+    rinv = 1.0 / max(r, 1e-9)
+    nx = rx * rinv
+    ny = ry * rinv
+    g = (r - clear) - p[P_AVOID_MARGIN]
+    cap = math.sqrt((2 * p[P_AVOID_DECEL]) * max(g, 0.0)) + p[P_PUSH_OUT_GAIN] * min(g, 0.0)
+    excess = max((wx - bvx) * nx + (wy - bvy) * ny - cap, 0.0)
+    return wx - excess * nx, wy - excess * ny
+
+
+@njit(cache=True)
 def motion_command(
     pose: np.ndarray,
     vel: np.ndarray,
@@ -301,6 +325,8 @@ def motion_command(
         sy += ey
         wx = wx + sx
         wy = wy + sy
+        if avoid:
+            wx, wy = _ball_first(bx - px, by - py, wx, wy, ball_vel[0], ball_vel[1], clear, p)
         cut = min(1.0, vmax / max(math.hypot(wx, wy), 1e-9))
         wx *= cut
         wy *= cut
