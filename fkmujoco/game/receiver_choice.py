@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fkmujoco.constants import BALL, CONTROL_DT, FIELD_2015, ROBOT, RULES, FieldGeometry
+from fkmujoco.game.receiver_kernel import lane_margins
 from fkmujoco.geometry import distance_to_defense_area, open_goal_angles
 from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL, BallModel
 from fkmujoco.skills.intercept import (
@@ -142,9 +143,36 @@ def _lane(
     v_max: float,
     a_max: float,
 ) -> np.ndarray:
+    """:func:`_lane_reference` compiled (:mod:`fkmujoco.game.receiver_kernel`): the same
+    margins, bit for bit, at a fraction of the reference's ufunc-call overhead."""
+    return lane_margins(
+        bx, by, ux, uy, dist, speed, t_arr, finite,
+        np.ascontiguousarray(defs[:, 0]), np.ascontiguousarray(defs[:, 1]),
+        np.ascontiguousarray(dvel[:, 0]), np.ascontiguousarray(dvel[:, 1]),
+        model.slide_decel, model.roll_decel, model.switch_ratio,
+        v_max, a_max, BALL_REACH, DEFENDER_REACTION, CONTROL_DT,
+    )  # fmt: skip
+
+
+def _lane_reference(
+    bx: float,
+    by: float,
+    ux: np.ndarray,
+    uy: np.ndarray,
+    dist: np.ndarray,
+    speed: np.ndarray,
+    t_arr: np.ndarray,
+    finite: np.ndarray,
+    defs: np.ndarray,
+    dvel: np.ndarray,
+    model: BallModel,
+    v_max: float,
+    a_max: float,
+) -> np.ndarray:
     """min over defenders and path samples of (defender time - ball time), per point.
 
-    The samples are k * CONTROL_DT while the ball is on its way (k * dt <= t_arr), all
+    The numpy formulation, the reference behaviour of :func:`_lane`. The samples are
+    k * CONTROL_DT while the ball is on its way (k * dt <= t_arr), all
     points' samples in one flat array; inf for points without a finite arrival.
     """
     n = len(dist)

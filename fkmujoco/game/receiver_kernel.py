@@ -1,0 +1,139 @@
+"""Compiled lane margins of the pass choice (:func:`fkmujoco.game.receiver_choice._lane`).
+
+The numpy formulation (kept as ``receiver_choice._lane_reference``, the reference
+behaviour) flattens every candidate's ball path into one sample array and asks
+:func:`~fkmujoco.skills.intercept.reach_times_grid` for the (defenders x samples)
+grid; at ~60 points x ~40 samples x 6 defenders its ~60 ufunc calls and the
+temporaries cost more than the arithmetic. The kernel walks the same samples in
+loops, with the same operations in the same order inside each expression (no
+fastmath), so the margins are bit-identical; minima do not depend on order.
+
+The grid's whole-array shortcuts (clip only if some robot is near ``v_max``, brake
+only if some robot moves away, ...) are taken per element here: each skipped step
+is an exact no-op on the elements it is skipped for, so both give the same bits.
+
+Every constant arrives as an argument, never as a global: numba freezes globals
+into the on-disk cache, which is invalidated only when *this* file changes.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def lane_margins(
+    bx: float,
+    by: float,
+    ux: np.ndarray,
+    uy: np.ndarray,
+    dist: np.ndarray,
+    speed: np.ndarray,
+    t_arr: np.ndarray,
+    finite: np.ndarray,
+    dx_: np.ndarray,
+    dy_: np.ndarray,
+    dvx: np.ndarray,
+    dvy: np.ndarray,
+    slide_decel: float,
+    roll_decel: float,
+    switch_ratio: float,
+    v_max: float,
+    a_max: float,
+    reach: float,
+    reaction: float,
+    dt: float,
+) -> np.ndarray:
+    """min over defenders and path samples of (defender time - ball time), per point.
+
+    Samples at k * ``dt`` while k * ``dt`` <= the arrival time; inf for points
+    without a finite arrival (``finite`` False) or without samples.
+    """
+    n = dist.shape[0]
+    n_def = dx_.shape[0]
+    t_max = -1.0
+    for i in range(n):
+        tl = t_arr[i] if finite[i] else -1.0
+        if tl > t_max:
+            t_max = tl
+    k_max = int(t_max / dt) + 3
+    lane = np.full(n, math.inf)
+    two_a = 2 * a_max
+    vmax2 = v_max * v_max
+    half_slide = 0.5 * slide_decel
+    half_roll = 0.5 * roll_decel
+    for i in range(n):
+        if not finite[i]:
+            continue
+        t_last = t_arr[i]
+        v0 = speed[i]
+        w = max(v0, 0.0)  # fresh_phases
+        vs = switch_ratio * w
+        t1 = (w - vs) / slide_decel
+        d1 = (w * w - vs * vs) / (2.0 * slide_decel)
+        t_stop = vs / roll_decel
+        best = math.inf
+        for k in range(k_max):
+            ts = k * dt
+            if ts > t_last:
+                break
+            # distances_at (fresh ball), capped at the point
+            t = max(ts, 0.0)
+            tsl = min(t, t1)
+            d_slide = v0 * tsl - half_slide * tsl * tsl
+            tr = min(max(t - t1, 0.0), t_stop)
+            d_roll = vs * tr - half_roll * tr * tr
+            pd = d_slide if t < t1 else d1 + d_roll
+            pd = min(pd, dist[i])
+            sx = bx + pd * ux[i]
+            sy = by + pd * uy[i]
+            m = math.inf
+            for j in range(n_def):  # reach_times_grid, one element
+                ex = sx - dx_[j]
+                ey = sy - dy_[j]
+                dd = ex * ex
+                dd += ey * ey
+                dd = math.sqrt(dd)
+                along = ex * dvx[j]
+                along += ey * dvy[j]
+                if dd > 1e-9:
+                    along /= dd
+                else:
+                    along /= math.inf
+                along = min(max(along, -v_max), v_max)
+                d = max(dd - reach, 0.0)
+                tb = 0.0
+                braking = along < 0
+                if braking:
+                    tb = along / -a_max
+                    back = along * along
+                    back /= two_a
+                    d += back
+                    along = 0.0
+                u2 = along * along
+                d_ramp = vmax2 - u2
+                d_ramp /= two_a
+                tt = min(d, d_ramp)
+                d -= tt
+                tt *= two_a
+                tt += u2
+                tt = math.sqrt(tt)
+                tt -= along
+                tt /= a_max
+                d /= v_max
+                tt += d
+                if braking:
+                    tt += tb
+                if dd <= reach:
+                    tt *= 0.0
+                if tt < m:
+                    m = tt
+            m += reaction
+            m -= ts
+            if m < best:
+                best = m
+        lane[i] = best
+    return lane
