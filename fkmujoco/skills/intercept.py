@@ -147,6 +147,41 @@ def _reach_time_xy(
 
 
 @njit(cache=True)
+def _reach_time(
+    rx: float,
+    ry: float,
+    vx: float,
+    vy: float,
+    qx: float,
+    qy: float,
+    v_max: float,
+    a_max: float,
+    reach: float,
+) -> float:
+    """:func:`time_to_reach` of one target, compiled: shared by the kernels that walk a
+    ball path, so they agree bit for bit."""
+    dx, dy = qx - rx, qy - ry
+    dist = math.hypot(dx, dy)
+    if dist <= reach:
+        return 0.0
+    along = dx / dist * vx + dy / dist * vy if dist > 1e-9 else 0.0
+    along = min(max(along, -v_max), v_max)
+    d = max(dist - reach, 0.0)
+    t_brake = 0.0
+    if along < 0:  # moving away: brake to zero first (time and ground lost)
+        t_brake = -along / a_max
+        d = d + along * along / (2 * a_max)
+        along = 0.0
+    u2 = along * along
+    d_ramp = (v_max * v_max - u2) / (2 * a_max)
+    if d <= d_ramp:
+        t = (math.sqrt(u2 + 2 * a_max * d) - along) / a_max
+    else:
+        t = (v_max - along) / a_max + (d - d_ramp) / v_max
+    return t_brake + t
+
+
+@njit(cache=True)
 def _first_reached(
     rx: float,
     ry: float,
@@ -169,27 +204,7 @@ def _first_reached(
     """
     t = 0.0
     for i in range(px.shape[0]):
-        dx, dy = px[i] - rx, py[i] - ry
-        dist = math.hypot(dx, dy)
-        if dist <= reach:
-            t = 0.0
-        else:
-            along = dx / dist * vx + dy / dist * vy if dist > 1e-9 else 0.0
-            along = min(max(along, -v_max), v_max)
-            d = max(dist - reach, 0.0)
-            t_brake = 0.0
-            if along < 0:  # moving away: brake to zero first (time and ground lost)
-                t_brake = -along / a_max
-                d = d + along * along / (2 * a_max)
-                along = 0.0
-            u2 = along * along
-            d_ramp = (v_max * v_max - u2) / (2 * a_max)
-            if d <= d_ramp:
-                t = (math.sqrt(u2 + 2 * a_max * d) - along) / a_max
-            else:
-                t = (v_max - along) / a_max + (d - d_ramp) / v_max
-            t = t_brake + t
-        t = t + delay
+        t = _reach_time(rx, ry, vx, vy, px[i], py[i], v_max, a_max, reach) + delay
         if t <= times[i]:
             return i, t
     return -1, t
@@ -308,7 +323,7 @@ _PATH_CACHE: list = []
 frame predict the same ball."""
 
 
-def _sampled_path(
+def _path_setup(
     bx: float,
     by: float,
     vx: float,
@@ -318,13 +333,9 @@ def _sampled_path(
     fresh: bool,
     kick_speed: float | None,
     horizon: float,
-    field: FieldGeometry,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
-    """(times, x, y) of :func:`ball_path` as separate arrays; None if the ball is off the field.
-
-    Only the samples up to the first one off the field are computed (the exit
-    time is known in closed form). The arrays are shared: do not modify them.
-    """
+) -> tuple[float, float, float, float, bool, float, int, float]:
+    """(ux, uy, v_switch, t_end, rolling only, roll_decel / 2, samples - 1, step) of the
+    sampled path: what :func:`_sampled_path` and :func:`_rolling_intercept` share."""
     ux, uy = vx / speed, vy / speed
     vs, t1, _ = model._phases(speed, fresh, kick_speed)
     t_roll = vs / model.roll_decel
@@ -333,10 +344,28 @@ def _sampled_path(
     half_a = 0.5 * model.roll_decel
     n = max(int(math.ceil(t_end / CONTROL_DT)), 1)
     step = t_end / n
-    hx, hy = field.half_length + BALL.radius, field.half_width + BALL.radius
-    if abs(bx) > hx or abs(by) > hy:
-        return None
-    if rolling_only:  # the usual case after a kick: compiled, sample by sample
+    return ux, uy, vs, t_end, rolling_only, half_a, n, step
+
+
+def _sampled_path(
+    bx: float,
+    by: float,
+    speed: float,
+    model: BallModel,
+    fresh: bool,
+    kick_speed: float | None,
+    setup: tuple,
+    hx: float,
+    hy: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(times, x, y) of :func:`ball_path` as separate arrays, for a ball on the field
+    (``setup`` from :func:`_path_setup`, the field as ``hx``, ``hy``).
+
+    Only the samples up to the first one off the field are computed (the exit
+    time is known in closed form). The arrays are shared: do not modify them.
+    """
+    ux, uy, vs, t_end, rolling_only, half_a, n, step = setup
+    if rolling_only:
         return _rolling_path(bx, by, ux, uy, vs, half_a, step, t_end, n, hx, hy)
     # samples up to just past the field exit suffice: the path is cut at the first one outside
     m = n
@@ -409,6 +438,55 @@ def _rolling_path(
     return times, px, py
 
 
+@njit(cache=True)
+def _rolling_intercept(
+    rx: float,
+    ry: float,
+    vx: float,
+    vy: float,
+    bx: float,
+    by: float,
+    ux: float,
+    uy: float,
+    vs: float,
+    half_a: float,
+    step: float,
+    t_end: float,
+    n: int,
+    hx: float,
+    hy: float,
+    v_max: float,
+    a_max: float,
+    reach: float,
+    delay: float,
+) -> tuple[int, int, float, float, float, float]:
+    """:func:`_rolling_path` then :func:`_first_reached` in one pass, without the path
+    arrays: the interceptor predicts a new ball every frame, so the arrays were built
+    and dropped each time. The same samples and reach times, bit for bit.
+
+    Returns (first sample reached or -1, samples on the field, that sample's or the
+    last one's x, y and ball time, the robot's time to it).
+    """
+    t_r = 0.0
+    x = y = t = 0.0
+    for i in range(n + 1):
+        ti = t_end if i == n else i * step
+        d = vs * ti - half_a * ti * ti
+        xi, yi = bx + d * ux, by + d * uy
+        if i > 0 and (
+            (ux > 0 and xi > hx)
+            or (ux < 0 and xi < -hx)
+            or (uy > 0 and yi > hy)
+            or (uy < 0 and yi < -hy)
+        ):
+            return -1, i, x, y, t, t_r
+        x, y, t = xi, yi, ti
+        t_r = _reach_time(rx, ry, vx, vy, xi, yi, v_max, a_max, reach) + delay
+        if t_r <= ti:
+            return i, i + 1, x, y, t, t_r
+    return -1, n + 1, x, y, t, t_r
+
+
 def intercept(
     robot_xy: np.ndarray,
     robot_vel: np.ndarray,
@@ -442,15 +520,28 @@ def intercept(
     if speed < STOPPED_SPEED:
         t_r = _reach_time_xy(rx, ry, rvx, rvy, bx, by, v_max, a_max, reach) + delay
         return Intercept(np.array([bx, by]), 0.0 if t_r <= 0.0 else t_r, True, 0.0)
+    hx, hy = field.half_length + BALL.radius, field.half_width + BALL.radius
+    if abs(bx) > hx or abs(by) > hy:  # already off the field: the path is the ball now
+        t_r = _reach_time_xy(rx, ry, rvx, rvy, bx, by, v_max, a_max, reach) + delay
+        return Intercept(np.array([bx, by]), 0.0 if t_r <= 0.0 else t_r, True, 0.0)
+    setup = _path_setup(bx, by, vx, vy, speed, model, fresh, kick_speed, horizon)
+    if setup[4]:  # rolling only, the usual case after a kick: no path arrays
+        ux, uy, vs, t_end, _, half_a, n, step = setup
+        i, kept, x, y, ti, t_r = _rolling_intercept(
+            rx, ry, rvx, rvy, bx, by, ux, uy, vs, half_a, step, t_end, n, hx, hy,
+            v_max, a_max, reach, delay,
+        )  # fmt: skip
+        if i >= 0:
+            return Intercept(np.array([x, y]), ti, True, ti)
+        if kept == 1:  # ball at rest: go to it
+            return Intercept(np.array([x, y]), t_r, True, 0.0)
+        return Intercept(np.array([x, y]), t_r, False, ti)
     key = (bx, by, vx, vy, model, fresh, kick_speed, horizon, field)
     if _PATH_CACHE and _PATH_CACHE[0] == key:
         path = _PATH_CACHE[1]
     else:
-        path = _sampled_path(bx, by, vx, vy, speed, model, fresh, kick_speed, horizon, field)
+        path = _sampled_path(bx, by, speed, model, fresh, kick_speed, setup, hx, hy)
         _PATH_CACHE[:] = [key, path]
-    if path is None:  # already off the field: the path is the ball now
-        t_r = _reach_time_xy(rx, ry, rvx, rvy, bx, by, v_max, a_max, reach) + delay
-        return Intercept(np.array([bx, by]), 0.0 if t_r <= 0.0 else t_r, True, 0.0)
     times, px, py = path
     i, t_r = _first_reached(rx, ry, rvx, rvy, px, py, times, v_max, a_max, reach, delay)
     if i >= 0:
