@@ -6,7 +6,13 @@ behaviour) flattens every candidate's ball path into one sample array and asks
 grid; at ~60 points x ~40 samples x 6 defenders its ~60 ufunc calls and the
 temporaries cost more than the arithmetic. The kernel walks the same samples in
 loops, with the same operations in the same order inside each expression (no
-fastmath), so the margins are bit-identical; minima do not depend on order.
+fastmath), so the margins are bit-identical; minima do not depend on order (the
+times are >= +0, never NaN or -0).
+
+Per point, the samples' positions go to a small array first and each defender's
+times over them are one branch-free loop (selects, not jumps): LLVM turns it into
+SIMD code, whose sqrt and division round exactly like the scalar ones. That halves
+the loop version's time (~140 -> ~90 us for a 56-point choice).
 
 The grid's whole-array shortcuts (clip only if some robot is near ``v_max``, brake
 only if some robot moves away, ...) are taken per element here: each skipped step
@@ -61,10 +67,11 @@ def lane_margins(
             t_max = tl
     k_max = int(t_max / dt) + 3
     lane = np.full(n, math.inf)
-    two_a = 2 * a_max
-    vmax2 = v_max * v_max
     half_slide = 0.5 * slide_decel
     half_roll = 0.5 * roll_decel
+    sx = np.empty(k_max)
+    sy = np.empty(k_max)
+    m = np.empty(k_max)
     for i in range(n):
         if not finite[i]:
             continue
@@ -75,65 +82,65 @@ def lane_margins(
         t1 = (w - vs) / slide_decel
         d1 = (w * w - vs * vs) / (2.0 * slide_decel)
         t_stop = vs / roll_decel
-        best = math.inf
-        for k in range(k_max):
-            ts = k * dt
-            if ts > t_last:
-                break
+        n_s = 0
+        while n_s < k_max and n_s * dt <= t_last:
             # distances_at (fresh ball), capped at the point
-            t = max(ts, 0.0)
+            t = max(n_s * dt, 0.0)
             tsl = min(t, t1)
             d_slide = v0 * tsl - half_slide * tsl * tsl
             tr = min(max(t - t1, 0.0), t_stop)
             d_roll = vs * tr - half_roll * tr * tr
             pd = d_slide if t < t1 else d1 + d_roll
             pd = min(pd, dist[i])
-            sx = bx + pd * ux[i]
-            sy = by + pd * uy[i]
-            m = math.inf
-            for j in range(n_def):  # reach_times_grid, one element
-                ex = sx - dx_[j]
-                ey = sy - dy_[j]
-                dd = ex * ex
-                dd += ey * ey
-                dd = math.sqrt(dd)
-                along = ex * dvx[j]
-                along += ey * dvy[j]
-                if dd > 1e-9:
-                    along /= dd
-                else:
-                    along /= math.inf
-                along = min(max(along, -v_max), v_max)
-                d = max(dd - reach, 0.0)
-                tb = 0.0
-                braking = along < 0
-                if braking:
-                    tb = along / -a_max
-                    back = along * along
-                    back /= two_a
-                    d += back
-                    along = 0.0
-                u2 = along * along
-                d_ramp = vmax2 - u2
-                d_ramp /= two_a
-                tt = min(d, d_ramp)
-                d -= tt
-                tt *= two_a
-                tt += u2
-                tt = math.sqrt(tt)
-                tt -= along
-                tt /= a_max
-                d /= v_max
-                tt += d
-                if braking:
-                    tt += tb
-                if dd <= reach:
-                    tt *= 0.0
-                if tt < m:
-                    m = tt
-            m += reaction
-            m -= ts
-            if m < best:
-                best = m
+            sx[n_s] = bx + pd * ux[i]
+            sy[n_s] = by + pd * uy[i]
+            m[n_s] = math.inf
+            n_s += 1
+        for j in range(n_def):  # reach_times_grid, branch-free so the loop vectorises
+            rx, ry, vx, vy = dx_[j], dy_[j], dvx[j], dvy[j]
+            for k in range(n_s):
+                m[k] = min(m[k], _grid_time(sx[k] - rx, sy[k] - ry, vx, vy, v_max, a_max, reach))
+        best = math.inf
+        for k in range(n_s):
+            mk = m[k] + reaction
+            mk -= k * dt
+            best = min(best, mk)
         lane[i] = best
     return lane
+
+
+@njit(cache=True, inline="always")
+def _grid_time(
+    ex: float, ey: float, vx: float, vy: float, v_max: float, a_max: float, reach: float
+) -> float:
+    """One element of :func:`~fkmujoco.skills.intercept.reach_times_grid` (offset
+    ``ex``, ``ey`` from the robot to the target), its operations in its order."""
+    two_a = 2 * a_max
+    dd = ex * ex
+    dd += ey * ey
+    dd = math.sqrt(dd)
+    along = ex * vx
+    along += ey * vy
+    along /= dd if dd > 1e-9 else math.inf
+    along = min(max(along, -v_max), v_max)
+    d = max(dd - reach, 0.0)
+    braking = along < 0
+    tb = along / -a_max
+    back = along * along
+    back /= two_a
+    d = d + back if braking else d
+    along = 0.0 if braking else along
+    u2 = along * along
+    d_ramp = v_max * v_max - u2
+    d_ramp /= two_a
+    tt = min(d, d_ramp)
+    d -= tt
+    tt *= two_a
+    tt += u2
+    tt = math.sqrt(tt)
+    tt -= along
+    tt /= a_max
+    d /= v_max
+    tt += d
+    tt = tt + tb if braking else tt
+    return tt * 0.0 if dd <= reach else tt
