@@ -13,8 +13,9 @@ import numpy as np
 import pytest
 
 from fkmujoco.game import receiver_choice as rc
+from fkmujoco.game import receiver_kernel
 from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL, BallModel
-from fkmujoco.skills.intercept import ROBOT_MAX_ACCEL, ROBOT_MAX_SPEED
+from fkmujoco.skills.intercept import BALL_REACH, ROBOT_MAX_ACCEL, ROBOT_MAX_SPEED, reach_times_grid
 
 
 def _inputs(rng: np.random.Generator, model: BallModel, n: int, n_def: int) -> tuple:
@@ -64,3 +65,19 @@ def test_lane_kernel_points_without_arrival_are_inf():
     lane = rc._lane(*args, DEFAULT_BALL_MODEL, ROBOT_MAX_SPEED, ROBOT_MAX_ACCEL)
     assert math.isfinite(lane[3])
     assert np.isinf(np.delete(lane, 3)).all()
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_receiver_reach_times_match_the_grid_bit_for_bit(seed):
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(1, 80))
+    r = rng.uniform(-4, 4, (2, n))
+    v = rng.uniform(-3, 3, (2, n))
+    if seed % 3 == 0:
+        v[:] = 0.0
+    elif seed % 3 == 1:  # at full speed: the grid clips
+        v *= ROBOT_MAX_SPEED / np.hypot(v[0], v[1])
+    q = r + rng.uniform(-3, 3, (2, n))
+    q[:, : n // 4] = r[:, : n // 4]  # some on the robot, inside reach
+    args = (*r, *v, *q, ROBOT_MAX_SPEED, ROBOT_MAX_ACCEL, BALL_REACH)
+    assert receiver_kernel.reach_times(*args).tobytes() == reach_times_grid(*args).tobytes()

@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fkmujoco.constants import BALL, CONTROL_DT, FIELD_2015, ROBOT, RULES, FieldGeometry
-from fkmujoco.game.receiver_kernel import lane_margins
+from fkmujoco.game.receiver_kernel import lane_margins, reach_times
 from fkmujoco.geometry import distance_to_defense_area, open_goal_angles
 from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL, BallModel
 from fkmujoco.skills.intercept import (
@@ -208,10 +208,10 @@ def _score(
     py: np.ndarray,
     bx: float,
     by: float,
-    rx: np.ndarray | float,
-    ry: np.ndarray | float,
-    rvx: np.ndarray | float,
-    rvy: np.ndarray | float,
+    rx: np.ndarray,
+    ry: np.ndarray,
+    rvx: np.ndarray,
+    rvy: np.ndarray,
     defs: np.ndarray,
     dvel: np.ndarray,
     field: FieldGeometry,
@@ -219,7 +219,8 @@ def _score(
     v_max: float,
     a_max: float,
 ) -> dict[str, np.ndarray]:
-    """:func:`score_points` for points (N,) as x/y arrays and one receiver per point."""
+    """:func:`score_points` for points (N,) as x/y arrays and one receiver per point
+    (receiver positions and velocities (N,) too)."""
     n = len(px)
     dx, dy = px - bx, py - by
     dist = np.hypot(dx, dy)
@@ -233,7 +234,7 @@ def _score(
     else:
         lane = np.full(n, math.inf)
     lane = np.where(finite, lane, -math.inf)
-    t_recv = reach_times_grid(rx, ry, rvx, rvy, px, py, v_max, a_max, BALL_REACH)
+    t_recv = reach_times(rx, ry, rvx, rvy, px, py, v_max, a_max, BALL_REACH)
     slack = np.where(finite, t_arr - t_recv, -math.inf)
     angle = open_goal_angles(px, py, defs, ROBOT.radius, field)
     shot = np.hypot(field.half_length - px, -py)
@@ -275,9 +276,10 @@ def score_points(
     b = np.asarray(ball_xy, dtype=float)
     r = np.asarray(receiver_xy, dtype=float)
     rv = np.asarray(receiver_vel, dtype=float)
+    n = len(pts)
     return _score(
         pts[:, 0], pts[:, 1], float(b[0]), float(b[1]),
-        float(r[0]), float(r[1]), float(rv[0]), float(rv[1]),
+        np.full(n, r[0]), np.full(n, r[1]), np.full(n, rv[0]), np.full(n, rv[1]),
         np.asarray(defenders_xy, dtype=float).reshape(-1, 2),
         np.asarray(defenders_vel, dtype=float).reshape(-1, 2),
         field, model, v_max, a_max,

@@ -144,3 +144,23 @@ def _grid_time(
     tt += d
     tt = tt + tb if braking else tt
     return tt * 0.0 if dd <= reach else tt
+
+
+@njit(cache=True)
+def reach_times(
+    rx: np.ndarray,
+    ry: np.ndarray,
+    vx: np.ndarray,
+    vy: np.ndarray,
+    qx: np.ndarray,
+    qy: np.ndarray,
+    v_max: float,
+    a_max: float,
+    reach: float,
+) -> np.ndarray:
+    """:func:`~fkmujoco.skills.intercept.reach_times_grid` for one robot per target (all
+    arrays (N,)), bit for bit: the receivers' times to their candidate points."""
+    out = np.empty(qx.shape[0])
+    for i in range(qx.shape[0]):
+        out[i] = _grid_time(qx[i] - rx[i], qy[i] - ry[i], vx[i], vy[i], v_max, a_max, reach)
+    return out
