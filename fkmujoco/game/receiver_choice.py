@@ -226,8 +226,7 @@ def _score(
     dist = np.hypot(dx, dy)
     safe = np.maximum(dist, 1e-9)
     ux, uy = dx / safe, dy / safe
-    speed = model.kick_speeds_for(dist, PASS_ARRIVE_SPEED, MAX_PASS_SPEED)
-    t_arr = model.times_to_distance(dist, speed)
+    speed, t_arr = model.fresh_passes(dist, PASS_ARRIVE_SPEED, MAX_PASS_SPEED)
     finite = np.isfinite(t_arr)
     if finite.any() and len(defs):
         lane = _lane(bx, by, ux, uy, dist, speed, t_arr, finite, defs, dvel, model, v_max, a_max)

@@ -26,6 +26,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from fkmujoco.constants import BALL, GRAVITY, RULES, BallParams
 
@@ -219,6 +220,18 @@ class BallModel:
         t_roll = np.where((disc < 0.0) | (vs < STOPPED_SPEED), math.inf, t_roll)
         return np.where(d <= 0.0, 0.0, np.where(d <= d1, t_slide, t_roll))
 
+    def fresh_passes(
+        self, d: np.ndarray, v_arrive: float, v_max: float = RULES.max_ball_speed
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """(:meth:`kick_speeds_for`, :meth:`times_to_distance` at those speeds) of passes
+        over distances ``d`` (N,), in one compiled call, bit for bit: the pass choice
+        needs both for ~60 points at a time, where the two numpy versions spend their
+        time in ~25 small ufunc calls."""
+        return _fresh_passes(
+            np.ascontiguousarray(d, dtype=float), float(v_arrive), float(v_max),
+            self.slide_decel, self.roll_decel, self.switch_ratio,
+        )  # fmt: skip
+
     def distances_at(
         self, t: np.ndarray, v0: np.ndarray, phases: tuple | None = None
     ) -> np.ndarray:
@@ -263,6 +276,44 @@ class BallModel:
         dist = self.distance_at(t_arr, speed, fresh, kick_speed)
         spd = self.speed_at(t_arr, speed, fresh, kick_speed)
         return p + dist[..., None] * u, spd[..., None] * u
+
+
+@njit(cache=True)
+def _fresh_passes(
+    d: np.ndarray, v_arrive: float, v_max: float, a_s: float, a_r: float, r: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """:meth:`BallModel.fresh_passes`: the two numpy methods' steps per element, in
+    their order (no fastmath)."""
+    n = d.shape[0]
+    speed = np.empty(n)
+    t_arr = np.empty(n)
+    v = max(v_arrive, 0.0)
+    denom = (1.0 - r * r) / (2.0 * a_s) + r * r / (2.0 * a_r)
+    for i in range(n):
+        # kick_speeds_for
+        di = max(d[i], 0.0)
+        v0 = math.sqrt(v * v + 2.0 * a_s * di)
+        if v < r * v0:  # switched to rolling before arriving
+            v0 = math.sqrt((di + v * v / (2.0 * a_r)) / denom)
+        v0 = min(v0, v_max)
+        speed[i] = v0
+        # times_to_distance at the unclipped distance
+        di = d[i]
+        w = max(v0, 0.0)
+        vs = r * w
+        t1 = (w - vs) / a_s
+        d1 = (w * w - vs * vs) / (2.0 * a_s)
+        if di <= 0.0:
+            t_arr[i] = 0.0
+        elif di <= d1:
+            t_arr[i] = (v0 - math.sqrt(max(v0 * v0 - 2.0 * a_s * di, 0.0))) / a_s
+        else:
+            disc = vs * vs - 2.0 * a_r * (di - d1)
+            if disc < 0.0 or vs < STOPPED_SPEED:
+                t_arr[i] = math.inf
+            else:
+                t_arr[i] = t1 + (vs - math.sqrt(max(disc, 0.0))) / a_r
+    return speed, t_arr
 
 
 DEFAULT_BALL_MODEL = BallModel.from_params()
