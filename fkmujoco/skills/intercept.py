@@ -418,7 +418,9 @@ def _rolling_path(
     """:func:`_sampled_path` for a ball that only rolls (``model.distance_at`` with
     t1 = d1 = 0): samples k * step (the last at t_end) up to the first one outside
     |x| <= hx, |y| <= hy, which is dropped unless it is the first. Same arithmetic
-    as the array version, without its dozen numpy calls per frame."""
+    as the array version, without its dozen numpy calls per frame. :func:`intercept`
+    now walks such a path with :func:`_rolling_intercept`; this stays as its reference
+    (tests/test_skills_intercept_kernel.py) and for :func:`_sampled_path`'s callers."""
     times = np.empty(n + 1)
     px = np.empty(n + 1)
     py = np.empty(n + 1)
