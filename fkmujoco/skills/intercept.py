@@ -420,7 +420,7 @@ def _rolling_path(
     |x| <= hx, |y| <= hy, which is dropped unless it is the first. Same arithmetic
     as the array version, without its dozen numpy calls per frame. :func:`intercept`
     now walks such a path with :func:`_rolling_intercept`; this stays as its reference
-    (tests/test_skills_intercept_kernel.py) and for :func:`_sampled_path`'s callers."""
+    (tests/test_skills_intercept_kernel.py) and as :func:`_sampled_path`'s rolling case."""
     times = np.empty(n + 1)
     px = np.empty(n + 1)
     py = np.empty(n + 1)
@@ -475,7 +475,7 @@ def _rolling_intercept(
         ti = t_end if i == n else i * step
         d = vs * ti - half_a * ti * ti
         xi, yi = bx + d * ux, by + d * uy
-        if i > 0 and (
+        if i > 0 and (  # sample 0 is the ball, on the field: _rolling_path keeps it too
             (ux > 0 and xi > hx)
             or (ux < 0 and xi < -hx)
             or (uy > 0 and yi > hy)
