@@ -121,8 +121,8 @@ def test_defender_targets_are_kept_apart_before_the_kick():
     """Blockers 0.20 m from the interceptor's spot (the motion keeps 0.25 m) pushed each
     other inside the 0.5 m circle: targets are now DEFENDER_SEPARATION apart."""
     from fkmujoco.constants import FIELD_2015
-    from fkmujoco.game.defenses import DefenseDecision, RoleAssignment
-    from fkmujoco.game.episode import DEFENDER_SEPARATION, _separate_defenders
+    from fkmujoco.game.defenses import DefenseDecision, RoleAssignment, separate_defenders
+    from fkmujoco.skills.defend import DEFENDER_SEPARATION
 
     ball = np.array([2.0, 0.5])
     wait = np.array([2.7, 0.36, np.pi])
@@ -135,7 +135,7 @@ def test_defender_targets_are_kept_apart_before_the_kick():
             9: RoleAssignment(9, "marker", np.array([1.0, 2.0, 0.0])),
         }
     )
-    _separate_defenders(dec, ball, FIELD_2015)
+    separate_defenders(dec, ball, FIELD_2015)
     t = {i: a.target[:2] for i, a in dec.assignments.items()}
     assert np.allclose(t[7], wait[:2]) and np.allclose(t[6], [4.2, 0.1])
     assert np.allclose(t[9], [1.0, 2.0])  # uncrowded: untouched

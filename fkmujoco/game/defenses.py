@@ -59,7 +59,7 @@ from fkmujoco.errors import UserError
 from fkmujoco.geometry import _widest_angle, goal_center, open_goal_angle
 from fkmujoco.skills import defend
 from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL, BallModel
-from fkmujoco.skills.defend import MARK_DISTANCE, _marker_target
+from fkmujoco.skills.defend import MARK_DISTANCE, SEPARATED_ROLES, _marker_target
 from fkmujoco.state import Snapshot
 
 PASS_SPEED = 5.0
@@ -217,6 +217,43 @@ def _rank(
     return order
 
 
+@njit(cache=True)
+def _time_to(d: float, ph: tuple) -> float:
+    """:meth:`BallModel.time_to_distance_fn`'s closure on its phases ``ph`` = (v0,
+    v_switch, t_switch, d_switch, slide decel, roll decel, 1.0 if stopped else 0.0)."""
+    v0, vs, t1, d1, a_s, a_r, stopped = ph
+    if d <= 0.0:
+        return 0.0
+    if d <= d1:
+        disc = v0 * v0 - 2.0 * a_s * d
+        return (v0 - math.sqrt(disc if disc > 0.0 else 0.0)) / a_s
+    disc = vs * vs - 2.0 * a_r * (d - d1)
+    if disc < 0.0 or stopped != 0.0:
+        return math.inf
+    return t1 + (vs - math.sqrt(disc)) / a_r
+
+
+def _phases_of(model: BallModel, v0: float) -> tuple:
+    """What :func:`_time_to` needs of a fresh kick at ``v0``."""
+    from fkmujoco.skills.ball_model import STOPPED_SPEED
+
+    vs, t1, d1 = model._phases(v0, True, None)
+    stopped = 1.0 if vs < STOPPED_SPEED else 0.0
+    return (float(v0), vs, t1, d1, model.slide_decel, model.roll_decel, stopped)
+
+
+@njit(cache=True)
+def _threat_times(
+    xy: np.ndarray, opponents: np.ndarray, bx: float, by: float, gx: float, tp: tuple, ts: tuple
+) -> np.ndarray:
+    """:func:`threat_time` of each opponent (goal centre (gx, 0)), inside :func:`_frame`."""
+    out = np.empty(opponents.shape[0])
+    for k in range(opponents.shape[0]):
+        x, y = xy[opponents[k], 0], xy[opponents[k], 1]
+        out[k] = _time_to(math.hypot(x - bx, y - by), tp) + _time_to(math.hypot(gx - x, y), ts)
+    return out
+
+
 # ----------------------------------------------------------------------
 # the defense
 # ----------------------------------------------------------------------
@@ -354,7 +391,8 @@ def _frame(
     stage_xy: np.ndarray,
     second_gap: float,
     opponents: np.ndarray,
-    times: np.ndarray,
+    tp: tuple,
+    ts: tuple,
     measure: int,
     phi_max: float,
     bx: float,
@@ -367,17 +405,19 @@ def _frame(
     r: float,
     gx: float,
     half: float,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, np.ndarray, np.ndarray, np.ndarray]:
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Who does what this frame, and the marking, in one compiled call.
 
     ``xy`` are the 12 robot positions; blue robots are 6..11. Returns (robots in
     role order: goalie, interceptor, blockers, markers, then those left; their
     role codes; their marked opponents or -1; how many blockers; the opponents'
     open angles; their ranking (positions in ``opponents``); the markers'
-    targets). Each compiled call costs ~2 us of dispatch, more than the work in
+    targets; the opponents' threat times, from the ball-model phases ``tp`` of the
+    pass and ``ts`` of the shot). Each compiled call costs ~2 us of dispatch, more than the work in
     it, hence one call.
     """
     n_blue = xy.shape[0] - 6
+    times = _threat_times(xy, opponents, bx, by, gx, tp, ts)
     free = np.ones(n_blue, dtype=np.bool_)
     prev = prev_robot - 6
     cost = np.empty(n_blue)
@@ -452,7 +492,7 @@ def _frame(
         if not used:
             chosen[n_chosen + k + left] = markers[i]
             left += 1
-    return chosen, roles, marks, n_blockers, angles, order, tgt
+    return chosen, roles, marks, n_blockers, angles, order, tgt, times
 
 
 class Defense:
@@ -494,6 +534,8 @@ class Defense:
         # pure functions of the settings, kept across episodes
         self._t_pass = self.model.time_to_distance_fn(PASS_SPEED)
         self._t_shot = self.model.time_to_distance_fn(SHOT_SPEED)
+        self._pass_phases = _phases_of(self.model, PASS_SPEED)  # the same, for _frame
+        self._shot_phases = _phases_of(self.model, SHOT_SPEED)
         # per-frame constants of the compiled call, built when their inputs change
         self._stage_memo: tuple | None = None  # (stages, their xy array, target arrays)
         self._opponent_memo: tuple | None = None  # (kicker, opponents, as an array)
@@ -564,7 +606,6 @@ class Defense:
             self._kicker = self._find_kicker_xy(xy, bx, by)
         sx, sy = self._spot_xy
         gcx = side * f.half_length
-        hypot = math.hypot
         # roles (goalie, interceptor, blockers, markers) and the marking: one compiled call
         prev_robot, prev_role, prev_mark = self._prev
         if self.measure is None:  # goalie only, the others stand in a far formation
@@ -587,24 +628,18 @@ class Defense:
             opp = [i for i in YELLOW if i != self._kicker]
             om = self._opponent_memo = (self._kicker, opp, np.array(opp, dtype=np.int64))
         opponents = om[1]
-        t_pass, t_shot = self._t_pass, self._t_shot
-        time_list = [
-            t_pass(hypot(xy[i][0] - bx, xy[i][1] - by)) + t_shot(hypot(gcx - xy[i][0], xy[i][1]))
-            for i in opponents
-        ]
-        times = dict(zip(opponents, time_list, strict=True))
         area, r_min, hx, hy = defend._legal_params(f, self.rules)
         r_obs, half = self._frame_consts
-        chosen, roles, marks, n_blockers, open_angles, order, tgt = _frame(
+        chosen, roles, marks, n_blockers, open_angles, order, tgt, time_arr = _frame(
             np.ascontiguousarray(pose[:, :2]), prev_robot, prev_role, prev_mark,
             self._n_blockers, memo[1], stages[1][1],
-            om[2],
-            np.array(time_list, dtype=float),
+            om[2], self._pass_phases, self._shot_phases,
             _MEASURE_CODES[self.measure], self.phi_max,
             bx, by, bool(kicked), area, r_min, hx, hy,
             r_obs, gcx, half,
         )  # fmt: skip
         self._prev = (chosen, roles, marks)
+        times = dict(zip(opponents, time_arr.tolist(), strict=True))
         chosen = chosen.tolist()
         out: dict[int, RoleAssignment] = {}
 
@@ -690,6 +725,62 @@ class Defense:
         return DefenseDecision(
             dict(sorted(out.items())), ranking, times, angles, kicker=self._kicker
         )
+
+
+# ----------------------------------------------------------------------
+# separation of the waiting defenders (before the kick)
+# ----------------------------------------------------------------------
+_SEPARATION_ORDER = {GOALIE: 0, INTERCEPTOR: 1, BLOCKER: 2, MARKER: 3}
+
+
+def separate_defenders(
+    decision: DefenseDecision, ball_xy: np.ndarray, field: FieldGeometry = FIELD_2015
+) -> None:
+    """Before the kick, make the defenders' targets DEFENDER_SEPARATION apart, in place.
+
+    The goalie's and the interceptor's targets stay; blockers, then markers, whose
+    target is too close to one already kept step back along their ray from the ball
+    (the paper's blocker rule: "further along the ray if that spot overlaps a
+    defender already placed"), so they wait beside, not against, the interceptor.
+    One compiled call (:func:`fkmujoco.skills.defend._separate`);
+    :func:`separate_defenders_reference` is the Python it is held to.
+    """
+    items = decision.assignments
+    if not items:
+        return
+    order = _SEPARATION_ORDER
+    n = N_ROBOTS + 1
+    assignments = list(items.values())
+    key = np.array([order.get(a.role, 4) * n + i for i, a in items.items()], dtype=np.int64)
+    movable = np.array([a.role in SEPARATED_ROLES for a in assignments], dtype=np.bool_)
+    targets = np.array([a.target[:3] for a in assignments], dtype=float)
+    area, r_min, hx, hy = defend._legal_params(field, RULES)
+    out, moved = defend._separate(
+        key, targets, movable, float(ball_xy[0]), float(ball_xy[1]), area, r_min, hx, hy
+    )
+    if moved.any():
+        for k in np.flatnonzero(moved).tolist():
+            assignments[k].target = out[k]
+
+
+def separate_defenders_reference(
+    decision: DefenseDecision, ball_xy: np.ndarray, field: FieldGeometry = FIELD_2015
+) -> None:
+    """:func:`separate_defenders` in Python, as it was in the episode: the reference."""
+    order = _SEPARATION_ORDER
+    items = sorted(decision.assignments.items(), key=lambda ia: (order.get(ia[1].role, 4), ia[0]))
+    kept: list[tuple[float, float]] = []
+    bx, by = float(ball_xy[0]), float(ball_xy[1])
+    for _, a in items:
+        p = a.target
+        x, y = float(p[0]), float(p[1])
+        if a.role not in SEPARATED_ROLES or not kept or not defend._crowded(x, y, kept):
+            kept.append((x, y))
+            continue
+        x, y = defend._step_back(p, x, y, bx, by, kept, field)
+        if (x, y) != (float(p[0]), float(p[1])):
+            a.target = np.array([x, y, math.atan2(by - y, bx - x)])
+        kept.append((x, y))
 
 
 def make_defense(

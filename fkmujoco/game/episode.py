@@ -34,16 +34,13 @@ import numpy as np
 from fkmujoco.constants import BALL, CONTROL_DT, FIELD_2015, N_ROBOTS, RULES, FieldGeometry
 from fkmujoco.errors import UserError
 from fkmujoco.game.attack import GOALIE, FreeKickAttack
-from fkmujoco.game.defenses import DEFENSE_NAMES, Defense, make_defense
+from fkmujoco.game.defenses import DEFENSE_NAMES, Defense, make_defense, separate_defenders
 from fkmujoco.game.plans import Plan, default_plans, get_plan
 from fkmujoco.game.rules import ATTACK_GIVE_UP_FRAMES, RuleMonitor
 from fkmujoco.geometry import free_kick_spot_problem
 from fkmujoco.physics.simulator import Simulator
-from fkmujoco.skills.defend import legalize_xy
 from fkmujoco.skills.motion import (
-    AVOID_MARGIN,
     KEEP_OUT_OWN,
-    SAFETY_RADIUS,
     MotionController,
     MotionPlan,
     write_commands,
@@ -62,18 +59,6 @@ DEFENDER_BALL_CLEARANCE = 0.5 + 0.09 + 0.17
 body plus 17 cm of margin for braking, vision latency and being jostled by other robots
 (with targets DEFENDER_SEPARATION apart the remaining pushes, by a robot coming past, reach
 15-17 cm; the 11 cm used before left 2 of 123 replayed fouls)."""
-DEFENDER_SEPARATION = SAFETY_RADIUS + AVOID_MARGIN + 0.05
-"""m centre to centre between defenders' targets before the kick (0.30): the motion
-controller keeps robots SAFETY_RADIUS + AVOID_MARGIN (0.25) apart, so two targets closer
-than that (the defenses' blockers keep only 0.20 from the interceptor's spot) make the two
-robots push each other for the whole wait, and the one on the ball side is pushed inside
-the 0.5 m circle (81 of the 91 defender-distance fouls of the committed study)."""
-SEPARATED_ROLES = ("blocker", "marker")
-"""Roles whose targets step back; the goalie's and the interceptor's never move."""
-SEPARATION_STEP = 0.05
-"""m: a crowded defender steps back along its ray from the ball by this much."""
-SEPARATION_MAX_DISTANCE = 2.0
-"""m: no further from the ball than this, however crowded the ray is."""
 START_SEPARATION = 0.26
 """m centre to centre between robots at the start (0.18 is touching): the referee's
 placement leaves room, and robots placed in contact would spring apart."""
@@ -124,61 +109,6 @@ def _blue_start(
         if not moved:
             break
     return blue
-
-
-_SEPARATION_ORDER = {"goalie": 0, "interceptor": 1, "blocker": 2, "marker": 3}
-
-
-def _separate_defenders(decision, ball_xy: np.ndarray, field: FieldGeometry) -> None:
-    """Before the kick, make the defenders' targets DEFENDER_SEPARATION apart, in place.
-
-    The goalie's and the interceptor's targets stay; blockers, then markers, whose
-    target is too close to one already kept step back along their ray from the ball
-    (the paper's blocker rule: "further along the ray if that spot overlaps a
-    defender already placed"), so they wait beside, not against, the interceptor.
-    """
-    order = _SEPARATION_ORDER
-    items = sorted(decision.assignments.items(), key=lambda ia: (order.get(ia[1].role, 4), ia[0]))
-    kept: list[tuple[float, float]] = []
-    bx, by = float(ball_xy[0]), float(ball_xy[1])
-    for _, a in items:
-        p = a.target
-        x, y = float(p[0]), float(p[1])
-        if a.role not in SEPARATED_ROLES or not kept or not _crowded(x, y, kept):
-            kept.append((x, y))
-            continue
-        x, y = _step_back(p, x, y, bx, by, kept, field)
-        if (x, y) != (float(p[0]), float(p[1])):
-            a.target = np.array([x, y, math.atan2(by - y, bx - x)])
-        kept.append((x, y))
-
-
-def _crowded(x: float, y: float, kept: list[tuple[float, float]]) -> bool:
-    """Whether (x, y) is closer than DEFENDER_SEPARATION to a kept target."""
-    hypot = math.hypot
-    for kx, ky in kept:
-        if hypot(kx - x, ky - y) < DEFENDER_SEPARATION:
-            return True
-    return False
-
-
-def _step_back(
-    p: np.ndarray,
-    x: float,
-    y: float,
-    bx: float,
-    by: float,
-    kept: list[tuple[float, float]],
-    field: FieldGeometry,
-) -> tuple[float, float]:
-    """The crowded target ``p`` (= (x, y)) stepped back along its ray from the ball."""
-    d = p[:2] - (bx, by)
-    r = float(np.hypot(*d))
-    u = d / r if r > 1e-9 else np.array([1.0, 0.0])
-    while r < SEPARATION_MAX_DISTANCE and _crowded(x, y, kept):
-        r += SEPARATION_STEP
-        x, y = legalize_xy(bx + u[0] * r, by + u[1] * r, bx, by, False, field=field)
-    return x, y
 
 
 def _ball_in_goal(ball: np.ndarray, f: FieldGeometry) -> bool:
@@ -264,7 +194,7 @@ def run_episode(
         kicked = monitor.kicked
         decision = dfn.assign(seen[0], kicked)
         if not kicked:
-            _separate_defenders(decision, seen[0].ball_pos, field)
+            separate_defenders(decision, seen[0].ball_pos, field)
         for i, a in decision.assignments.items():
             m_target[i] = a.target
             role = a.role

@@ -24,6 +24,7 @@ from fkmujoco.constants import BALL, FIELD_2015, ROBOT, RULES, FieldGeometry, Ru
 from fkmujoco.geometry import _defense_area_distance, defense_area_params, open_goal_intervals
 from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL, BallModel
 from fkmujoco.skills.intercept import ROBOT_MAX_ACCEL, ROBOT_MAX_SPEED, intercept
+from fkmujoco.skills.motion import AVOID_MARGIN, SAFETY_RADIUS
 
 BALL_DISTANCE_MARGIN = 0.05
 """m kept beyond the 0.5 m rule so tracking error does not cause a violation."""
@@ -46,6 +47,18 @@ BLOCKER_CLEARANCE = 2 * ROBOT.radius + 0.02
 BLOCKER_STEP = 0.05
 """m: a blocker that would overlap another defender steps back along its ray by this."""
 BLOCKER_MAX_DISTANCE = 2.0
+"""m: no further from the ball than this, however crowded the ray is."""
+DEFENDER_SEPARATION = SAFETY_RADIUS + AVOID_MARGIN + 0.05
+"""m centre to centre between defenders' targets before the kick (0.30): the motion
+controller keeps robots SAFETY_RADIUS + AVOID_MARGIN (0.25) apart, so two targets closer
+than that (the defenses' blockers keep only 0.20 from the interceptor's spot) make the two
+robots push each other for the whole wait, and the one on the ball side is pushed inside
+the 0.5 m circle (81 of the 91 defender-distance fouls of the committed study)."""
+SEPARATED_ROLES = ("blocker", "marker")
+"""Roles whose targets step back; the goalie's and the interceptor's never move."""
+SEPARATION_STEP = 0.05
+"""m: a crowded defender steps back along its ray from the ball by this much."""
+SEPARATION_MAX_DISTANCE = 2.0
 """m: no further from the ball than this, however crowded the ray is."""
 SHOT_GOAL_MARGIN = 0.15
 """A ball heading this far outside a post still counts as a shot (bounces, noise)."""
@@ -444,6 +457,95 @@ def blocker_target_xy(
         r += BLOCKER_STEP
         x, y = legalize_xy(bx + ux * r, by + uy * r, bx, by, kicked, False, field, side, rules)
     return (x, y, _face_xy(x, y, bx, by)), width
+
+
+# ----------------------------------------------------------------------
+# separation of the waiting defenders (before the kick)
+# ----------------------------------------------------------------------
+def _crowded(x: float, y: float, kept: list[tuple[float, float]]) -> bool:
+    """Whether (x, y) is closer than DEFENDER_SEPARATION to a kept target."""
+    hypot = math.hypot
+    for kx, ky in kept:
+        if hypot(kx - x, ky - y) < DEFENDER_SEPARATION:
+            return True
+    return False
+
+
+def _step_back(
+    p: np.ndarray,
+    x: float,
+    y: float,
+    bx: float,
+    by: float,
+    kept: list[tuple[float, float]],
+    field: FieldGeometry,
+) -> tuple[float, float]:
+    """The crowded target ``p`` (= (x, y)) stepped back along its ray from the ball.
+
+    Python reference of :func:`_separate`'s inner loop."""
+    d = p[:2] - (bx, by)
+    r = float(np.hypot(*d))
+    u = d / r if r > 1e-9 else np.array([1.0, 0.0])
+    while r < SEPARATION_MAX_DISTANCE and _crowded(x, y, kept):
+        r += SEPARATION_STEP
+        x, y = legalize_xy(bx + u[0] * r, by + u[1] * r, bx, by, False, field=field)
+    return x, y
+
+
+@njit(cache=True)
+def _crowded_k(x: float, y: float, kept: np.ndarray, n: int) -> bool:
+    for k in range(n):
+        if math.hypot(kept[k, 0] - x, kept[k, 1] - y) < DEFENDER_SEPARATION:
+            return True
+    return False
+
+
+@njit(cache=True)
+def _separate(
+    key: np.ndarray,
+    targets: np.ndarray,
+    movable: np.ndarray,
+    bx: float,
+    by: float,
+    area: tuple,
+    r_min: float,
+    hx: float,
+    hy: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Targets (N, 3) kept DEFENDER_SEPARATION apart, and which of them moved.
+
+    Visits the targets in increasing (unique) ``key``; a ``movable`` one too close
+    to one visited before steps back along its ray from the ball (see
+    :func:`_step_back`, its reference). Compiled: it runs at every frame before
+    the kick, and the Python loop cost ~15 us of the ~125 us of control.
+    """
+    n = targets.shape[0]
+    order = np.argsort(key)
+    out = targets.copy()
+    moved = np.zeros(n, dtype=np.bool_)
+    kept = np.empty((n, 2))
+    nk = 0
+    for j in range(n):
+        i = order[j]
+        x, y = targets[i, 0], targets[i, 1]
+        if movable[i] and nk > 0 and _crowded_k(x, y, kept, nk):
+            dx, dy = x - bx, y - by
+            r = math.hypot(dx, dy)
+            if r > 1e-9:
+                ux, uy = dx / r, dy / r
+            else:
+                ux, uy = 1.0, 0.0
+            while r < SEPARATION_MAX_DISTANCE and _crowded_k(x, y, kept, nk):
+                r += SEPARATION_STEP
+                x, y = _legalize(
+                    bx + ux * r, by + uy * r, bx, by, False, False, 1, area, r_min, hx, hy
+                )
+            if x != targets[i, 0] or y != targets[i, 1]:
+                out[i, 0], out[i, 1], out[i, 2] = x, y, math.atan2(by - y, bx - x)
+                moved[i] = True
+        kept[nk, 0], kept[nk, 1] = x, y
+        nk += 1
+    return out, moved
 
 
 # ----------------------------------------------------------------------
