@@ -38,6 +38,7 @@ resets when time goes backwards (a new episode) or on :meth:`Defense.reset`.
 
 from __future__ import annotations
 
+import array
 import math
 from collections.abc import Iterable
 from dataclasses import dataclass, field
@@ -748,18 +749,20 @@ def separate_defenders(
     items = decision.assignments
     if not items:
         return
-    order = _SEPARATION_ORDER
-    n = N_ROBOTS + 1
+    order, movable, n = _SEPARATION_ORDER, SEPARATED_ROLES, N_ROBOTS + 1
     assignments = list(items.values())
-    key = np.array([order.get(a.role, 4) * n + i for i, a in items.items()], dtype=np.int64)
-    movable = np.array([a.role in SEPARATED_ROLES for a in assignments], dtype=np.bool_)
-    targets = np.array([a.target[:3] for a in assignments], dtype=float)
+    # one flat float buffer (key, movable, x, y, yaw) per robot: numpy builds an array
+    # from nested lists at ~0.5 us per row, array.array from a flat list at a tenth
+    flat: list = []
+    for i, a in items.items():
+        flat.append(order.get(a.role, 4) * n + i)
+        flat.append(a.role in movable)
+        flat.extend(a.target.tolist()[:3])
+    rows = np.frombuffer(array.array("d", flat))
     area, r_min, hx, hy = defend._legal_params(field, RULES)
-    out, moved = defend._separate(
-        key, targets, movable, float(ball_xy[0]), float(ball_xy[1]), area, r_min, hx, hy
-    )
-    if moved.any():
-        for k in np.flatnonzero(moved).tolist():
+    out, moved = defend._separate(rows, float(ball_xy[0]), float(ball_xy[1]), area, r_min, hx, hy)
+    for k, m in enumerate(moved.tolist()):
+        if m:
             assignments[k].target = out[k]
 
 

@@ -502,9 +502,7 @@ def _crowded_k(x: float, y: float, kept: np.ndarray, n: int) -> bool:
 
 @njit(cache=True)
 def _separate(
-    key: np.ndarray,
-    targets: np.ndarray,
-    movable: np.ndarray,
+    flat: np.ndarray,
     bx: float,
     by: float,
     area: tuple,
@@ -514,13 +512,16 @@ def _separate(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Targets (N, 3) kept DEFENDER_SEPARATION apart, and which of them moved.
 
-    Visits the targets in increasing (unique) ``key``; a ``movable`` one too close
-    to one visited before steps back along its ray from the ball (see
-    :func:`_step_back`, its reference). Compiled: it runs at every frame before
-    the kick, and the Python loop cost ~15 us of the ~125 us of control.
+    ``flat`` holds rows (key, movable, x, y, yaw): visits the targets in increasing (unique)
+    key; a movable (non-zero) one too close to one visited before steps back along
+    its ray from the ball (see :func:`_step_back`, its reference). Compiled: it runs
+    at every frame before the kick, and the Python loop cost ~15 us of the ~125 us
+    of control.
     """
-    n = targets.shape[0]
-    order = np.argsort(key)
+    rows = flat.reshape(-1, 5)
+    n = rows.shape[0]
+    order = np.argsort(rows[:, 0])
+    targets = rows[:, 2:5]
     out = targets.copy()
     moved = np.zeros(n, dtype=np.bool_)
     kept = np.empty((n, 2))
@@ -528,7 +529,7 @@ def _separate(
     for j in range(n):
         i = order[j]
         x, y = targets[i, 0], targets[i, 1]
-        if movable[i] and nk > 0 and _crowded_k(x, y, kept, nk):
+        if rows[i, 1] != 0.0 and nk > 0 and _crowded_k(x, y, kept, nk):
             dx, dy = x - bx, y - by
             r = math.hypot(dx, dy)
             if r > 1e-9:
