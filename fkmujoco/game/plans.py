@@ -50,9 +50,9 @@ RECEIVERS = 4
 BALL_DISTANCE = 0.6
 """m: setup points are pushed out to this distance from the ball (free-kick-plans.md), and
 so are targets (our addition): a receiver running to a target 0.3 m from the ball stands
-in the kicker's way round the ball, and in the committed study 80 of 17280 kicks never
-happened, 40 of them fk3 from (2.5, 1.0) with receiver 3's target 0.36 m from the ball.
-A pass over less than 0.6 m is no pass anyway."""
+in the kicker's way round the ball: in the study before targets were pushed, 80 of 17280
+kicks never happened, 40 of them fk3 from (2.5, 1.0) with receiver 3's target 0.36 m from
+the ball (2 in the study after). A pass over less than 0.6 m is no pass anyway."""
 DEFENSE_AREA_CLEARANCE = RULES.attacker_defense_area_margin + ROBOT.radius + 0.02
 """m from the defense area to a receiver's centre: the 0.2 m rule measured from the body,
 plus 2 cm for tracking error."""
