@@ -13,15 +13,14 @@ from fkmujoco.game.defenses import (
     SHOT_SPEED,
     DefenseDecision,
     RoleAssignment,
-    _phases_of,
     _threat_times,
-    _time_to,
     make_defense,
     separate_defenders,
     separate_defenders_reference,
     threat_time,
 )
 from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL as MODEL
+from fkmujoco.skills.ball_model import time_to_distance_at as _time_to
 from fkmujoco.skills.defend import DEFENDER_SEPARATION
 from fkmujoco.state import Snapshot
 
@@ -32,7 +31,7 @@ ROLES = ("goalie", "interceptor", "blocker", "marker", "idle")
 def test_time_to_matches_the_ball_model():
     rng = np.random.default_rng(1)
     for v0 in (PASS_SPEED, SHOT_SPEED, 0.5, 1e-4):
-        ph = _phases_of(MODEL, v0)
+        ph = MODEL.kick_phases(v0)
         fn = MODEL.time_to_distance_fn(v0)
         for d in np.r_[0.0, -1.0, rng.uniform(0.0, 12.0, 200)]:
             want, got = fn(float(d)), _time_to(float(d), ph)
@@ -41,7 +40,7 @@ def test_time_to_matches_the_ball_model():
 
 def test_threat_times_match_threat_time():
     rng = np.random.default_rng(2)
-    tp, ts = _phases_of(MODEL, PASS_SPEED), _phases_of(MODEL, SHOT_SPEED)
+    tp, ts = MODEL.kick_phases(PASS_SPEED), MODEL.kick_phases(SHOT_SPEED)
     opp = np.array([1, 2, 3, 4, 5], dtype=np.int64)
     for _ in range(200):
         xy = np.c_[rng.uniform(-4.5, 4.5, N_ROBOTS), rng.uniform(-3.0, 3.0, N_ROBOTS)]

@@ -59,7 +59,7 @@ from fkmujoco.constants import (
 from fkmujoco.errors import UserError
 from fkmujoco.geometry import _widest_angle, goal_center, open_goal_angle
 from fkmujoco.skills import defend
-from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL, BallModel
+from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL, BallModel, time_to_distance_at
 from fkmujoco.skills.defend import MARK_DISTANCE, SEPARATED_ROLES, _marker_target
 from fkmujoco.state import Snapshot
 
@@ -219,31 +219,6 @@ def _rank(
 
 
 @njit(cache=True)
-def _time_to(d: float, ph: tuple) -> float:
-    """:meth:`BallModel.time_to_distance_fn`'s closure on its phases ``ph`` = (v0,
-    v_switch, t_switch, d_switch, slide decel, roll decel, 1.0 if stopped else 0.0)."""
-    v0, vs, t1, d1, a_s, a_r, stopped = ph
-    if d <= 0.0:
-        return 0.0
-    if d <= d1:
-        disc = v0 * v0 - 2.0 * a_s * d
-        return (v0 - math.sqrt(disc if disc > 0.0 else 0.0)) / a_s
-    disc = vs * vs - 2.0 * a_r * (d - d1)
-    if disc < 0.0 or stopped != 0.0:
-        return math.inf
-    return t1 + (vs - math.sqrt(disc)) / a_r
-
-
-def _phases_of(model: BallModel, v0: float) -> tuple:
-    """What :func:`_time_to` needs of a fresh kick at ``v0``."""
-    from fkmujoco.skills.ball_model import STOPPED_SPEED
-
-    vs, t1, d1 = model._phases(v0, True, None)
-    stopped = 1.0 if vs < STOPPED_SPEED else 0.0
-    return (float(v0), vs, t1, d1, model.slide_decel, model.roll_decel, stopped)
-
-
-@njit(cache=True)
 def _threat_times(
     xy: np.ndarray, opponents: np.ndarray, bx: float, by: float, gx: float, tp: tuple, ts: tuple
 ) -> np.ndarray:
@@ -251,7 +226,9 @@ def _threat_times(
     out = np.empty(opponents.shape[0])
     for k in range(opponents.shape[0]):
         x, y = xy[opponents[k], 0], xy[opponents[k], 1]
-        out[k] = _time_to(math.hypot(x - bx, y - by), tp) + _time_to(math.hypot(gx - x, y), ts)
+        out[k] = time_to_distance_at(math.hypot(x - bx, y - by), tp) + time_to_distance_at(
+            math.hypot(gx - x, y), ts
+        )
     return out
 
 
@@ -532,11 +509,10 @@ class Defense:
         self._spot_xy = (0.0, 0.0)  # self._spot as floats
         self._kicker: int | None = None
         self._wait: tuple | None = None  # (ball, interceptor wait pose): the ball rests
-        # pure functions of the settings, kept across episodes
-        self._t_pass = self.model.time_to_distance_fn(PASS_SPEED)
-        self._t_shot = self.model.time_to_distance_fn(SHOT_SPEED)
-        self._pass_phases = _phases_of(self.model, PASS_SPEED)  # the same, for _frame
-        self._shot_phases = _phases_of(self.model, SHOT_SPEED)
+        # pure functions of the settings, kept across episodes: the ball model's phases
+        # of a pass and a shot, for the threat times inside _frame
+        self._pass_phases = self.model.kick_phases(PASS_SPEED)
+        self._shot_phases = self.model.kick_phases(SHOT_SPEED)
         # per-frame constants of the compiled call, built when their inputs change
         self._stage_memo: tuple | None = None  # (stages, their xy array, target arrays)
         self._opponent_memo: tuple | None = None  # (kicker, opponents, as an array)

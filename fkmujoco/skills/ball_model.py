@@ -151,6 +151,13 @@ class BallModel:
 
         return t_of
 
+    def kick_phases(self, v0: float) -> tuple:
+        """What :func:`time_to_distance_at` needs of a fresh kick at ``v0``: (v0, v_switch,
+        t_switch, d_switch, slide decel, roll decel, 1.0 if it stops at the switch)."""
+        vs, t1, d1 = self._phases(v0, True, None)
+        stopped = 1.0 if vs < STOPPED_SPEED else 0.0
+        return (float(v0), vs, t1, d1, self.slide_decel, self.roll_decel, stopped)
+
     def speed_at_distance(
         self, d: float, v0: float, fresh: bool = True, kick_speed: float | None = None
     ) -> float:
@@ -279,6 +286,23 @@ class BallModel:
 
 
 @njit(cache=True)
+def time_to_distance_at(d: float, ph: tuple) -> float:
+    """:meth:`BallModel.time_to_distance_fn`'s closure, compiled, on the phases ``ph`` of
+    :meth:`BallModel.kick_phases`: for kernels that need arrival times (threat times,
+    pass choice)."""
+    v0, vs, t1, d1, a_s, a_r, stopped = ph
+    if d <= 0.0:
+        return 0.0
+    if d <= d1:
+        disc = v0 * v0 - 2.0 * a_s * d
+        return (v0 - math.sqrt(disc if disc > 0.0 else 0.0)) / a_s
+    disc = vs * vs - 2.0 * a_r * (d - d1)
+    if disc < 0.0 or stopped != 0.0:
+        return math.inf
+    return t1 + (vs - math.sqrt(disc)) / a_r
+
+
+@njit(cache=True)
 def _fresh_passes(
     d: np.ndarray, v_arrive: float, v_max: float, a_s: float, a_r: float, r: float
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -297,22 +321,13 @@ def _fresh_passes(
             v0 = math.sqrt((di + v * v / (2.0 * a_r)) / denom)
         v0 = min(v0, v_max)
         speed[i] = v0
-        # times_to_distance at the unclipped distance
-        di = d[i]
+        # times_to_distance at the unclipped distance: a fresh kick's phases at v0
         w = max(v0, 0.0)
         vs = r * w
         t1 = (w - vs) / a_s
         d1 = (w * w - vs * vs) / (2.0 * a_s)
-        if di <= 0.0:
-            t_arr[i] = 0.0
-        elif di <= d1:
-            t_arr[i] = (v0 - math.sqrt(max(v0 * v0 - 2.0 * a_s * di, 0.0))) / a_s
-        else:
-            disc = vs * vs - 2.0 * a_r * (di - d1)
-            if disc < 0.0 or vs < STOPPED_SPEED:
-                t_arr[i] = math.inf
-            else:
-                t_arr[i] = t1 + (vs - math.sqrt(max(disc, 0.0))) / a_r
+        stopped = 1.0 if vs < STOPPED_SPEED else 0.0
+        t_arr[i] = time_to_distance_at(d[i], (v0, vs, t1, d1, a_s, a_r, stopped))
     return speed, t_arr
 
 

@@ -56,10 +56,6 @@ robots push each other for the whole wait, and the one on the ball side is pushe
 the 0.5 m circle (81 of the 91 defender-distance fouls of the committed study)."""
 SEPARATED_ROLES = ("blocker", "marker")
 """Roles whose targets step back; the goalie's and the interceptor's never move."""
-SEPARATION_STEP = 0.05
-"""m: a crowded defender steps back along its ray from the ball by this much."""
-SEPARATION_MAX_DISTANCE = 2.0
-"""m: no further from the ball than this, however crowded the ray is."""
 SHOT_GOAL_MARGIN = 0.15
 """A ball heading this far outside a post still counts as a shot (bounces, noise)."""
 SHOT_MIN_SPEED = 0.5
@@ -486,8 +482,8 @@ def _step_back(
     d = p[:2] - (bx, by)
     r = float(np.hypot(*d))
     u = d / r if r > 1e-9 else np.array([1.0, 0.0])
-    while r < SEPARATION_MAX_DISTANCE and _crowded(x, y, kept):
-        r += SEPARATION_STEP
+    while r < BLOCKER_MAX_DISTANCE and _crowded(x, y, kept):
+        r += BLOCKER_STEP
         x, y = legalize_xy(bx + u[0] * r, by + u[1] * r, bx, by, False, field=field)
     return x, y
 
@@ -536,8 +532,8 @@ def _separate(
                 ux, uy = dx / r, dy / r
             else:
                 ux, uy = 1.0, 0.0
-            while r < SEPARATION_MAX_DISTANCE and _crowded_k(x, y, kept, nk):
-                r += SEPARATION_STEP
+            while r < BLOCKER_MAX_DISTANCE and _crowded_k(x, y, kept, nk):
+                r += BLOCKER_STEP
                 x, y = _legalize(
                     bx + ux * r, by + uy * r, bx, by, False, False, 1, area, r_min, hx, hy
                 )

@@ -112,6 +112,13 @@ def _sign(a: float) -> float:
 
 
 @njit(cache=True)
+def _closing_cap(g: float, p: np.ndarray) -> float:
+    """Closing speed allowed toward an obstacle at gap ``g``: the braking speed for the
+    gap, or a push out when inside it."""
+    return math.sqrt((2 * p[P_AVOID_DECEL]) * max(g, 0.0)) + p[P_PUSH_OUT_GAIN] * min(g, 0.0)
+
+
+@njit(cache=True)
 def _avoid(
     relx: float,
     rely: float,
@@ -124,7 +131,7 @@ def _avoid(
 ) -> tuple[float, float]:
     """Velocity change that caps the closing speed toward one obstacle at the braking
     speed for gap ``g`` and turns the excess into a sideways slide."""
-    cap = math.sqrt((2 * p[P_AVOID_DECEL]) * max(g, 0.0)) + p[P_PUSH_OUT_GAIN] * min(g, 0.0)
+    cap = _closing_cap(g, p)
     excess = max(relx * nx + rely * ny - cap, 0.0)
     if not g < p[P_FULL_SHARE_GAP]:
         excess *= share
@@ -175,7 +182,7 @@ def _ball_first(
     nx = rx * rinv
     ny = ry * rinv
     g = (r - clear) - p[P_AVOID_MARGIN]
-    cap = math.sqrt((2 * p[P_AVOID_DECEL]) * max(g, 0.0)) + p[P_PUSH_OUT_GAIN] * min(g, 0.0)
+    cap = _closing_cap(g, p)
     excess = max((wx - bvx) * nx + (wy - bvy) * ny - cap, 0.0)
     return wx - excess * nx, wy - excess * ny
 
