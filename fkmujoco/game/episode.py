@@ -39,12 +39,7 @@ from fkmujoco.game.plans import Plan, default_plans, get_plan
 from fkmujoco.game.rules import ATTACK_GIVE_UP_FRAMES, RuleMonitor
 from fkmujoco.geometry import free_kick_spot_problem
 from fkmujoco.physics.simulator import Simulator
-from fkmujoco.skills.motion import (
-    KEEP_OUT_OWN,
-    MotionController,
-    MotionPlan,
-    write_commands,
-)
+from fkmujoco.skills.motion import KEEP_OUT_OWN, MotionController, MotionPlan, write_commands
 from fkmujoco.state import Commands, EpisodeTrace, Event, Snapshot
 
 SETTLE_TIME = 0.5
