@@ -201,6 +201,19 @@ def test_formerly_fouled_kicks_are_legal(sim, plan, defense, ball, seed, kind):
     assert info["violations"] == [], (kind, info["violations"])
 
 
+@pytest.mark.parametrize(
+    "plan, defense, seed", [("fk5", "angle", 612232487), ("fk2", "combined", 3225526636)]
+)
+def test_kicker_commits_when_two_passes_score_alike(sim, plan, defense, seed):
+    """The 2 kicks of the 2026-12-13 study that were never taken: the best receiver flipped
+    between robots whose passes go opposite ways, so the kicker's hover pose jumped across
+    the ball at every re-evaluation and it kicked at 9.1 s or not at all. With the choice's
+    hysteresis it lines up and kicks well before the 10 s limit."""
+    info = run_episode(plan, defense, (2.5, 1.0), seed, sim=sim).info
+    assert info["kick_time"] is not None and info["kick_time"] < 6.0, info["kick_time"]
+    assert info["violations"] == []
+
+
 def test_attack_gives_up_when_the_defense_has_won_the_ball(sim):
     """A defender held the ball 0.5 s uncontested, then our shooter stole it back and
     scored (before the attack gave up, stopping early lost that goal): now the attack

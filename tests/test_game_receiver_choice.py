@@ -63,3 +63,19 @@ def test_fast_enough_for_every_frame():
     for _ in range(10):
         choose_receiver(s, [1, 2, 3, 4], np.vstack([targets, [[3.2, -1.0], [2.5, 2.2]]]))
     assert (time.perf_counter() - t0) / 10 < 0.05
+
+
+def test_hysteresis_keeps_the_receiver_lined_up_for():
+    """A slightly better pass elsewhere does not flip the choice (CHOICE_MARGIN); a clearly
+    better one does; without ``prefer`` the plain best is chosen."""
+    s, receivers, targets = scene(marked_first=False)  # robot 1 open, robot 2 marked
+    best = choose_receiver(s, receivers, targets)
+    other = choose_receiver(s, [2], targets[1:])
+    assert best is not None and other is not None and best.robot == 1
+    gap = best.score - other.score
+    assert gap > 0
+    kept = choose_receiver(s, receivers, targets, prefer=2, margin=gap + 1e-6)
+    assert kept is not None and kept.robot == 2 and kept.score == other.score
+    switched = choose_receiver(s, receivers, targets, prefer=2, margin=gap - 1e-6)
+    assert switched is not None and switched.robot == 1
+    assert choose_receiver(s, receivers, targets, prefer=1, margin=0.5).robot == 1

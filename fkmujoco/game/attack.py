@@ -8,9 +8,11 @@ of the plan is robot k + 1), 5 keeps our goal. The two steps of the paper:
 2. **run**: receivers run to their targets x_i^f; the kicker hovers behind
    the ball on the line to the currently best pass (re-evaluated at
    ``DECIDE_HZ``) and commits once the receivers have reached their target
-   discs (or after ``MAX_RUN``): it passes to the best receiver at the best
+   discs (or after ``MAX_RUN``; in place or not after ``MAX_RUN`` +
+   ``HOVER_WAIT_MAX``): it passes to the best receiver at the best
    point within the paper's fixed radius of its target
-   (:func:`fkmujoco.game.receiver_choice.choose_receiver`). The chosen
+   (:func:`fkmujoco.game.receiver_choice.choose_receiver`, with hysteresis
+   ``CHOICE_MARGIN`` toward the receiver it is lined up for). The chosen
    receiver redirects the ball at the goal in one touch when the turn is
    small enough, else traps it and shoots at the widest open interval.
 
@@ -62,6 +64,15 @@ MAX_RUN = 3.0
 """s: the kicker commits after this long even if a receiver is still running."""
 HOVER_TOLERANCE = (0.06, math.radians(6.0))
 """(m, rad): the kicker is in place behind the ball within these."""
+CHOICE_MARGIN = 0.05
+"""Score by which another receiver must beat the one the kicker is lined up for before
+the choice switches (hysteresis; scores are in [0, 1)). Without it, the best receiver
+flipped between two robots whose passes go opposite ways at every re-evaluation: the
+kicker's hover pose jumped across the ball and it committed only at 9 s (2 kicks of the
+17280 in the study of 2026-12-13 were never taken)."""
+HOVER_WAIT_MAX = 1.0
+"""s after MAX_RUN: the kicker commits even if it is not yet in place behind the ball
+(the kick skill then drives round the ball onto the pass line itself)."""
 REDIRECT_MAX_TURN = math.radians(45.0)
 """rad: one-touch redirect when the ball must turn by less than this toward the goal;
 sharper turns lose speed and accuracy off a flat plate, so the receiver traps and shoots."""
@@ -213,7 +224,7 @@ class FreeKickAttack:
         t = snap.t
         self._face_targets(snap, plan, self.plan.targets)
         if self.choice is None or self._frame % (CONTROL_HZ // DECIDE_HZ) == 0:
-            self.choice = choose_receiver(snap, RECEIVERS, self.plan.targets, field=self.field)
+            self.choice = self._choose(snap)
         aim = self.choice.point if self.choice is not None else goal_center(self.field)
         hover = self._hover(aim)
         plan.target[KICKER] = hover
@@ -229,12 +240,22 @@ class FreeKickAttack:
         gaps = np.hypot(rows[:, 0] - targets[:, 0], rows[:, 1] - targets[:, 1])
         arrived = bool((gaps < ARRIVED).all())
         assert self._run_start is not None
-        if self.choice is not None and in_place and (arrived or t - self._run_start > MAX_RUN):
+        running = t - self._run_start
+        ready = in_place and (arrived or running > MAX_RUN)
+        if self.choice is not None and (ready or running > MAX_RUN + HOVER_WAIT_MAX):
             self._commit(snap)
             self._play(snap, plan, cmd)
 
+    def _choose(self, snap: Snapshot) -> PassChoice | None:
+        """The best pass now, sticking with the receiver lined up for (CHOICE_MARGIN)."""
+        prefer = None if self.choice is None else self.choice.robot
+        return choose_receiver(
+            snap, RECEIVERS, self.plan.targets, field=self.field,
+            prefer=prefer, margin=CHOICE_MARGIN,
+        )  # fmt: skip
+
     def _commit(self, snap: Snapshot) -> None:
-        choice = choose_receiver(snap, RECEIVERS, self.plan.targets, field=self.field)
+        choice = self._choose(snap)
         if choice is None:
             choice = self.choice
         assert choice is not None

@@ -296,12 +296,20 @@ def choose_receiver(
     radius: float = RECEIVE_RADIUS,
     field: FieldGeometry = FIELD_2015,
     model: BallModel = DEFAULT_BALL_MODEL,
+    prefer: int | None = None,
+    margin: float = 0.0,
 ) -> PassChoice | None:
     """Best (receiver, point, pass speed, score) for a pass kicked now.
 
     ``receivers`` are the yellow robot indices of the plan's receivers and
     ``targets`` (len(receivers), 2) their concrete plan targets. Defenders
     are all blue robots. None if no receiver has a legal candidate point.
+
+    ``prefer`` (a yellow robot index, the receiver chosen before) is hysteresis:
+    another receiver is chosen only if its best score beats ``prefer``'s best by
+    more than ``margin``. Without it two passes of near-equal score in opposite
+    directions make the kicker's hover pose jump across the ball at every
+    re-evaluation, and it never gets in place to commit.
     """
     pose, vel = snapshot.robot_pose, snapshot.robot_vel
     bx, by = float(snapshot.ball_pos[0]), float(snapshot.ball_pos[1])
@@ -324,14 +332,15 @@ def choose_receiver(
     score = s["score"]
     counts = keep.sum(axis=1)
     best: PassChoice | None = None
+    kept: PassChoice | None = None
     start = 0
     for k, c in enumerate(counts.tolist()):
         if not c:
             continue
         j = start + int(np.argmax(score[start : start + c]))
         start += c
-        if best is None or score[j] > best.score:
-            best = PassChoice(
+        if best is None or score[j] > best.score or int(rob[k]) == prefer:
+            choice = PassChoice(
                 receiver=k,
                 robot=int(rob[k]),
                 point=sel[j].copy(),
@@ -342,6 +351,12 @@ def choose_receiver(
                 open_angle=float(s["angle"][j]),
                 shot_distance=float(s["shot"][j]),
             )
+            if int(rob[k]) == prefer:
+                kept = choice
+            if best is None or choice.score > best.score:
+                best = choice
+    if kept is not None and best is not None and best.score <= kept.score + margin:
+        return kept
     return best
 
 
