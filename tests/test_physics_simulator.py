@@ -179,3 +179,24 @@ def test_touch_bound_keeps_glancing_and_head_on_touches(heading, ball_y):
     fast, full = run(False), run(True)
     assert fast[:, 3:15].any()
     assert np.array_equal(fast, full)
+
+
+def test_compiled_substeps_match_python_stepping(monkeypatch):
+    """The substep loop that reads the touch sensors runs in one compiled call (mj_step
+    called through its address); stepped from Python instead, a free kick (dribbling, a
+    pass, a shot) gives the same states, touches and kicks, bit for bit."""
+    import fkmujoco.physics.simulator as simulator
+    from fkmujoco.game.episode import run_episode
+
+    def run():
+        sim = Simulator()
+        res = run_episode("fk3", "combined", (2.5, 1.5), seed=3, record=True, sim=sim)
+        t = res.trace
+        return np.c_[t.robot_pose.reshape(len(t.t), -1), t.ball_pos, t.ball_vel], sim.kicks
+
+    assert simulator._MJ_STEP != 0  # the compiled path is the one in use
+    compiled, kicks = run()
+    monkeypatch.setattr(simulator, "_MJ_STEP", 0)
+    python, kicks_py = run()
+    assert len(kicks) >= 1
+    assert np.array_equal(compiled, python) and kicks == kicks_py

@@ -509,6 +509,7 @@ class Defense:
         self._spot_xy = (0.0, 0.0)  # self._spot as floats
         self._kicker: int | None = None
         self._wait: tuple | None = None  # (ball, interceptor wait pose): the ball rests
+        self._goalie_rest: tuple | None = None  # (ball, goalie target): the ball rests
         # pure functions of the settings, kept across episodes: the ball model's phases
         # of a pass and a shot, for the threat times inside _frame
         self._pass_phases = self.model.kick_phases(PASS_SPEED)
@@ -676,6 +677,16 @@ class Defense:
         bvy: float,
         kicked: bool,
     ) -> RoleAssignment:
+        if bvx == 0.0 and bvy == 0.0:
+            # a ball at rest (the whole wait before the kick) is no shot: the goalie's
+            # target then depends on the ball's position alone, computed once
+            memo = self._goalie_rest
+            if memo is None or memo[0] != (bx, by):
+                gt = defend.goalie_target_xy(
+                    bx, by, 0.0, 0.0, xy[g][0], xy[g][1], field=self.field, model=self.model
+                )
+                memo = self._goalie_rest = ((bx, by), np.array(gt))
+            return RoleAssignment(g, GOALIE, memo[1].copy(), may_touch_ball=kicked)
         gt = defend.goalie_target_xy(
             bx, by, bvx, bvy, xy[g][0], xy[g][1], float(vel[g, 0]), float(vel[g, 1]),
             self.field, 1, self.model,

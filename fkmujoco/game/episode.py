@@ -190,10 +190,14 @@ def run_episode(
         decision = dfn.assign(seen[0], kicked)
         if not kicked:
             separate_defenders(decision, seen[0].ball_pos, field)
+        goalie = None  # the referee watches the goalie's touches (first by robot index)
         for i, a in decision.assignments.items():
             m_target[i] = a.target
             role = a.role
-            if role != "goalie":
+            if role == "goalie":
+                if goalie is None:
+                    goalie = i
+            else:
                 m_keep[i] = KEEP_OUT_OWN
             if not kicked:
                 m_avoid[i] = True
@@ -217,7 +221,7 @@ def run_episode(
         vel = motion.command_view(view, m_target, **m_kwargs)
         write_commands(cmd, view, vel)
         snap = sim.step(cmd)
-        events += monitor.update(snap, goalie=_goalie_of(decision), attack_active=attack.active)
+        events += monitor.update(snap, goalie=goalie, attack_active=attack.active)
         if attack.active and monitor.kicked and monitor.blue_hold_frames >= ATTACK_GIVE_UP_FRAMES:
             events += attack.give_up(snap.t)
         t = snap.t - t_start
@@ -282,11 +286,6 @@ def run_episode(
             plan_points=concrete.as_trace_points(),
         )
     return EpisodeResult(info, trace, events)
-
-
-def _goalie_of(decision) -> int | None:
-    g = decision.with_role("goalie")
-    return g[0] if g else None
 
 
 def _noisy(snap: Snapshot, rng: np.random.Generator, sigma: float) -> Snapshot:

@@ -10,13 +10,17 @@ never writes a position or a velocity.
 
 from __future__ import annotations
 
+import ctypes
 import functools
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 import mujoco
 import numba
 import numpy as np
+from llvmlite import ir
+from numba.extending import intrinsic
 
 from fkmujoco.constants import (
     CONTROL_DT,
@@ -170,6 +174,51 @@ def _frame_start(body_vel, kick, qpos, qvel, pose_qpos, pose_qvel, ball_qpos, ba
     return bad, kicking, near
 
 
+def _mj_step_address() -> int:
+    """Address of the C function ``mj_step`` in the MuJoCo library the bindings load
+    (0 if it cannot be found: the simulator then steps from Python)."""
+    try:
+        lib = next(Path(mujoco.__file__).parent.glob("libmujoco.so*"))
+        return int(ctypes.cast(ctypes.CDLL(str(lib)).mj_step, ctypes.c_void_p).value or 0)
+    except (StopIteration, OSError, AttributeError):
+        return 0
+
+
+_MJ_STEP = _mj_step_address()
+
+
+@intrinsic
+def _call_mj_step(typingctx, fn, model, data):
+    """Call ``mj_step(model, data)`` through its address from compiled code (the
+    addresses are arguments, so the kernel below stays cacheable)."""
+    sig = numba.types.void(numba.types.intp, numba.types.intp, numba.types.intp)
+
+    def codegen(context, builder, signature, args):
+        i64 = ir.IntType(64)
+        f = builder.inttoptr(args[0], ir.FunctionType(ir.VoidType(), [i64, i64]).as_pointer())
+        builder.call(f, [args[1], args[2]])
+        return context.get_dummy_value()
+
+    return sig, codegen
+
+
+@numba.njit(cache=True)
+def _substeps(fn, model, data, n, pulse, kicker_ctrl, ctrl, touch_now, touch):
+    """The frame's ``n`` physics steps one by one, in one compiled call: the kick
+    pulse (``pulse`` steps, 0 = none) ends on time and ``touch`` collects which
+    robots' touch sensors read > 0 at any step. From Python the same loop costs
+    ~2 us a step in call overhead (the sensors must be read between steps)."""
+    touch[:] = False
+    for k in range(n):
+        if pulse and k == pulse:  # the kick pulse ends
+            for a in kicker_ctrl:
+                ctrl[a] = 0.0
+        _call_mj_step(fn, model, data)
+        for i in range(touch.shape[0]):
+            if touch_now[i] > 0.0:
+                touch[i] = True
+
+
 class Simulator:
     """The 12-robot scene, stepped at the 60 Hz control rate.
 
@@ -201,10 +250,18 @@ class Simulator:
         self._qpos, self._qvel = self.data.qpos, self.data.qvel
         self._ctrl, self._act_vel = self.data.ctrl, self.data.actuator_velocity
         self._warning_number = self._warning.number  # a live view of the counters
-        # per-substep touch readings of one frame: the frame's touches are the robots with
-        # any reading > 0 (touch sensors are >= 0, so this is the old sum > 0)
+        # per-substep touch readings of one frame, for stepping from Python: the frame's
+        # touches are the robots with any reading > 0 (touch sensors are >= 0)
         self._touch_steps = np.zeros((self.substeps, N_ROBOTS))
+        self._addresses = (_MJ_STEP, self.model._address, self.data._address)
         self._dribbler_speed = float(self.options.robot.dribbler_speed)
+        # the dribblers' controls as a strided view of ctrl when their ids are evenly
+        # spaced (one robot's actuators after another's): written without fancy indexing
+        drib = self.idx.dribbler_ctrl
+        step = int(drib[1] - drib[0]) if len(drib) > 1 else 1
+        view = self._ctrl[drib[0] : drib[0] + step * len(drib) : step] if step > 0 else None
+        evenly = view is not None and np.array_equal(drib, drib[0] + step * np.arange(len(drib)))
+        self._dribbler_view = view if evenly else None
         self._kick_recharge = self.options.robot.kick_recharge
         ix = self.idx
         self._ball_pos_slice = slice(ix.ball_qpos, ix.ball_qpos + 3)
@@ -322,11 +379,19 @@ class Simulator:
         if bad >= 0:
             raise UserError(f"command for robot {bad} is not finite")
         self.firmware.apply(body_vel, self._act_vel, self._ctrl, ix.wheel_ctrl)
-        self._ctrl[ix.dribbler_ctrl] = dribble * self._dribbler_speed
+        if self._dribbler_view is not None:
+            np.multiply(dribble, self._dribbler_speed, out=self._dribbler_view)
+        else:
+            self._ctrl[ix.dribbler_ctrl] = dribble * self._dribbler_speed
         pulse = self._fire_kickers(kick, dribble) if kicking else 0
-        if pulse or near:
-            # a robot may touch the ball: look at every substep (the readings are copied
-            # into one buffer, reduced once after the frame)
+        if (pulse or near) and _MJ_STEP:
+            # a robot may touch the ball: read the sensors after every substep
+            fn, m_addr, d_addr = self._addresses
+            _substeps(
+                fn, m_addr, d_addr, self.substeps, pulse, ix.kicker_ctrl, self._ctrl,
+                self._touch_now, self._touch,
+            )  # fmt: skip
+        elif pulse or near:  # the same from Python (the readings reduced once after)
             steps, touch_now, step = self._touch_steps, self._touch_now, mujoco.mj_step
             for k in range(self.substeps):
                 if pulse and k == pulse:  # the kick pulse ends
