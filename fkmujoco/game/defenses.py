@@ -497,6 +497,9 @@ class Defense:
         self.phi_max = phi_max
         # blocker targets per (spot, kicked): pure functions of the settings, kept across episodes
         self._blocker_cache: dict[tuple[float, float, bool], tuple] = {}
+        # per-frame constants of the settings, looked up once
+        self._goal_x = 1 * field.half_length
+        self._legal = defend._legal_params(field, rules)
         self.reset()
 
     def reset(self) -> None:
@@ -505,8 +508,7 @@ class Defense:
         # last frame's robots in role order, their role codes and marked opponents (-1)
         self._prev = (np.empty(0, np.int64), np.empty(0, np.int64), np.empty(0, np.int64))
         self._n_blockers = 1
-        self._spot: np.ndarray | None = None
-        self._spot_xy = (0.0, 0.0)  # self._spot as floats
+        self._spot_xy: tuple[float, float] | None = None  # the free-kick spot
         self._kicker: int | None = None
         self._wait: tuple | None = None  # (ball, interceptor wait pose): the ball rests
         self._goalie_rest: tuple | None = None  # (ball, goalie target): the ball rests
@@ -574,22 +576,21 @@ class Defense:
         f, side = self.field, 1
         pose, vel = snap.robot_pose, snap.robot_vel
         xy = pose.tolist()  # rows (x, y, yaw) as floats; only x and y are read
-        ball = np.asarray(snap.ball_xy, dtype=float)
-        bx, by = ball.tolist()
-        bvx, bvy = float(snap.ball_vel[0]), float(snap.ball_vel[1])
-        if not kicked or self._spot is None:
-            self._spot = ball.copy()
+        bx, by, _ = snap.ball_pos.tolist()
+        bvx, bvy, _ = snap.ball_vel.tolist()
+        if not kicked or self._spot_xy is None:
             self._spot_xy = (bx, by)
         if not kicked:
             self._kicker = self._find_kicker_xy(xy, bx, by)
         sx, sy = self._spot_xy
-        gcx = side * f.half_length
+        gcx = self._goal_x
         # roles (goalie, interceptor, blockers, markers) and the marking: one compiled call
         prev_robot, prev_role, prev_mark = self._prev
         if self.measure is None:  # goalie only, the others stand in a far formation
             xy_arr = np.ascontiguousarray(pose[:, :2])
             g = _pick_goalie(xy_arr, prev_robot, prev_role, gcx)
             out = {g: self._goalie(g, xy, vel, bx, by, bvx, bvy, kicked)}
+            ball = np.array([bx, by])
             for k, i in enumerate(i for i in BLUE if i != g):
                 out[i] = RoleAssignment(i, IDLE, defend.formation_target(k, ball, f, side))
             return self._finish(out, [], {}, {})
@@ -606,10 +607,11 @@ class Defense:
             opp = [i for i in YELLOW if i != self._kicker]
             om = self._opponent_memo = (self._kicker, opp, np.array(opp, dtype=np.int64))
         opponents = om[1]
-        area, r_min, hx, hy = defend._legal_params(f, self.rules)
+        area, r_min, hx, hy = self._legal
         r_obs, half = self._frame_consts
+        # the kernels read columns 0 and 1 of each row: the (12, 3) poses go in as they are
         chosen, roles, marks, n_blockers, open_angles, order, tgt, time_arr = _frame(
-            np.ascontiguousarray(pose[:, :2]), prev_robot, prev_role, prev_mark,
+            np.ascontiguousarray(pose), prev_robot, prev_role, prev_mark,
             self._n_blockers, memo[1], stages[1][1],
             om[2], self._pass_phases, self._shot_phases,
             _MEASURE_CODES[self.measure], self.phi_max,
@@ -629,7 +631,7 @@ class Defense:
         it = chosen[1]
         if kicked:
             tgt_i = defend.interceptor_target(
-                pose[it, :2], vel[it, :2], ball, snap.ball_vel, True, f, side, self.rules,
+                pose[it, :2], vel[it, :2], snap.ball_xy, snap.ball_vel, True, f, side, self.rules,
                 self.model,
             )  # fmt: skip
         else:
