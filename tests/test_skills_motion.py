@@ -208,3 +208,29 @@ def test_ball_keep_out_wins_over_robot_avoidance(method):
     v = getattr(mc, method)(s, tgt, avoid_ball=avoid, ball_clearance=clear)
     assert free[6, 0] < -0.1  # without the keep-out it dodges toward the ball
     assert v[6, 0] >= 0.0  # with it, it does not
+
+
+def test_plan_view_matches_command_view_and_rebinds():
+    """The episode's call (a plan's arrays checked once, then passed as they are) gives
+    command_view's velocities bit for bit, frame after frame as the plan is refilled in
+    place, and also after an array of the plan is replaced (by one it must convert)."""
+    rng = np.random.default_rng(4)
+    pose = parked_pose()
+    pose[:, :2] += rng.normal(0.0, 0.3, size=(N_ROBOTS, 2))
+    vel = np.zeros((N_ROBOTS, 3))
+    vel[:, :2] = rng.normal(0.0, 0.5, size=(N_ROBOTS, 2))
+    s = Snapshot(0.0, pose, vel, np.array([0.3, -0.2, 0.0215]), np.array([0.5, 0.1, 0.0]))
+    plan = MotionPlan()
+    a, b = MotionController(), MotionController()
+    for k in range(5):
+        plan.target[:] = pose + rng.normal(0.0, 1.0, size=(N_ROBOTS, 3))
+        plan.avoid_ball[:] = rng.random(N_ROBOTS) < 0.5
+        plan.ball_clearance[:] = np.where(rng.random(N_ROBOTS) < 0.5, 0.7, np.nan)
+        plan.keep_out_defense[:] = rng.integers(0, 4, N_ROBOTS)
+        plan.max_speed[:] = np.where(rng.random(N_ROBOTS) < 0.3, 1.0, np.nan)
+        plan.arrive_speed[:] = rng.random(N_ROBOTS) < 0.2
+        if k == 3:
+            plan.max_yaw_rate = [2.0] * N_ROBOTS  # replaced: converted on every call
+        want = a.command_view(s, plan.target, **plan.kwargs()).copy()
+        got = b.command_plan_view(s, plan)
+        assert np.array_equal(got, want)

@@ -166,10 +166,10 @@ def run_episode(
     t_start = snap.t
     horizon = RULES.kick_time_limit + RULES.reward_window + SETTLE_TIME
 
-    # the plan's arrays are filled in place every frame, so their keyword dict is built once
+    # the plan's arrays are filled in place every frame (the motion controller checks
+    # them once, see MotionController.command_plan_view)
     m_target, m_avoid, m_clear = mplan.target, mplan.avoid_ball, mplan.ball_clearance
     m_keep, m_arrive = mplan.keep_out_defense, mplan.arrive_speed
-    m_kwargs = mplan.kwargs()
     noisy = vision_noise != 0
     while True:
         if record:
@@ -218,7 +218,7 @@ def run_episode(
             if labels != last_roles:
                 last_roles = labels
             roles.append(last_roles)
-        vel = motion.command_view(view, m_target, **m_kwargs)
+        vel = motion.command_plan_view(view, mplan)
         write_commands(cmd, view, vel)
         snap = sim.step(cmd)
         events += monitor.update(snap, goalie=goalie, attack_active=attack.active)

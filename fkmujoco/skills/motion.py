@@ -347,6 +347,7 @@ class MotionController:
             "keep_out_defense": np.zeros(n, dtype=np.int64),
             "arrive_speed": np.zeros(n),
         }
+        self._bound: tuple | None = None  # a MotionPlan's arrays, see command_plan_view
 
     def reset(self) -> None:
         self._last[:] = 0.0
@@ -357,6 +358,67 @@ class MotionController:
 
     def command_plan(self, snapshot: Snapshot, plan: MotionPlan) -> np.ndarray:
         return self.command(snapshot, plan.target, **plan.kwargs())
+
+    def command_plan_view(self, snapshot: Snapshot, plan: MotionPlan) -> np.ndarray:
+        """:meth:`command_view` for a :class:`MotionPlan`: the episode's per-frame call.
+
+        A plan is filled in place frame after frame, so its arrays are checked (dtype,
+        shape, layout) once and then handed to the kernel as they are while they are
+        still the same objects: the six option conversions of :meth:`command_view`
+        were a third of its Python cost. A plan whose arrays would need converting
+        goes through :meth:`command_view`."""
+        b = self._bound
+        if (
+            b is None
+            or b[0] is not plan.target
+            or b[1] is not plan.avoid_ball
+            or b[2] is not plan.ball_clearance
+            or b[3] is not plan.keep_out_defense
+            or b[4] is not plan.max_speed
+            or b[5] is not plan.arrive_speed
+            or b[6] is not plan.max_yaw_rate
+        ):
+            b = self._bound = self._bind(plan)
+            if b is None:
+                return self.command_view(snapshot, plan.target, **plan.kwargs())
+        _k.motion_command(
+            _floats(snapshot.robot_pose),
+            _floats(snapshot.robot_vel),
+            _floats(snapshot.ball_pos),
+            _floats(snapshot.ball_vel),
+            b[0], b[1], b[2], b[3], b[4], b[5], b[6],
+            self._kernel_limits,
+            self._brake,
+            self._accel_table,
+            _TEAM_SIDE,
+            self._kernel_share,
+            self._params,
+            self._last,
+        )  # fmt: skip
+        return self._last
+
+    def _bind(self, plan: MotionPlan) -> tuple | None:
+        """The plan's arrays if the kernel takes every one as it is, else None."""
+        target = plan.target
+        if not (
+            target.__class__ is np.ndarray
+            and target.dtype == np.float64
+            and target.shape == (N_ROBOTS, 3)
+            and target.flags.c_contiguous
+        ):
+            return None
+        d = self._defaults
+        options = (
+            (plan.avoid_ball, np.bool_, d["avoid_ball"]),
+            (plan.ball_clearance, np.float64, d["nan"]),
+            (plan.keep_out_defense, np.int64, d["keep_out_defense"]),
+            (plan.max_speed, np.float64, d["nan"]),
+            (plan.arrive_speed, np.float64, d["arrive_speed"]),
+            (plan.max_yaw_rate, np.float64, d["nan"]),
+        )
+        if any(a is None or _option(a, t, default) is not a for a, t, default in options):
+            return None
+        return (target, *(a for a, _, _ in options))
 
     def command(self, snapshot: Snapshot, target_pose: np.ndarray, **options) -> np.ndarray:
         """:meth:`command_view`, copied: the caller may keep the result."""
