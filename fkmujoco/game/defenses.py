@@ -383,16 +383,17 @@ def _frame(
     r: float,
     gx: float,
     half: float,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+) -> tuple[np.ndarray, np.ndarray, int, int]:
     """Who does what this frame, and the marking, in one compiled call.
 
-    ``xy`` are the 12 robot positions; blue robots are 6..11. Returns (robots in
-    role order: goalie, interceptor, blockers, markers, then those left; their
-    role codes; their marked opponents or -1; how many blockers; the opponents'
-    open angles; their ranking (positions in ``opponents``); the markers'
-    targets; the opponents' threat times, from the ball-model phases ``tp`` of the
-    pass and ``ts`` of the shot). Each compiled call costs ~2 us of dispatch, more than the work in
-    it, hence one call.
+    ``xy`` are the 12 robot positions (columns 0 and 1); blue robots are 6..11.
+    Returns (ints, floats, how many blockers, how many marked opponents k): ints
+    are the robots in role order (goalie, interceptor, blockers, markers, then those
+    left), their role codes and their marked opponents or -1 (6 each), then the
+    opponents' ranking (positions in ``opponents``); floats are the opponents' open
+    angles, their threat times (from the ball-model phases ``tp`` of the pass and
+    ``ts`` of the shot), then the k markers' targets (k x 3, row by row). Each
+    compiled call costs ~2 us of dispatch, more than the work in it, hence one call.
     """
     n_blue = xy.shape[0] - 6
     times = _threat_times(xy, opponents, bx, by, gx, tp, ts)
@@ -470,7 +471,18 @@ def _frame(
         if not used:
             chosen[n_chosen + k + left] = markers[i]
             left += 1
-    return chosen, roles, marks, n_blockers, angles, order, tgt, times
+    # two arrays out instead of seven: boxing each returned array costs a Python call
+    n_opp = opponents.shape[0]
+    ints = np.empty(3 * n_blue + n_opp, dtype=np.int64)
+    ints[:n_blue] = chosen
+    ints[n_blue : 2 * n_blue] = roles
+    ints[2 * n_blue : 3 * n_blue] = marks
+    ints[3 * n_blue :] = order
+    floats = np.empty(2 * n_opp + 3 * k)
+    floats[:n_opp] = angles
+    floats[n_opp : 2 * n_opp] = times
+    floats[2 * n_opp :] = tgt.ravel()
+    return ints, floats, n_blockers, k
 
 
 class Defense:
@@ -610,7 +622,7 @@ class Defense:
         area, r_min, hx, hy = self._legal
         r_obs, half = self._frame_consts
         # the kernels read columns 0 and 1 of each row: the (12, 3) poses go in as they are
-        chosen, roles, marks, n_blockers, open_angles, order, tgt, time_arr = _frame(
+        ints, floats, n_blockers, n_marked = _frame(
             np.ascontiguousarray(pose), prev_robot, prev_role, prev_mark,
             self._n_blockers, memo[1], stages[1][1],
             om[2], self._pass_phases, self._shot_phases,
@@ -618,9 +630,11 @@ class Defense:
             bx, by, bool(kicked), area, r_min, hx, hy,
             r_obs, gcx, half,
         )  # fmt: skip
-        self._prev = (chosen, roles, marks)
-        times = dict(zip(opponents, time_arr.tolist(), strict=True))
-        chosen = chosen.tolist()
+        n_opp = len(opponents)
+        nb = len(BLUE)
+        self._prev = (ints[:nb], ints[nb : 2 * nb], ints[2 * nb : 3 * nb])  # robots, roles, marks
+        times = dict(zip(opponents, floats[n_opp : 2 * n_opp].tolist(), strict=True))
+        chosen = ints[:nb].tolist()
         out: dict[int, RoleAssignment] = {}
 
         # 1. goalie
@@ -648,9 +662,9 @@ class Defense:
         self._n_blockers = max(n_blockers, 1)
 
         # 4. markers
-        angles = dict(zip(opponents, open_angles.tolist(), strict=True))
-        ranking = [opponents[j] for j in order.tolist()]
-        n_marked = len(tgt)
+        angles = dict(zip(opponents, floats[:n_opp].tolist(), strict=True))
+        ranking = [opponents[j] for j in ints[3 * nb :].tolist()]
+        tgt = floats[2 * n_opp :].reshape(n_marked, 3)
         for j in range(n_marked):
             m = chosen[2 + n_blockers + j]
             out[m] = RoleAssignment(m, MARKER, tgt[j], threat_rank=j + 1, marked=ranking[j])
