@@ -137,6 +137,14 @@ def _too_close(
     return False
 
 
+@njit(cache=True)
+def _hypot(x: float, y: float) -> float:
+    """``float(np.hypot(x, y))`` on two floats: the same libm hypot (compiled
+    ``math.hypot`` is libm's; Python's own ``math.hypot`` rounds differently in ~0.1 %
+    of cases), for a fifth of ``np.hypot``'s cost on scalars."""
+    return math.hypot(x, y)
+
+
 @dataclass
 class Violation:
     t: float
@@ -272,31 +280,31 @@ class RuleMonitor:
         if self.done:
             return self._new
         t = float(snap.t)
-        ball = np.asarray(snap.ball_pos, dtype=float)
-        bxy = ball[:2]
+        # the ball and the contacts as Python floats and bools, read once: every test
+        # below is the one numpy evaluated on them, element by element
+        ball = np.asarray(snap.ball_pos, dtype=float).tolist()
+        bx, by = ball[0], ball[1]
         if self.t0 is None:
-            self.t0, self.spot = t, bxy.copy()
-            self._spot_xy = (float(self.spot[0]), float(self.spot[1]))
+            self.t0, self.spot = t, np.array([bx, by])
+            self._spot_xy = (bx, by)
         assert self.spot is not None
         pose = np.asarray(snap.robot_pose, dtype=float)
-        contact = np.asarray(snap.ball_contact, dtype=bool)
+        touch = np.asarray(snap.ball_contact, dtype=bool).tolist()
         if goalie is None:
             gc = goal_center(self.field, 1)
             goalie = min(BLUE, key=lambda i: float(np.hypot(*(pose[i, :2] - gc))))
         self._goalie = goalie
-        # np.hypot on floats, not math.hypot: the same libm hypot as before (Python's
-        # own math.hypot rounds differently in ~0.1 % of cases)
         sx, sy = self._spot_xy
-        travel = float(np.hypot(float(bxy[0]) - sx, float(bxy[1]) - sy))
+        travel = _hypot(bx - sx, by - sy)
         if travel > self._max_travel:
             self._max_travel = travel
 
         if not self.kicked:
-            kicked_now = self._detect_kick(snap, pose, contact, bxy)
+            kicked_now = self._detect_kick(snap, pose, touch, bx, by)
             if not kicked_now:
                 # the distance rule holds until the kick: in the frame the ball leaves,
                 # it may already have rolled toward a defender that has not moved
-                self._check_defender_distance(t, pose, bxy)
+                self._check_defender_distance(t, pose, bx, by)
             if kicked_now:
                 self.kicked, self.kick_time = True, t
                 self._event(t, "kick", f"ball kicked by yellow robot {self.kicker}", self.kicker)
@@ -310,10 +318,10 @@ class RuleMonitor:
             else:
                 return self._new
 
-        self._track_touches(t, snap, pose, contact)
+        self._track_touches(t, snap, pose, touch, bx, by)
         if self.done:
             return self._new
-        self._check_ball_position(t, ball)
+        self._check_ball_position(t, bx, by, ball[2] if len(ball) > 2 else BALL.radius)
         if self.done:
             return self._new
         assert self.kick_time is not None
@@ -324,15 +332,14 @@ class RuleMonitor:
         return self._new
 
     # ------------------------------------------------------------------
-    def _check_defender_distance(self, t: float, pose: np.ndarray, bxy: np.ndarray) -> None:
+    def _check_defender_distance(self, t: float, pose: np.ndarray, bx: float, by: float) -> None:
         limit = self.rules.defender_ball_distance
         # one compiled test first (the same subtractions and libm hypot): almost every
         # frame nobody is too close, and then numpy's calls are not needed
-        bx, by = float(bxy[0]), float(bxy[1])
         if not _too_close(pose, bx, by, ROBOTS_PER_TEAM, N_ROBOTS, ROBOT.radius, limit):
             return
         blue = pose[ROBOTS_PER_TEAM:N_ROBOTS]
-        dist = np.hypot(blue[:, 0] - bxy[0], blue[:, 1] - bxy[1]) - ROBOT.radius
+        dist = np.hypot(blue[:, 0] - bx, blue[:, 1] - by) - ROBOT.radius
         for i in BLUE:
             d = float(dist[i - ROBOTS_PER_TEAM])
             if d < limit:
@@ -350,21 +357,24 @@ class RuleMonitor:
                     v.distance = d
 
     def _detect_kick(
-        self, snap: Snapshot, pose: np.ndarray, contact: np.ndarray, bxy: np.ndarray
+        self, snap: Snapshot, pose: np.ndarray, touch: list[bool], bx: float, by: float
     ) -> bool:
-        bv = snap.ball_vel
-        speed = float(np.hypot(float(bv[0]), float(bv[1])))
-        touching = [i for i in YELLOW if contact[i]] if contact.any() else []
-        if self.kicker is not None:
-            by_kicker = bool(contact[self.kicker]) and speed > KICK_MOVING_SPEED
-        else:
-            by_kicker = bool(touching) and speed > KICK_MOVING_SPEED
+        """Whether the ball is kicked this frame (``touch``: each robot's contact)."""
+        k = self.kicker
+        # the ball's speed only matters when the kicker (or, unknown, any yellow) touches it
+        touched = touch[k] if k is not None else True in touch[:ROBOTS_PER_TEAM]
+        by_kicker = False
+        if touched:
+            bv = snap.ball_vel
+            by_kicker = _hypot(float(bv[0]), float(bv[1])) > KICK_MOVING_SPEED
         if not (self._max_travel >= self.rules.kicked_distance - 1e-9 or by_kicker):
             return False
-        if self.kicker is None:
+        if k is None:
+            touching = [i for i in YELLOW if touch[i]]
             if touching:
                 self.kicker = touching[0]
             else:
+                bxy = np.array([bx, by])
                 self.kicker = min(YELLOW, key=lambda i: float(np.hypot(*(pose[i, :2] - bxy))))
         return True
 
@@ -386,11 +396,13 @@ class RuleMonitor:
             self._decide(t, "violation", bad[0].text, bad[0].robot)
 
     def _track_touches(
-        self, t: float, snap: Snapshot, pose: np.ndarray, contact: np.ndarray
+        self, t: float, snap: Snapshot, pose: np.ndarray, touch: list[bool], bx: float, by: float
     ) -> None:
+        """Touches after the kick: double touch, last toucher, possession, dead ball.
+        ``touch`` holds each robot's contact as Python bools (cheaper to test one by one
+        than numpy's), (``bx``, ``by``) the ball."""
         k = self.kicker
         assert k is not None
-        touch = contact.tolist()  # Python bools: cheaper to test one by one than numpy's
         any_contact = True in touch
         if not touch[k]:
             self._kicker_released = True
@@ -421,37 +433,43 @@ class RuleMonitor:
             self._event(t, "touch", f"yellow robot {k} touches the ball", k)
             self._last_toucher, self._last_toucher_goalie = k, False
         # defender possession
-        bv = np.asarray(snap.ball_vel, dtype=float)[:2]
-        bxy = np.asarray(snap.ball_pos, dtype=float)[:2]
-        vel = np.asarray(snap.robot_vel, dtype=float)
-        contested = True in touch[:ROBOTS_PER_TEAM]
-        # the six defenders' "ball at the body and slow" tests in one compiled call (the
-        # same subtractions and libm hypot as numpy's), the state machine robot by robot
-        near_slow = _near_and_slow(
-            pose, vel, float(bxy[0]), float(bxy[1]), float(bv[0]), float(bv[1]),
-            ROBOTS_PER_TEAM, N_ROBOTS, CONTROL_DISTANCE, CONTROL_REL_SPEED,
-        )  # fmt: skip
+        bv = np.asarray(snap.ball_vel, dtype=float).tolist()
+        bvx, bvy = bv[0], bv[1]
         hold = self._hold
-        for i in BLUE:
-            held = (touch[i] or (near_slow >> (i - ROBOTS_PER_TEAM)) & 1 == 1) and not contested
-            hold[i] = hold[i] + 1 if held else 0
-            if hold[i] >= POSSESSION_FRAMES and not self._attack_active:
-                outcome = "saved" if i == self._goalie else "intercepted"
-                who = "goalie" if outcome == "saved" else "defender"
-                self._decide(t, outcome, f"blue {who} (robot {i}) has the ball", i, by_rule=False)
-                return
-        # dead ball: the attack is over and the ball lies still, untouched
-        still = float(np.hypot(bv[0], bv[1])) < DEAD_BALL_SPEED and not any_contact
-        self._still = self._still + 1 if still and not self._attack_active else 0
+        if True in touch[:ROBOTS_PER_TEAM]:
+            # contested: an attacker touches the ball, so no defender holds it (and their
+            # "ball at the body and slow" tests are not needed)
+            for i in BLUE:
+                hold[i] = 0
+        else:
+            # the six defenders' "ball at the body and slow" tests in one compiled call
+            # (the same subtractions and libm hypot as numpy's), the state machine robot
+            # by robot
+            vel = np.asarray(snap.robot_vel, dtype=float)
+            near_slow = _near_and_slow(
+                pose, vel, bx, by, bvx, bvy,
+                ROBOTS_PER_TEAM, N_ROBOTS, CONTROL_DISTANCE, CONTROL_REL_SPEED,
+            )  # fmt: skip
+            for i in BLUE:
+                held = touch[i] or (near_slow >> (i - ROBOTS_PER_TEAM)) & 1 == 1
+                hold[i] = hold[i] + 1 if held else 0
+                if hold[i] >= POSSESSION_FRAMES and not self._attack_active:
+                    outcome = "saved" if i == self._goalie else "intercepted"
+                    who = "goalie" if outcome == "saved" else "defender"
+                    reason = f"blue {who} (robot {i}) has the ball"
+                    self._decide(t, outcome, reason, i, by_rule=False)
+                    return
+        # dead ball: the attack is over and the ball lies still, untouched (its speed
+        # is not needed while the attack plays on or something touches the ball)
+        still = not self._attack_active and not any_contact and _hypot(bvx, bvy) < DEAD_BALL_SPEED
+        self._still = self._still + 1 if still else 0
         if self._still >= DEAD_BALL_FRAMES:
             outcome = self._last_touch_outcome("timeout")
             reason = "the ball lies still and the attack is over"
             self._decide(t, outcome, reason, self._last_toucher, by_rule=False)
 
-    def _check_ball_position(self, t: float, ball: np.ndarray) -> None:
+    def _check_ball_position(self, t: float, x: float, y: float, z: float) -> None:
         f, r = self.field, BALL.radius
-        x, y = float(ball[0]), float(ball[1])
-        z = float(ball[2]) if len(ball) > 2 else r
         past_goal_line = abs(x) > f.half_length + r
         in_mouth = abs(y) < f.goal_width / 2 and z < f.goal_height
         if past_goal_line and in_mouth:
