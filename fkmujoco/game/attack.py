@@ -29,11 +29,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
 from fkmujoco.constants import CONTROL_HZ, FIELD_2015, ROBOT, RULES, FieldGeometry
 from fkmujoco.game.plans import ConcretePlan
 from fkmujoco.game.receiver_choice import PassChoice, choose_receiver
-from fkmujoco.geometry import distance_to_defense_area, goal_center
+from fkmujoco.geometry import _defense_area_distance, defense_area_params, goal_center
 from fkmujoco.skills.ball_handling import (
     APPROACH_CLEARANCE,
     APPROACH_GAP,
@@ -43,6 +44,7 @@ from fkmujoco.skills.ball_handling import (
     Redirect,
     Shoot,
     SkillOrder,
+    libm_hypot,
 )
 from fkmujoco.skills.motion import KEEP_OUT_OPPONENT, MotionPlan
 from fkmujoco.state import Commands, Event, Snapshot
@@ -53,7 +55,12 @@ _RECEIVER_ROWS = slice(RECEIVERS[0], RECEIVERS[-1] + 1)
 """RECEIVERS as a slice of the pose array (a view, where a list index would copy)."""
 assert tuple(range(12)[_RECEIVER_ROWS]) == RECEIVERS
 GOALIE = 5
+_FIELD_ROWS = slice(KICKER, RECEIVERS[-1] + 1)
+"""The kicker and the receivers as a slice of the pose array (one row copy, not five)."""
+assert tuple(range(12)[_FIELD_ROWS]) == (KICKER, *RECEIVERS)
 OWN_GOAL_POSE = (-4.25, 0.0, 0.0)
+_OWN_GOAL_ROW = np.array(OWN_GOAL_POSE)
+"""OWN_GOAL_POSE as an array: a row written from an array skips the tuple's conversion."""
 
 DECIDE_HZ = 4
 """Pass choice re-evaluated 4 times a second while waiting (a choice costs a few ms;
@@ -89,24 +96,54 @@ KICK_LOOKAHEAD = 0.1
 extrapolated this far at the robots' current velocity."""
 
 
+@njit(cache=True)
+def _clear_of_area(
+    pose: np.ndarray,
+    vel: np.ndarray,
+    n: int,
+    need: float,
+    lookahead: float,
+    half_length: float,
+    circles: bool,
+    radius: float,
+    stretch: float,
+    width: float,
+    depth: float,
+) -> bool:
+    """:func:`attackers_clear_of_area` for robots ``0 <= r < n`` in one compiled call, where
+    the Python loop made twelve: the same distance function, and ``q`` is the 2-vector
+    ``p + v * lookahead`` element by element (a product, then a sum: no fused multiply-add
+    without fastmath)."""
+    for r in range(n):
+        px, py = pose[r, 0], pose[r, 1]
+        # min(d(p), d(q)) < need, asking for d(q) only when d(p) does not decide it
+        d = _defense_area_distance(px, py, 1, half_length, circles, radius, stretch, width, depth)
+        if d < need:
+            return False
+        qx = px + vel[r, 0] * lookahead
+        qy = py + vel[r, 1] * lookahead
+        d = _defense_area_distance(qx, qy, 1, half_length, circles, radius, stretch, width, depth)
+        if d < need:
+            return False
+    return True
+
+
 def attackers_clear_of_area(snap: Snapshot, field: FieldGeometry = FIELD_2015) -> bool:
     """Whether every yellow robot keeps the rule's distance from the opponent defense area,
     with KICK_AREA_SLACK, now and KICK_LOOKAHEAD ahead (the kick may fire)."""
     need = RULES.attacker_defense_area_margin + ROBOT.radius + KICK_AREA_SLACK
-    for r in range(6):
-        p = snap.robot_pose[r, :2]
-        # min(d(p), d(q)) < need, asking for d(q) only when d(p) does not decide it
-        if distance_to_defense_area(p, field, 1) < need:
-            return False
-        q = p + snap.robot_vel[r, :2] * KICK_LOOKAHEAD
-        if distance_to_defense_area(q, field, 1) < need:
-            return False
-    return True
+    pose = np.asarray(snap.robot_pose, dtype=float)
+    vel = np.asarray(snap.robot_vel, dtype=float)
+    return _clear_of_area(pose, vel, 6, need, KICK_LOOKAHEAD, *defense_area_params(field))
 
 
 _HOLD_KICKER = SkillOrder(target=np.full(3, np.nan), avoid_ball=True)
 """The kicker's order once it has passed: stay where it is, clear of the ball (the
 options of this one order, written with each frame's pose as the target)."""
+
+
+_NO_CHOICE = object()
+"""FreeKickAttack's hover cache before the first pass choice (None is a choice: no pass)."""
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
@@ -140,6 +177,13 @@ class FreeKickAttack:
         self._events: list[Event] = []
         self._gave_up = False
         self._kicker_start: np.ndarray | None = None  # initial_pose()[KICKER], computed once
+        # the plan's points as Python floats, for the receivers' rows every frame
+        self._setups_xy: list[list[float]] = plan.setups.tolist()
+        self._targets_xy: list[list[float]] = plan.targets.tolist()
+        # the kicker's hover pose only changes with the pass choice: computed once per choice
+        self._hover_for: object = _NO_CHOICE
+        self._hover_row = np.zeros(3)
+        self._hover_xyyaw = (0.0, 0.0, 0.0)
 
     @property
     def active(self) -> bool:
@@ -184,7 +228,7 @@ class FreeKickAttack:
         t = snap.t
         plan.keep_out_defense[:6] = KEEP_OUT_OPPONENT
         plan.avoid_ball[:6] = True
-        plan.target[GOALIE] = OWN_GOAL_POSE
+        plan.target[GOALIE] = _OWN_GOAL_ROW
         if self.phase == "setup":
             self._setup(snap, plan)
             if t >= self.settle_time:
@@ -193,8 +237,7 @@ class FreeKickAttack:
         elif self.phase == "run":
             self._run(snap, plan, cmd)
         elif self._gave_up:  # stand where they are, clear of the ball
-            for r in (KICKER, *RECEIVERS):
-                plan.target[r] = snap.robot_pose[r]
+            plan.target[_FIELD_ROWS] = snap.robot_pose[_FIELD_ROWS]
         else:
             self._play(snap, plan, cmd)
         return self._events
@@ -203,18 +246,22 @@ class FreeKickAttack:
         self._events.append(Event(t, kind, text, robot))
 
     def _face_targets(
-        self, snap: Snapshot, plan: MotionPlan, points: np.ndarray, skip: int | None = None
+        self, snap: Snapshot, plan: MotionPlan, points: list[list[float]], skip: int | None = None
     ) -> None:
-        """Receivers (but ``skip``) to ``points``, facing the ball: the heading
-        from each point to the ball, on floats without a numpy call per receiver."""
-        bx, by = float(snap.ball_pos[0]), float(snap.ball_pos[1])
+        """Receivers (but ``skip``) to ``points`` (the plan's, as floats), facing the ball:
+        the heading from each point to the ball, on floats without a numpy call per
+        receiver (and each row written element by element, cheaper than from a tuple)."""
+        b = snap.ball_pos.tolist()
+        bx, by = b[0], b[1]
         target = plan.target
-        for (x, y), r in zip(points.tolist(), RECEIVERS, strict=True):
+        for (x, y), r in zip(points, RECEIVERS, strict=True):
             if r != skip:
-                target[r] = (x, y, math.atan2(by - y, bx - x))
+                target[r, 0] = x
+                target[r, 1] = y
+                target[r, 2] = math.atan2(by - y, bx - x)
 
     def _setup(self, snap: Snapshot, plan: MotionPlan) -> None:
-        self._face_targets(snap, plan, self.plan.setups)
+        self._face_targets(snap, plan, self._setups_xy)
         if self._kicker_start is None:
             self._kicker_start = self.initial_pose()[KICKER]
         plan.target[KICKER] = self._kicker_start
@@ -222,29 +269,37 @@ class FreeKickAttack:
 
     def _run(self, snap: Snapshot, plan: MotionPlan, cmd: Commands) -> None:
         t = snap.t
-        self._face_targets(snap, plan, self.plan.targets)
+        self._face_targets(snap, plan, self._targets_xy)
         if self.choice is None or self._frame % (CONTROL_HZ // DECIDE_HZ) == 0:
             self.choice = self._choose(snap)
-        aim = self.choice.point if self.choice is not None else goal_center(self.field)
-        hover = self._hover(aim)
-        plan.target[KICKER] = hover
+        if self.choice is not self._hover_for:
+            aim = self.choice.point if self.choice is not None else goal_center(self.field)
+            self._hover_row = self._hover(aim)
+            self._hover_xyyaw = tuple(self._hover_row.tolist())
+            self._hover_for = self.choice
+        plan.target[KICKER] = self._hover_row
         plan.ball_clearance[KICKER] = APPROACH_CLEARANCE
         kx, ky, kyaw = snap.robot_pose[KICKER].tolist()
-        hx, hy, hyaw = hover.tolist()
+        hx, hy, hyaw = self._hover_xyyaw
         in_place = (
-            float(np.hypot(kx - hx, ky - hy)) < HOVER_TOLERANCE[0]
+            libm_hypot(kx - hx, ky - hy) < HOVER_TOLERANCE[0]
             and abs((kyaw - hyaw + math.pi) % (2 * math.pi) - math.pi) < HOVER_TOLERANCE[1]
         )
-        pose, targets = snap.robot_pose, self.plan.targets
-        rows = pose[_RECEIVER_ROWS]
-        gaps = np.hypot(rows[:, 0] - targets[:, 0], rows[:, 1] - targets[:, 1])
-        arrived = bool((gaps < ARRIVED).all())
         assert self._run_start is not None
         running = t - self._run_start
-        ready = in_place and (arrived or running > MAX_RUN)
+        # whether the receivers have arrived is only asked when it decides
+        ready = in_place and (running > MAX_RUN or self._receivers_arrived(snap))
         if self.choice is not None and (ready or running > MAX_RUN + HOVER_WAIT_MAX):
             self._commit(snap)
             self._play(snap, plan, cmd)
+
+    def _receivers_arrived(self, snap: Snapshot) -> bool:
+        """Every receiver within ARRIVED of its target (libm hypot, as np.hypot's)."""
+        rows = snap.robot_pose[_RECEIVER_ROWS].tolist()
+        return all(
+            libm_hypot(p[0] - x, p[1] - y) < ARRIVED
+            for p, (x, y) in zip(rows, self._targets_xy, strict=True)
+        )
 
     def _choose(self, snap: Snapshot) -> PassChoice | None:
         """The best pass now, sticking with the receiver lined up for (CHOICE_MARGIN)."""
@@ -288,7 +343,7 @@ class FreeKickAttack:
         assert self.committed is not None and self.kick is not None and self.receive is not None
         t = snap.t
         rec = self.committed.robot
-        self._face_targets(snap, plan, self.plan.targets, skip=rec)
+        self._face_targets(snap, plan, self._targets_xy, skip=rec)
         # kicker
         if not self.kick.done:
             self.kick.hold_fire = not attackers_clear_of_area(snap, self.field)

@@ -19,6 +19,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from fkmujoco.constants import BALL, FIELD_2015, ROBOT, RULES, FieldGeometry
 from fkmujoco.geometry import goal_center, open_goal_intervals
@@ -164,6 +165,14 @@ class SkillOrder:
 def pass_speed(distance: float, model: BallModel = DEFAULT_BALL_MODEL) -> float:
     """Kick speed that brings a pass over ``distance`` at PASS_ARRIVE_SPEED (capped 8 m/s)."""
     return model.kick_speed_for(distance, PASS_ARRIVE_SPEED, MAX_KICK)
+
+
+@njit(cache=True)
+def libm_hypot(x: float, y: float) -> float:
+    """``float(np.hypot(x, y))`` on two floats for a fifth of its cost: compiled
+    ``math.hypot`` is libm's hypot, as numpy's (Python's own ``math.hypot`` rounds
+    differently in ~0.1 % of cases, which episodes replayed bit for bit would show)."""
+    return math.hypot(x, y)
 
 
 def _wrap(a: float) -> float:
