@@ -202,7 +202,7 @@ def _ball_speed_rel(snapshot: Snapshot, robot: int) -> float:
     # the same subtractions and libm hypot as on the 2-vectors, on floats (Python's
     # math.hypot would round differently now and then)
     bv, rv = snapshot.ball_vel, snapshot.robot_vel
-    return float(np.hypot(float(bv[0]) - float(rv[robot, 0]), float(bv[1]) - float(rv[robot, 1])))
+    return libm_hypot(float(bv[0]) - float(rv[robot, 0]), float(bv[1]) - float(rv[robot, 1]))
 
 
 def _in_mouth(fwd: float, side: float, z: float) -> bool:
@@ -265,27 +265,29 @@ class KickAt:
 
     def update(self, snapshot: Snapshot) -> SkillOrder:
         i = self.robot
+        t = snapshot.t
         if self._t0 is None:
-            self._t0 = snapshot.t
+            self._t0 = t
         if self.done:
             return _hold_order(snapshot, i)
         bvx, bvy, bvz = snapshot.ball_vel.tolist()
-        ball_speed = float(np.hypot(bvx, bvy))
-        if self._ordered and ball_speed > KICKED_FRACTION * self.speed:
-            self.status, self.kick_time = "kicked", snapshot.t
+        # the ball's speed only matters once the kick is ordered
+        if self._ordered and libm_hypot(bvx, bvy) > KICKED_FRACTION * self.speed:
+            self.status, self.kick_time = "kicked", t
             return _hold_order(snapshot, i)
-        if snapshot.t - self._t0 > SKILL_TIMEOUT:
+        if t - self._t0 > SKILL_TIMEOUT:
             self.status = "failed"
             return _hold_order(snapshot, i)
         # scalars as Python floats: every expression below is the one the 2-vector
         # code evaluated element by element (dot products stay numpy's, which rounds
-        # them its own way)
-        ball = snapshot.ball_pos[:2]
+        # them its own way: a fused multiply-add in OpenBLAS's kernel)
         bx, by, bz = snapshot.ball_pos.tolist()
         px, py, pyaw = snapshot.robot_pose[i].tolist()
         aim = self.aim_point(snapshot)
-        u = _unit(aim - ball)
-        ux, uy = u.tolist()
+        # u = _unit(aim - ball)
+        vx, vy = float(aim[0]) - bx, float(aim[1]) - by
+        n = libm_hypot(vx, vy)
+        ux, uy = (vx / n, vy / n) if n > 1e-9 else (1.0, 0.0)
         aim_yaw = math.atan2(uy, ux)
         err = _wrap(aim_yaw - pyaw)
         self._ordered = False
@@ -307,15 +309,15 @@ class KickAt:
             self._ordered = aligned
             k = HOLD_DISTANCE - PRESS
             return SkillOrder(
-                target=np.array([bx - math.cos(pyaw) * k, by - math.sin(pyaw) * k, aim_yaw]),
+                target=np.array([bx - c * k, by - s * k, aim_yaw]),
                 max_speed=DRIBBLE_IN_SPEED,
                 max_yaw_rate=DRIBBLE_TURN_RATE,
                 dribble=True,
                 kick_speed=self.speed if aligned else 0.0,
             )
-        # where is the robot relative to the ball and the aim line?
-        rel = snapshot.robot_pose[i, :2] - ball
-        along = -float(rel @ u)  # > 0: robot behind the ball
+        # where is the robot relative to the ball and the aim line? (numpy's dot on
+        # the 2-vectors robot - ball and u)
+        along = -float(np.array([px - bx, py - by]) @ np.array([ux, uy]))  # > 0: behind
         rx, ry = px - bx, py - by
         side = float(rx * -uy + ry * ux)
         near = along < HOLD_DISTANCE + APPROACH_GAP + 0.05
@@ -327,7 +329,7 @@ class KickAt:
             refx, refy = bx, by
             if self.anchor is not None:
                 ax, ay = self.anchor.tolist()
-                if float(np.hypot(bx - ax, by - ay)) < ANCHOR_RANGE:
+                if libm_hypot(bx - ax, by - ay) < ANCHOR_RANGE:
                     refx, refy = ax, ay
             k = HOLD_DISTANCE - DRIBBLE_IN_OVERLAP
             gap = max(fwd - HOLD_DISTANCE - CONTACT_LAG_GAP, 0.0)
@@ -367,23 +369,33 @@ class Shoot(KickAt):
         self.opponents = np.asarray(list(opponents), dtype=int)
         self.field = field
         self._angle = 0.0
+        n, first = len(self.opponents), int(self.opponents[0]) if len(self.opponents) else 0
+        self._rows: slice | np.ndarray = (
+            slice(first, first + n)
+            if n and np.array_equal(self.opponents, np.arange(first, first + n))
+            else self.opponents
+        )
+        """``opponents`` as a slice of the pose array when they are consecutive (the blue
+        team): a slice and a copy cost a fifth of the fancy index's gather."""
 
     def aim_point(self, snapshot: Snapshot) -> np.ndarray:
-        ball = snapshot.ball_pos[:2]
-        obs = snapshot.robot_pose[self.opponents, :2]
-        iv = open_goal_intervals(ball, obs, ROBOT.radius, self.field, 1, BALL.radius)
+        b = snapshot.ball_pos.tolist()
+        bx, by = b[0], b[1]
+        obs = np.ascontiguousarray(snapshot.robot_pose[self._rows, :2])
+        iv = open_goal_intervals((bx, by), obs, ROBOT.radius, self.field, 1, BALL.radius)
         gx = self.field.half_length
         if iv:
             lo, hi = iv[0]
             # keep the interval aimed at so far while it stays nearly as wide as
             # the widest: two equal gaps beside a centred goalie would otherwise
             # swap every frame and the shooter would turn back and forth
-            held = [ab for ab in iv if ab[0] <= self.aim[1] <= ab[1]]
+            ay = float(self.aim[1])
+            held = [ab for ab in iv if ab[0] <= ay <= ab[1]]
             if held and held[0][1] - held[0][0] >= SHOT_KEEP_FRACTION * (hi - lo):
                 lo, hi = held[0]
             self.aim = np.array([gx, 0.5 * (lo + hi)])
-            a = math.atan2(lo - ball[1], gx - ball[0])
-            b = math.atan2(hi - ball[1], gx - ball[0])
+            a = math.atan2(lo - by, gx - bx)
+            b = math.atan2(hi - by, gx - bx)
             self._angle = abs(b - a)
         else:
             self.aim = goal_center(self.field)
@@ -431,37 +443,45 @@ class Receive:
         i = self.robot
         if self._t0 is None:
             self._t0 = snapshot.t
-        pose = snapshot.robot_pose[i]
-        ball = snapshot.ball_pos[:2]
-        v = snapshot.ball_vel[:2]
-        speed = float(np.hypot(v[0], v[1]))
-        if ball_in_mouth(snapshot, i) and _ball_speed_rel(snapshot, i) < RECEIVED_SPEED:
+        # floats where the 2-vector code worked element by element; numpy's dot kept
+        px, py, pyaw = snapshot.robot_pose[i].tolist()
+        bx, by, bz = snapshot.ball_pos.tolist()
+        bv = snapshot.ball_vel.tolist()
+        vx, vy = bv[0], bv[1]
+        speed = libm_hypot(vx, vy)
+        c, s = math.cos(pyaw), math.sin(pyaw)  # ball_in_mouth()
+        dx, dy = bx - px, by - py
+        in_mouth = _in_mouth(c * dx + s * dy, -s * dx + c * dy, bz)
+        if in_mouth and _ball_speed_rel(snapshot, i) < RECEIVED_SPEED:
             self._count += 1
         else:
             self._count = 0
         if self._count >= RECEIVED_FRAMES:
             self.status = "received"
         if self.status == "received":
-            return SkillOrder(target=pose.copy(), max_speed=DRIBBLE_IN_SPEED, dribble=True)
+            return SkillOrder(
+                target=snapshot.robot_pose[i].copy(), max_speed=DRIBBLE_IN_SPEED, dribble=True
+            )
         if snapshot.t - self._t0 > SKILL_TIMEOUT:
             self.status = "failed"
             return _hold_order(snapshot, i)
-        rel = pose[:2] - ball
-        coming = speed > RECEIVE_MIN_SPEED and float(v @ rel) > 0
-        if coming:
+        # numpy's dot (robot - ball) . v only when the ball is fast enough to be coming
+        v = snapshot.ball_vel[:2]
+        if speed > RECEIVE_MIN_SPEED and float(v @ (rel := np.array([px - bx, py - by]))) > 0:
             self.status = "intercept"
-            u = v / speed
-            s = float(rel @ u)
+            ux, uy = vx / speed, vy / speed
+            s = float(rel @ np.array([ux, uy]))
             stop = self.model.stopping_distance(speed, fresh=False)
-            d = min(s, stop + HOLD_DISTANCE)
-            c = ball + u * max(d, HOLD_DISTANCE)
-            face = math.atan2(-u[1], -u[0])
-            return SkillOrder(target=np.array([c[0], c[1], face]), dribble=True)
+            d = max(min(s, stop + HOLD_DISTANCE), HOLD_DISTANCE)
+            return SkillOrder(
+                target=np.array([bx + ux * d, by + uy * d, math.atan2(-uy, -ux)]), dribble=True
+            )
         if self.status in ("intercept", "fetch"):
             # the pass stopped short, bounced off the plate or went by: drive onto it,
             # facing it, where it will be a moment from now
             self.status = "fetch"
-            ball = ball + v * FETCH_LEAD
+            pose = snapshot.robot_pose[i]
+            ball = snapshot.ball_pos[:2] + v * FETCH_LEAD
             w = _unit(ball - pose[:2])
             dist = float(np.hypot(*(ball - pose[:2])))
             c = ball - w * (HOLD_DISTANCE - DRIBBLE_IN_OVERLAP)
@@ -473,10 +493,9 @@ class Receive:
                 dribble=True,
             )
         self.status = "wait"
-        p = pose[:2] if self.wait_point is None else self.wait_point
-        w = ball - p
+        qx, qy = (px, py) if self.wait_point is None else self.wait_point.tolist()
         return SkillOrder(
-            target=np.array([p[0], p[1], math.atan2(w[1], w[0])]),
+            target=np.array([qx, qy, math.atan2(by - qy, bx - qx)]),
             avoid_ball=True,
             dribble=True,
         )
