@@ -128,6 +128,33 @@ def _clear_of_area(
     return True
 
 
+@njit(cache=True)
+def _face_ball(
+    target: np.ndarray, points: np.ndarray, first: int, skip: int, bx: float, by: float
+) -> None:
+    """Rows ``first + k`` (but ``skip``) of ``target`` to ``points[k]``, facing the ball
+    at (bx, by): one compiled call for the receivers' rows each frame (libm's atan2, as
+    Python's ``math.atan2`` on finite numbers)."""
+    for k in range(points.shape[0]):
+        r = first + k
+        if r != skip:
+            x, y = points[k, 0], points[k, 1]
+            target[r, 0] = x
+            target[r, 1] = y
+            target[r, 2] = math.atan2(by - y, bx - x)
+
+
+@njit(cache=True)
+def _all_within(pose: np.ndarray, first: int, points: np.ndarray, radius: float) -> bool:
+    """Whether every robot ``first + k`` is within ``radius`` of ``points[k]`` (centre to
+    point; libm hypot, as numpy's)."""
+    for k in range(points.shape[0]):
+        r = first + k
+        if not math.hypot(pose[r, 0] - points[k, 0], pose[r, 1] - points[k, 1]) < radius:
+            return False
+    return True
+
+
 def attackers_clear_of_area(snap: Snapshot, field: FieldGeometry = FIELD_2015) -> bool:
     """Whether every yellow robot keeps the rule's distance from the opponent defense area,
     with KICK_AREA_SLACK, now and KICK_LOOKAHEAD ahead (the kick may fire)."""
@@ -177,9 +204,10 @@ class FreeKickAttack:
         self._events: list[Event] = []
         self._gave_up = False
         self._kicker_start: np.ndarray | None = None  # initial_pose()[KICKER], computed once
-        # the plan's points as Python floats, for the receivers' rows every frame
-        self._setups_xy: list[list[float]] = plan.setups.tolist()
-        self._targets_xy: list[list[float]] = plan.targets.tolist()
+        # the plan's points as float arrays, for the compiled calls every frame
+        self._setups = np.ascontiguousarray(plan.setups, dtype=float)
+        self._targets = np.ascontiguousarray(plan.targets, dtype=float)
+        assert self._setups.shape == self._targets.shape == (len(RECEIVERS), 2)
         # the kicker's hover pose only changes with the pass choice: computed once per choice
         self._hover_for: object = _NO_CHOICE
         self._hover_row = np.zeros(3)
@@ -246,22 +274,15 @@ class FreeKickAttack:
         self._events.append(Event(t, kind, text, robot))
 
     def _face_targets(
-        self, snap: Snapshot, plan: MotionPlan, points: list[list[float]], skip: int | None = None
+        self, snap: Snapshot, plan: MotionPlan, points: np.ndarray, skip: int | None = None
     ) -> None:
-        """Receivers (but ``skip``) to ``points`` (the plan's, as floats), facing the ball:
-        the heading from each point to the ball, on floats without a numpy call per
-        receiver (and each row written element by element, cheaper than from a tuple)."""
+        """Receivers (but ``skip``) to ``points`` ((4, 2) floats), facing the ball: the
+        heading from each point to the ball, in one compiled call."""
         b = snap.ball_pos.tolist()
-        bx, by = b[0], b[1]
-        target = plan.target
-        for (x, y), r in zip(points, RECEIVERS, strict=True):
-            if r != skip:
-                target[r, 0] = x
-                target[r, 1] = y
-                target[r, 2] = math.atan2(by - y, bx - x)
+        _face_ball(plan.target, points, RECEIVERS[0], -1 if skip is None else skip, b[0], b[1])
 
     def _setup(self, snap: Snapshot, plan: MotionPlan) -> None:
-        self._face_targets(snap, plan, self._setups_xy)
+        self._face_targets(snap, plan, self._setups)
         if self._kicker_start is None:
             self._kicker_start = self.initial_pose()[KICKER]
         plan.target[KICKER] = self._kicker_start
@@ -269,7 +290,7 @@ class FreeKickAttack:
 
     def _run(self, snap: Snapshot, plan: MotionPlan, cmd: Commands) -> None:
         t = snap.t
-        self._face_targets(snap, plan, self._targets_xy)
+        self._face_targets(snap, plan, self._targets)
         if self.choice is None or self._frame % (CONTROL_HZ // DECIDE_HZ) == 0:
             self.choice = self._choose(snap)
         if self.choice is not self._hover_for:
@@ -294,12 +315,8 @@ class FreeKickAttack:
             self._play(snap, plan, cmd)
 
     def _receivers_arrived(self, snap: Snapshot) -> bool:
-        """Every receiver within ARRIVED of its target (libm hypot, as np.hypot's)."""
-        rows = snap.robot_pose[_RECEIVER_ROWS].tolist()
-        return all(
-            libm_hypot(p[0] - x, p[1] - y) < ARRIVED
-            for p, (x, y) in zip(rows, self._targets_xy, strict=True)
-        )
+        """Every receiver within ARRIVED of its target."""
+        return _all_within(snap.robot_pose, RECEIVERS[0], self._targets, ARRIVED)
 
     def _choose(self, snap: Snapshot) -> PassChoice | None:
         """The best pass now, sticking with the receiver lined up for (CHOICE_MARGIN)."""
@@ -343,7 +360,7 @@ class FreeKickAttack:
         assert self.committed is not None and self.kick is not None and self.receive is not None
         t = snap.t
         rec = self.committed.robot
-        self._face_targets(snap, plan, self._targets_xy, skip=rec)
+        self._face_targets(snap, plan, self._targets, skip=rec)
         # kicker
         if not self.kick.done:
             self.kick.hold_fire = not attackers_clear_of_area(snap, self.field)
