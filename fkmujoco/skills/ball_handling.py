@@ -22,7 +22,7 @@ import numpy as np
 from numba import njit
 
 from fkmujoco.constants import BALL, FIELD_2015, ROBOT, RULES, FieldGeometry
-from fkmujoco.geometry import goal_center, open_goal_intervals
+from fkmujoco.geometry import _free_intervals, goal_center
 from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL, BallModel
 from fkmujoco.skills.motion import MotionPlan
 from fkmujoco.state import Commands, Snapshot
@@ -351,6 +351,44 @@ class KickAt:
         )
 
 
+@njit(cache=True)
+def _shot_interval(
+    ox: float,
+    oy: float,
+    obs: np.ndarray,
+    r: float,
+    gx: float,
+    half: float,
+    held_y: float,
+    keep: float,
+) -> tuple[bool, float, float]:
+    """The goal-line interval a shot from (ox, oy) aims at: (found, its middle's y, the
+    angle it subtends). One compiled call for what :func:`~fkmujoco.geometry.
+    open_goal_intervals` (its kernel, its filter, its widest-first stable sort) and the
+    Python around it did: the widest interval, ties to the leftmost; but the widest of
+    those holding ``held_y`` (the aim so far) while it is at least ``keep`` as wide."""
+    free, m = _free_intervals(ox, oy, obs, r, gx, half, 1)
+    best = -1
+    held = -1
+    for k in range(m):
+        a, b = free[k, 0], free[k, 1]
+        w = b - a
+        if not w > 1e-6:
+            continue
+        if best < 0 or w > free[best, 1] - free[best, 0]:
+            best = k
+        if a <= held_y and held_y <= b and (held < 0 or w > free[held, 1] - free[held, 0]):
+            held = k
+    if best < 0:
+        return False, 0.0, 0.0
+    lo, hi = free[best, 0], free[best, 1]
+    if held >= 0 and free[held, 1] - free[held, 0] >= keep * (hi - lo):
+        lo, hi = free[held, 0], free[held, 1]
+    a = math.atan2(lo - oy, gx - ox)
+    b = math.atan2(hi - oy, gx - ox)
+    return True, 0.5 * (lo + hi), abs(b - a)
+
+
 class Shoot(KickAt):
     """Kick at the middle of the widest open goal interval, at the legal maximum.
 
@@ -376,27 +414,25 @@ class Shoot(KickAt):
             else self.opponents
         )
         """``opponents`` as a slice of the pose array when they are consecutive (the blue
-        team): a slice and a copy cost a fifth of the fancy index's gather."""
+        team): a view, where the fancy index gathers a copy."""
+        # open_goal_intervals' numbers for the goal at +x (its _goal_view)
+        self._shadow = ROBOT.radius + BALL.radius
+        self._half_open = field.goal_width / 2 - BALL.radius
 
     def aim_point(self, snapshot: Snapshot) -> np.ndarray:
         b = snapshot.ball_pos.tolist()
-        bx, by = b[0], b[1]
-        obs = np.ascontiguousarray(snapshot.robot_pose[self._rows, :2])
-        iv = open_goal_intervals((bx, by), obs, ROBOT.radius, self.field, 1, BALL.radius)
         gx = self.field.half_length
-        if iv:
-            lo, hi = iv[0]
-            # keep the interval aimed at so far while it stays nearly as wide as
-            # the widest: two equal gaps beside a centred goalie would otherwise
-            # swap every frame and the shooter would turn back and forth
-            ay = float(self.aim[1])
-            held = [ab for ab in iv if ab[0] <= ay <= ab[1]]
-            if held and held[0][1] - held[0][0] >= SHOT_KEEP_FRACTION * (hi - lo):
-                lo, hi = held[0]
-            self.aim = np.array([gx, 0.5 * (lo + hi)])
-            a = math.atan2(lo - by, gx - bx)
-            b = math.atan2(hi - by, gx - bx)
-            self._angle = abs(b - a)
+        # the widest open interval of the goal mouth; but keep the interval aimed at so
+        # far while it stays nearly as wide as the widest: two equal gaps beside a
+        # centred goalie would otherwise swap every frame and the shooter would turn
+        # back and forth
+        found, mid, angle = _shot_interval(
+            b[0], b[1], snapshot.robot_pose[self._rows, :2], self._shadow, gx,
+            self._half_open, float(self.aim[1]), SHOT_KEEP_FRACTION,
+        )  # fmt: skip
+        if found:
+            self.aim = np.array([gx, mid])
+            self._angle = angle
         else:
             self.aim = goal_center(self.field)
             self._angle = 0.0
