@@ -184,6 +184,9 @@ class RuleMonitor:
         self.violations: list[Violation] = []
         self._distance_violation: dict[int, Violation] = {}
         self._max_travel = 0.0
+        """The ball's farthest distance from the spot, measured until it reaches the
+        rules' kicked_distance (``_traveled``; only that threshold is ever asked)."""
+        self._traveled = False
         self._kicker_released = False
         self._others_touched = False
         self._last_toucher: int | None = None
@@ -294,10 +297,14 @@ class RuleMonitor:
             gc = goal_center(self.field, 1)
             goalie = min(BLUE, key=lambda i: float(np.hypot(*(pose[i, :2] - gc))))
         self._goalie = goalie
-        sx, sy = self._spot_xy
-        travel = _hypot(bx - sx, by - sy)
-        if travel > self._max_travel:
-            self._max_travel = travel
+        # the ball's travel from the spot is only compared with kicked_distance: once it
+        # has gone that far (the kick, or a few frames after), it need not be measured
+        if not self._traveled:
+            sx, sy = self._spot_xy
+            travel = _hypot(bx - sx, by - sy)
+            if travel > self._max_travel:
+                self._max_travel = travel
+                self._traveled = travel >= self.rules.kicked_distance - 1e-9
 
         if not self.kicked:
             kicked_now = self._detect_kick(snap, pose, touch, bx, by)
