@@ -129,9 +129,12 @@ MAX_KICK = min(RULES.max_ball_speed, ROBOT.kick_speed_max)
 # --------------------------------------------------------------------------
 # orders and geometry
 # --------------------------------------------------------------------------
-@dataclass
+@dataclass(slots=True)
 class SkillOrder:
-    """One robot's orders for one frame: where to go and what to do with the ball."""
+    """One robot's orders for one frame: where to go and what to do with the ball.
+
+    Slotted: skills build one or two every frame, and slots make both the construction
+    and :meth:`apply`'s eight reads cheaper."""
 
     target: np.ndarray
     """(x, y, yaw); NaN yaw keeps the heading."""
