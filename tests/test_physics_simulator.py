@@ -200,3 +200,22 @@ def test_compiled_substeps_match_python_stepping(monkeypatch):
     python, kicks_py = run()
     assert len(kicks) >= 1
     assert np.array_equal(compiled, python) and kicks == kicks_py
+
+
+def test_snapshots_are_copies_of_the_state(sim):
+    """Each snapshot owns its arrays (a recording keeps every frame's), read through
+    strided views of qpos / qvel; they equal the address-table reads."""
+    from fkmujoco.physics.bench import _start
+
+    _start(sim)
+    cmd = Commands()
+    cmd.body_vel[:, 0] = 1.0
+    a = sim.step(cmd)
+    b = sim.step(cmd)
+    ix, d = sim.idx, sim.data
+    assert np.array_equal(b.robot_pose, d.qpos[ix.pose_qpos])
+    assert np.array_equal(b.robot_vel, d.qvel[ix.pose_qvel])
+    for arr in (a.robot_pose, a.robot_vel, a.ball_pos, a.ball_vel):
+        assert not np.shares_memory(arr, d.qpos) and not np.shares_memory(arr, d.qvel)
+    assert not np.array_equal(a.robot_pose, b.robot_pose)  # the first one did not move on
+    assert a.kicker_ready.all()

@@ -219,6 +219,18 @@ def _substeps(fn, model, data, n, pulse, kicker_ctrl, ctrl, touch_now, touch):
                 touch[i] = True
 
 
+def _rows_view(a: np.ndarray, addresses: np.ndarray) -> np.ndarray | None:
+    """``a[addresses]`` for an (n, k) address table as a strided view of ``a`` when the
+    rows are evenly spaced runs of consecutive addresses, else None."""
+    n, k = addresses.shape
+    start = int(addresses[0, 0])
+    stride = int(addresses[1, 0] - addresses[0, 0]) if n > 1 else k
+    want = start + stride * np.arange(n)[:, None] + np.arange(k)[None, :]
+    if stride < k or not np.array_equal(addresses, want) or start + stride * n > a.shape[0]:
+        return None
+    return a[start : start + stride * n].reshape(n, stride)[:, :k]
+
+
 class Simulator:
     """The 12-robot scene, stepped at the 60 Hz control rate.
 
@@ -265,6 +277,13 @@ class Simulator:
         self._kick_recharge = self.options.robot.kick_recharge
         ix = self.idx
         self._ball_pos_slice = slice(ix.ball_qpos, ix.ball_qpos + 3)
+        # the robots' (x, y, yaw) as strided views of qpos / qvel when each robot's joints
+        # are laid out one robot after another (a copy of a view is cheaper than numpy's
+        # fancy indexing with the (12, 3) address table)
+        self._pose_view = _rows_view(self._qpos, ix.pose_qpos)
+        self._vel_view = _rows_view(self._qvel, ix.pose_qvel)
+        self._all_ready = np.ones(N_ROBOTS, dtype=bool)
+        self._all_ready.flags.writeable = False  # shared by every snapshot before a kick
         self._ball_vel_slice = slice(ix.ball_qvel, ix.ball_qvel + 3)
         self.frame = 0
         self.kicks: list[tuple[float, int, float]] = []  # (t, robot, commanded speed)
@@ -348,10 +367,11 @@ class Simulator:
         ``data.qpos`` access would build a new view."""
         ix, qpos, qvel = self.idx, self._qpos, self._qvel
         t = self.data.time
+        pv, vv = self._pose_view, self._vel_view
         return Snapshot(
             float(t),
-            qpos[ix.pose_qpos],  # fancy indexing copies
-            qvel[ix.pose_qvel],
+            pv.copy() if pv is not None else qpos[ix.pose_qpos],  # fancy indexing copies
+            vv.copy() if vv is not None else qvel[ix.pose_qvel],
             qpos[self._ball_pos_slice].copy(),
             qvel[self._ball_vel_slice].copy(),
             self._ready(t),
@@ -360,10 +380,10 @@ class Simulator:
 
     def _ready(self, t: float) -> np.ndarray:
         """(12,) kicker recharged: ``t - last kick >= recharge`` (all True before any kick,
-        when every last kick is -inf, without the two array operations)."""
+        when every last kick is -inf: one shared read-only array)."""
         if self._kicked_any:
             return (t - self._last_kick) >= self._kick_recharge
-        return np.ones(N_ROBOTS, dtype=bool)
+        return self._all_ready
 
     # ------------------------------------------------------------------- step
     def step(self, commands: Commands) -> Snapshot:
