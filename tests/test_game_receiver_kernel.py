@@ -81,3 +81,21 @@ def test_receiver_reach_times_match_the_grid_bit_for_bit(seed):
     q[:, : n // 4] = r[:, : n // 4]  # some on the robot, inside reach
     args = (*r, *v, *q, ROBOT_MAX_SPEED, ROBOT_MAX_ACCEL, BALL_REACH)
     assert receiver_kernel.reach_times(*args).tobytes() == reach_times_grid(*args).tobytes()
+
+
+def test_segment_argmax_is_numpys_argmax_per_segment():
+    """First maximum (first NaN if any) of each segment, -1 for an empty one; ties are
+    frequent here (small integers)."""
+    from fkmujoco.game.receiver_kernel import segment_argmax
+
+    rng = np.random.default_rng(0)
+    for t in range(2000):
+        counts = rng.integers(0, 6, rng.integers(1, 6))
+        x = rng.integers(0, 4, counts.sum()).astype(float)
+        if t % 5 == 0 and len(x):
+            x[rng.integers(len(x))] = np.nan
+        want, start = [], 0
+        for c in counts:
+            want.append(start + int(np.argmax(x[start : start + c])) if c else -1)
+            start += c
+        assert segment_argmax(x, counts).tolist() == want

@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fkmujoco.constants import BALL, CONTROL_DT, FIELD_2015, ROBOT, RULES, FieldGeometry
-from fkmujoco.game.receiver_kernel import lane_margins, reach_times
+from fkmujoco.game.receiver_kernel import lane_margins, reach_times, segment_argmax
 from fkmujoco.geometry import distance_to_defense_area, open_goal_angles
 from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL, BallModel
 from fkmujoco.skills.intercept import (
@@ -203,6 +203,22 @@ def _lane_reference(
     return lane
 
 
+def _paths(
+    px: np.ndarray, py: np.ndarray, bx: float, by: float, field: FieldGeometry, model: BallModel
+) -> tuple:
+    """What a pass to each point is, whoever plays it: distance and direction from the
+    ball, the fresh-kick speed that arrives at PASS_ARRIVE_SPEED and its arrival time,
+    whether it arrives, the shot distance from the point and the score's shot factor."""
+    dx, dy = px - bx, py - by
+    dist = np.hypot(dx, dy)
+    safe = np.maximum(dist, 1e-9)
+    ux, uy = dx / safe, dy / safe
+    speed, t_arr = model.fresh_passes(dist, PASS_ARRIVE_SPEED, MAX_PASS_SPEED)
+    finite = np.isfinite(t_arr)
+    shot = np.hypot(field.half_length - px, -py)
+    return dist, ux, uy, speed, t_arr, finite, bool(finite.any()), shot, np.exp(-shot / SHOT_SCALE)
+
+
 def _score(
     px: np.ndarray,
     py: np.ndarray,
@@ -218,17 +234,16 @@ def _score(
     model: BallModel,
     v_max: float,
     a_max: float,
+    paths: tuple | None = None,
 ) -> dict[str, np.ndarray]:
     """:func:`score_points` for points (N,) as x/y arrays and one receiver per point
-    (receiver positions and velocities (N,) too)."""
+    (receiver positions and velocities (N,) too). ``paths`` is :func:`_paths` of the
+    points, when the caller has it already."""
     n = len(px)
-    dx, dy = px - bx, py - by
-    dist = np.hypot(dx, dy)
-    safe = np.maximum(dist, 1e-9)
-    ux, uy = dx / safe, dy / safe
-    speed, t_arr = model.fresh_passes(dist, PASS_ARRIVE_SPEED, MAX_PASS_SPEED)
-    finite = np.isfinite(t_arr)
-    if finite.any() and len(defs):
+    dist, ux, uy, speed, t_arr, finite, any_finite, shot, shot_quality = paths or _paths(
+        px, py, bx, by, field, model
+    )
+    if any_finite and len(defs):
         lane = _lane(bx, by, ux, uy, dist, speed, t_arr, finite, defs, dvel, model, v_max, a_max)
     else:
         lane = np.full(n, math.inf)
@@ -236,13 +251,12 @@ def _score(
     t_recv = reach_times(rx, ry, rvx, rvy, px, py, v_max, a_max, BALL_REACH)
     slack = np.where(finite, t_arr - t_recv, -math.inf)
     angle = open_goal_angles(px, py, defs, ROBOT.radius, field)
-    shot = np.hypot(field.half_length - px, -py)
     score = (
         _sigmoid(lane / TIME_SCALE)
         * _sigmoid(slack / TIME_SCALE)
         * angle
         / (angle + ANGLE_HALF)
-        * np.exp(-shot / SHOT_SCALE)
+        * shot_quality
     )
     return {
         "score": score,
@@ -289,6 +303,44 @@ def _sigmoid(x: np.ndarray) -> np.ndarray:
     return 0.5 * (1.0 + np.tanh(0.5 * np.clip(x, -50, 50)))
 
 
+_CANDIDATES: dict[tuple, tuple | None] = {}
+
+
+def _candidates(
+    rob: np.ndarray,
+    targets: np.ndarray,
+    bx: float,
+    by: float,
+    radius: float,
+    field: FieldGeometry,
+    model: BallModel,
+) -> tuple | None:
+    """The legal candidate points of every receiver, (N, 2), the robot of each, how many
+    each receiver has, and their :func:`_paths`: None if there is none. A pure function
+    of the targets and the ball, which stand still while the kicker waits (the choice
+    is re-evaluated at 4 Hz), so it is kept for the last few calls."""
+    cen = np.asarray(targets, dtype=float).reshape(len(rob), -1)[:, :2]
+    key = (rob.tobytes(), cen.tobytes(), bx, by, radius, field, model)
+    if key in _CANDIDATES:
+        return _CANDIDATES[key]
+    pts = cen[:, None, :] + _ring_offsets(radius)[None, :, :]  # (R, 19, 2)
+    keep = _legal(pts[..., 0], pts[..., 1], bx, by, field)
+    out = None
+    if keep.any():
+        which = np.nonzero(keep)[0]  # receiver of each kept point
+        sel = pts[keep]
+        out = (
+            sel,
+            rob[which],
+            keep.sum(axis=1),
+            _paths(sel[:, 0], sel[:, 1], bx, by, field, model),
+        )
+    if len(_CANDIDATES) >= 8:
+        _CANDIDATES.clear()
+    _CANDIDATES[key] = out
+    return out
+
+
 def choose_receiver(
     snapshot: Snapshot,
     receivers: Sequence[int],
@@ -316,29 +368,22 @@ def choose_receiver(
     rob = np.asarray(receivers, dtype=int)
     if not len(rob):
         return None
-    cen = np.asarray(targets, dtype=float).reshape(len(rob), -1)[:, :2]
-    pts = cen[:, None, :] + _ring_offsets(radius)[None, :, :]  # (R, 19, 2)
-    keep = _legal(pts[..., 0], pts[..., 1], bx, by, field)
-    if not keep.any():
+    cand = _candidates(rob, targets, bx, by, radius, field, model)
+    if cand is None:
         return None
-    which = np.nonzero(keep)[0]  # receiver of each kept point
-    sel = pts[keep]
-    rr = rob[which]
+    sel, rr, counts, paths = cand
     s = _score(
         sel[:, 0], sel[:, 1], bx, by,
         pose[rr, 0], pose[rr, 1], vel[rr, 0], vel[rr, 1],
         pose[6:12, :2], vel[6:12, :2], field, model, ROBOT_MAX_SPEED, ROBOT_MAX_ACCEL,
+        paths,
     )  # fmt: skip
     score = s["score"]
-    counts = keep.sum(axis=1)
     best: PassChoice | None = None
     kept: PassChoice | None = None
-    start = 0
-    for k, c in enumerate(counts.tolist()):
-        if not c:
+    for k, j in enumerate(segment_argmax(score, counts).tolist()):
+        if j < 0:
             continue
-        j = start + int(np.argmax(score[start : start + c]))
-        start += c
         if best is None or score[j] > best.score or int(rob[k]) == prefer:
             choice = PassChoice(
                 receiver=k,

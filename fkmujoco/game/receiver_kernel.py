@@ -164,3 +164,26 @@ def reach_times(
     for i in range(qx.shape[0]):
         out[i] = _grid_time(qx[i] - rx[i], qy[i] - ry[i], vx[i], vy[i], v_max, a_max, reach)
     return out
+
+
+@njit(cache=True)
+def segment_argmax(x: np.ndarray, counts: np.ndarray) -> np.ndarray:
+    """``start + np.argmax(x[start : start + c])`` for consecutive segments of lengths
+    ``counts`` (-1 for an empty one), in one call: numpy's rule, the first maximum, or
+    the first NaN if there is one."""
+    out = np.full(counts.shape[0], -1, dtype=np.int64)
+    start = 0
+    for k in range(counts.shape[0]):
+        c = counts[k]
+        if c > 0:
+            best = start
+            if not math.isnan(x[start]):
+                for i in range(start + 1, start + c):
+                    if math.isnan(x[i]):
+                        best = i
+                        break
+                    if x[i] > x[best]:
+                        best = i
+            out[k] = best
+        start += c
+    return out
