@@ -41,7 +41,7 @@ from __future__ import annotations
 import array
 import math
 from collections.abc import Iterable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
@@ -91,7 +91,7 @@ BLUE = tuple(range(ROBOTS_PER_TEAM, N_ROBOTS))
 YELLOW = tuple(range(ROBOTS_PER_TEAM))
 
 
-@dataclass
+@dataclass(slots=True)
 class RoleAssignment:
     """One blue robot's job this frame. Indices are global (yellow 0..5, blue 6..11)."""
 
@@ -111,14 +111,55 @@ class RoleAssignment:
         return f"{MARKER}#{self.threat_rank}" if self.role == MARKER else self.role
 
 
-@dataclass
 class DefenseDecision:
-    assignments: dict[int, RoleAssignment]
-    threats: list[int] = field(default_factory=list)
-    """Yellow robots ranked most threatening first (kicker excluded)."""
-    threat_time: dict[int, float] = field(default_factory=dict)
-    threat_angle: dict[int, float] = field(default_factory=dict)
-    kicker: int | None = None
+    """The six roles of one frame, and the threat ranking behind the marking.
+
+    ``threats`` (yellow robots ranked most threatening first, kicker excluded),
+    ``threat_time`` and ``threat_angle`` (per opponent) are built from the compiled
+    core's arrays only when read: the episode reads the roles alone, and the three
+    containers were ~10 % of a frame's defense."""
+
+    __slots__ = ("assignments", "kicker", "_threats", "_time", "_angle", "_arrays")
+
+    def __init__(
+        self,
+        assignments: dict[int, RoleAssignment],
+        threats: list[int] | None = None,
+        threat_time: dict[int, float] | None = None,
+        threat_angle: dict[int, float] | None = None,
+        kicker: int | None = None,
+        *,
+        arrays: tuple | None = None,
+    ) -> None:
+        """``arrays`` (opponents, ranking positions, times, angles) stand in for the
+        three threat containers."""
+        self.assignments = assignments
+        self.kicker = kicker
+        self._arrays = arrays
+        self._threats = threats if threats is not None or arrays else []
+        self._time = threat_time if threat_time is not None or arrays else {}
+        self._angle = threat_angle if threat_angle is not None or arrays else {}
+
+    @property
+    def threats(self) -> list[int]:
+        if self._threats is None:
+            opponents, order, _, _ = self._arrays
+            self._threats = [opponents[j] for j in order.tolist()]
+        return self._threats
+
+    @property
+    def threat_time(self) -> dict[int, float]:
+        if self._time is None:
+            opponents, _, times, _ = self._arrays
+            self._time = dict(zip(opponents, times.tolist(), strict=True))
+        return self._time
+
+    @property
+    def threat_angle(self) -> dict[int, float]:
+        if self._angle is None:
+            opponents, _, _, angles = self._arrays
+            self._angle = dict(zip(opponents, angles.tolist(), strict=True))
+        return self._angle
 
     def labels(self) -> dict[int, str]:
         """Robot -> role label, as EpisodeTrace.roles stores them ("marker#2")."""
@@ -633,7 +674,6 @@ class Defense:
         n_opp = len(opponents)
         nb = len(BLUE)
         self._prev = (ints[:nb], ints[nb : 2 * nb], ints[2 * nb : 3 * nb])  # robots, roles, marks
-        times = dict(zip(opponents, floats[n_opp : 2 * n_opp].tolist(), strict=True))
         chosen = ints[:nb].tolist()
         out: dict[int, RoleAssignment] = {}
 
@@ -662,12 +702,14 @@ class Defense:
         self._n_blockers = max(n_blockers, 1)
 
         # 4. markers
-        angles = dict(zip(opponents, floats[:n_opp].tolist(), strict=True))
-        ranking = [opponents[j] for j in ints[3 * nb :].tolist()]
+        order = ints[3 * nb :]
+        ranked = order[:n_marked].tolist()
         tgt = floats[2 * n_opp :].reshape(n_marked, 3)
         for j in range(n_marked):
             m = chosen[2 + n_blockers + j]
-            out[m] = RoleAssignment(m, MARKER, tgt[j], threat_rank=j + 1, marked=ranking[j])
+            out[m] = RoleAssignment(
+                m, MARKER, tgt[j], threat_rank=j + 1, marked=opponents[ranked[j]]
+            )
         left = chosen[2 + n_blockers + n_marked :]
         if left:  # nobody left to mark: block what is left
             obstacles = list(all_obstacles[: 1 + n_blockers])
@@ -679,7 +721,9 @@ class Defense:
                 obstacles.append((x, y))
                 avoid.append((x, y))
         return DefenseDecision(
-            dict(sorted(out.items())), ranking, times, angles, kicker=self._kicker
+            dict(sorted(out.items())),
+            kicker=self._kicker,
+            arrays=(opponents, order, floats[n_opp : 2 * n_opp], floats[:n_opp]),
         )
 
     def _goalie(
