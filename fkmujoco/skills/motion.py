@@ -381,12 +381,17 @@ class MotionController:
             b = self._bound = self._bind(plan)
             if b is None:
                 return self.command_view(snapshot, plan.target, **plan.kwargs())
+        return self._run_kernel(snapshot, b)
+
+    def _run_kernel(self, snapshot: Snapshot, rows: tuple) -> np.ndarray:
+        """The kernel on the snapshot and the (target, six options) arrays, as it takes
+        them; the result is written to (and returned as) the controller's last command."""
         _k.motion_command(
             _floats(snapshot.robot_pose),
             _floats(snapshot.robot_vel),
             _floats(snapshot.ball_pos),
             _floats(snapshot.ball_vel),
-            b[0], b[1], b[2], b[3], b[4], b[5], b[6],
+            *rows,
             self._kernel_limits,
             self._brake,
             self._accel_table,
@@ -394,7 +399,7 @@ class MotionController:
             self._kernel_share,
             self._params,
             self._last,
-        )  # fmt: skip
+        )
         return self._last
 
     def _bind(self, plan: MotionPlan) -> tuple | None:
@@ -452,11 +457,7 @@ class MotionController:
         has one signature (one compilation) and no branches on ``None``.
         """
         d = self._defaults
-        _k.motion_command(
-            _floats(snapshot.robot_pose),
-            _floats(snapshot.robot_vel),
-            _floats(snapshot.ball_pos),
-            _floats(snapshot.ball_vel),
+        rows = (
             _floats(target_pose),
             _option(avoid_ball, np.bool_, d["avoid_ball"]),
             _option(ball_clearance, np.float64, d["nan"]),
@@ -464,15 +465,8 @@ class MotionController:
             _option(max_speed, np.float64, d["nan"]),
             _option(arrive_speed, np.float64, d["arrive_speed"]),
             _option(max_yaw_rate, np.float64, d["nan"]),
-            self._kernel_limits,
-            self._brake,
-            self._accel_table,
-            _TEAM_SIDE,
-            self._kernel_share,
-            self._params,
-            self._last,
         )
-        return self._last
+        return self._run_kernel(snapshot, rows)
 
     def command_reference(
         self,
