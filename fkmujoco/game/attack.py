@@ -81,8 +81,15 @@ HOVER_WAIT_MAX = 1.0
 """s after MAX_RUN: the kicker commits even if it is not yet in place behind the ball
 (the kick skill then drives round the ball onto the pass line itself)."""
 REDIRECT_MAX_TURN = math.radians(45.0)
-"""rad: one-touch redirect when the ball must turn by less than this toward the goal;
-sharper turns lose speed and accuracy off a flat plate, so the receiver traps and shoots."""
+"""rad: one-touch redirect when, seen from the receive point, the kicker is within this
+angle of the goal (the angle between the pass's reversed direction and the shot's);
+otherwise the receiver traps and shoots. Note what this is: the ball itself would turn
+by 180 deg minus it, 135 deg or more, and the plans' receivers stand ahead of the
+kicker, so in the study no pass is redirected. Choosing the redirect by the ball's own
+turn (<= 45 deg, what the Redirect skill can do) was measured on 51 seeded kicks
+(random plan, spot and defense): 14 goals against 19 for receive-and-shoot, the
+one-touch shots going at the goal centre into nearby markers. Kept as it is until the
+redirect aims at the open part of the goal (docs/game.md)."""
 PASS_AIM_NOISE = math.radians(1.0)
 """rad (1 sigma): the pass point is jittered sideways by this much as seen from the ball
 (aiming, vision and kicker tolerance), from the episode's seeded generator."""
