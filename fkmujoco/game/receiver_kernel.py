@@ -72,6 +72,8 @@ def lane_margins(
     sx = np.empty(k_max)
     sy = np.empty(k_max)
     m = np.empty(k_max)
+    near = np.empty(n_def)
+    order = np.empty(n_def, dtype=np.int64)
     for i in range(n):
         if not finite[i]:
             continue
@@ -94,19 +96,70 @@ def lane_margins(
             pd = min(pd, dist[i])
             sx[n_s] = bx + pd * ux[i]
             sy[n_s] = by + pd * uy[i]
-            m[n_s] = math.inf
             n_s += 1
-        for j in range(n_def):  # reach_times_grid, branch-free so the loop vectorises
-            rx, ry, vx, vy = dx_[j], dy_[j], dvx[j], dvy[j]
-            for k in range(n_s):
-                m[k] = min(m[k], _grid_time(sx[k] - rx, sy[k] - ry, vx, vy, v_max, a_max, reach))
+        if n_s == 0:
+            continue
+        # defenders nearest the pass's path first (the smallest margin is usually
+        # theirs), so that the others can be skipped by the bound below
+        ex_, ey_ = sx[n_s - 1] - bx, sy[n_s - 1] - by
+        seg2 = ex_ * ex_ + ey_ * ey_
+        for j in range(n_def):
+            qx, qy = dx_[j] - bx, dy_[j] - by
+            f = min(max((qx * ex_ + qy * ey_) / seg2, 0.0), 1.0) if seg2 > 0.0 else 0.0
+            gx, gy = qx - f * ex_, qy - f * ey_
+            near[j] = gx * gx + gy * gy
+            order[j] = j
+        for a in range(1, n_def):  # insertion sort by that distance
+            b = a
+            while b > 0 and near[order[b - 1]] > near[order[b]]:
+                order[b - 1], order[b] = order[b], order[b - 1]
+                b -= 1
         best = math.inf
-        for k in range(n_s):
-            mk = m[k] + reaction
-            mk -= k * dt
-            best = min(best, mk)
+        for q in range(n_def):
+            j = order[q]
+            rx, ry, vx, vy = dx_[j], dy_[j], dvx[j], dvy[j]
+            if best < math.inf and _beyond(sx, sy, n_s, rx, ry, best, v_max, reach, reaction, dt):
+                continue
+            for k in range(n_s):  # reach_times_grid, branch-free so the loop vectorises
+                m[k] = _grid_time(sx[k] - rx, sy[k] - ry, vx, vy, v_max, a_max, reach)
+            for k in range(n_s):
+                mk = m[k] + reaction
+                mk -= k * dt
+                best = min(best, mk)
         lane[i] = best
     return lane
+
+
+@njit(cache=True, inline="always")
+def _beyond(
+    sx: np.ndarray,
+    sy: np.ndarray,
+    n_s: int,
+    rx: float,
+    ry: float,
+    best: float,
+    v_max: float,
+    reach: float,
+    reaction: float,
+    dt: float,
+) -> bool:
+    """Whether the defender at (rx, ry) provably cannot lower the margin ``best``.
+
+    Its time to sample k is at least (distance - reach) / v_max (:func:`_grid_time`:
+    braking only adds distance and time, and the ramp to v_max covers its distance
+    no faster than v_max), so its margin there exceeds ``best`` wherever the distance
+    exceeds reach + v_max * (best + eps + k dt - reaction); eps = 1e-9 s is far above
+    the rounding of either side. Skipping such a defender leaves the minimum, and so
+    every bit of the lane, unchanged: (t + reaction) - k dt is monotone in t also in
+    rounding, so the minimum over defenders and samples can be taken in any order.
+    """
+    for k in range(n_s):
+        thr = reach + v_max * (best + 1e-9 + k * dt - reaction)
+        if thr > 0.0:
+            ex, ey = sx[k] - rx, sy[k] - ry
+            if ex * ex + ey * ey <= thr * thr:
+                return False
+    return True
 
 
 @njit(cache=True, inline="always")
