@@ -207,7 +207,12 @@ def _substeps(fn, model, data, n, pulse, kicker_ctrl, ctrl, touch_now, touch):
     """The frame's ``n`` physics steps one by one, in one compiled call: the kick
     pulse (``pulse`` steps, 0 = none) ends on time and ``touch`` collects which
     robots' touch sensors read > 0 at any step. From Python the same loop costs
-    ~2 us a step in call overhead (the sensors must be read between steps)."""
+    ~2 us a step in call overhead (the sensors must be read between steps).
+
+    Bypassing the bindings has one cost: a MuJoCo *fatal* error (``mju_error``) in
+    a step would end the process instead of raising. MuJoCo raises those for broken
+    models and exhausted memory only; a diverging simulation comes as warnings,
+    which :meth:`Simulator._check_stable` turns into an error after the frame."""
     touch[:] = False
     for k in range(n):
         if pulse and k == pulse:  # the kick pulse ends
