@@ -21,6 +21,14 @@ from fkmujoco.constants import BALL, FIELD_2015, RULES, FieldGeometry, Rules
 Point = Sequence[float] | np.ndarray
 
 
+@njit(cache=True)
+def libm_hypot(x: float, y: float) -> float:
+    """``float(np.hypot(x, y))`` on two floats for a fifth of its cost: compiled
+    ``math.hypot`` is libm's hypot, as numpy's (Python's own ``math.hypot`` rounds
+    differently in ~0.1 % of cases, which episodes replayed bit for bit would show)."""
+    return math.hypot(x, y)
+
+
 def mirror_y(p: Point) -> np.ndarray:
     """Reflect about the x axis: plans and GPs assume this symmetry."""
     q = np.array(p, dtype=float)

@@ -34,7 +34,12 @@ from numba import njit
 from fkmujoco.constants import CONTROL_HZ, FIELD_2015, ROBOT, RULES, FieldGeometry
 from fkmujoco.game.plans import ConcretePlan
 from fkmujoco.game.receiver_choice import PassChoice, choose_receiver
-from fkmujoco.geometry import _defense_area_distance, defense_area_params, goal_center
+from fkmujoco.geometry import (
+    _defense_area_distance,
+    defense_area_params,
+    goal_center,
+    libm_hypot,
+)
 from fkmujoco.skills.ball_handling import (
     APPROACH_CLEARANCE,
     APPROACH_GAP,
@@ -44,7 +49,6 @@ from fkmujoco.skills.ball_handling import (
     Redirect,
     Shoot,
     SkillOrder,
-    libm_hypot,
 )
 from fkmujoco.skills.motion import KEEP_OUT_OPPONENT, MotionPlan
 from fkmujoco.state import Commands, Event, Snapshot

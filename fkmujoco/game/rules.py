@@ -66,7 +66,7 @@ from fkmujoco.constants import (
     FieldGeometry,
     Rules,
 )
-from fkmujoco.geometry import distance_to_defense_area, goal_center
+from fkmujoco.geometry import distance_to_defense_area, goal_center, libm_hypot
 from fkmujoco.state import Event, Snapshot
 
 OUTCOMES = ("goal", "saved", "intercepted", "out", "timeout", "violation")
@@ -135,14 +135,6 @@ def _too_close(
         if math.hypot(pose[i, 0] - bx, pose[i, 1] - by) - radius < limit:
             return True
     return False
-
-
-@njit(cache=True)
-def _hypot(x: float, y: float) -> float:
-    """``float(np.hypot(x, y))`` on two floats: the same libm hypot (compiled
-    ``math.hypot`` is libm's; Python's own ``math.hypot`` rounds differently in ~0.1 %
-    of cases), for a fifth of ``np.hypot``'s cost on scalars."""
-    return math.hypot(x, y)
 
 
 @dataclass
@@ -301,7 +293,7 @@ class RuleMonitor:
         # has gone that far (the kick, or a few frames after), it need not be measured
         if not self._traveled:
             sx, sy = self._spot_xy
-            travel = _hypot(bx - sx, by - sy)
+            travel = libm_hypot(bx - sx, by - sy)
             if travel > self._max_travel:
                 self._max_travel = travel
                 self._traveled = travel >= self.rules.kicked_distance - 1e-9
@@ -373,7 +365,7 @@ class RuleMonitor:
         by_kicker = False
         if touched:
             bv = snap.ball_vel
-            by_kicker = _hypot(float(bv[0]), float(bv[1])) > KICK_MOVING_SPEED
+            by_kicker = libm_hypot(float(bv[0]), float(bv[1])) > KICK_MOVING_SPEED
         if not (self._max_travel >= self.rules.kicked_distance - 1e-9 or by_kicker):
             return False
         if k is None:
@@ -468,7 +460,9 @@ class RuleMonitor:
                     return
         # dead ball: the attack is over and the ball lies still, untouched (its speed
         # is not needed while the attack plays on or something touches the ball)
-        still = not self._attack_active and not any_contact and _hypot(bvx, bvy) < DEAD_BALL_SPEED
+        still = (
+            not self._attack_active and not any_contact and libm_hypot(bvx, bvy) < DEAD_BALL_SPEED
+        )
         self._still = self._still + 1 if still else 0
         if self._still >= DEAD_BALL_FRAMES:
             outcome = self._last_touch_outcome("timeout")

@@ -22,7 +22,7 @@ import numpy as np
 from numba import njit
 
 from fkmujoco.constants import BALL, FIELD_2015, ROBOT, RULES, FieldGeometry
-from fkmujoco.geometry import _free_intervals, goal_center
+from fkmujoco.geometry import _free_intervals, goal_center, libm_hypot
 from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL, BallModel
 from fkmujoco.skills.motion import MotionPlan
 from fkmujoco.state import Commands, Snapshot
@@ -168,14 +168,6 @@ class SkillOrder:
 def pass_speed(distance: float, model: BallModel = DEFAULT_BALL_MODEL) -> float:
     """Kick speed that brings a pass over ``distance`` at PASS_ARRIVE_SPEED (capped 8 m/s)."""
     return model.kick_speed_for(distance, PASS_ARRIVE_SPEED, MAX_KICK)
-
-
-@njit(cache=True)
-def libm_hypot(x: float, y: float) -> float:
-    """``float(np.hypot(x, y))`` on two floats for a fifth of its cost: compiled
-    ``math.hypot`` is libm's hypot, as numpy's (Python's own ``math.hypot`` rounds
-    differently in ~0.1 % of cases, which episodes replayed bit for bit would show)."""
-    return math.hypot(x, y)
 
 
 def _wrap(a: float) -> float:
