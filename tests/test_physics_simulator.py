@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from fkmujoco.constants import N_ROBOTS
 from fkmujoco.errors import SimulationError, UserError
 from fkmujoco.physics.simulator import Simulator
 from fkmujoco.physics.studies import hold_distance, parked_pose
@@ -219,3 +220,19 @@ def test_snapshots_are_copies_of_the_state(sim):
         assert not np.shares_memory(arr, d.qpos) and not np.shares_memory(arr, d.qvel)
     assert not np.array_equal(a.robot_pose, b.robot_pose)  # the first one did not move on
     assert a.kicker_ready.all()
+
+
+def test_dribble_commands_reach_their_own_actuators(sim):
+    """The dribblers' controls are written through a strided view of ctrl: each robot's
+    command lands on its own dribbler, and on nothing else."""
+    from fkmujoco.physics.bench import _start
+
+    _start(sim)
+    cmd = Commands()
+    cmd.dribble[[3, 8]] = True
+    sim.step(cmd)
+    ctrl, ix = sim.data.ctrl, sim.idx
+    want = np.zeros(N_ROBOTS)
+    want[[3, 8]] = sim.options.robot.dribbler_speed
+    assert np.array_equal(ctrl[ix.dribbler_ctrl], want)
+    assert not ctrl[ix.kicker_ctrl].any()

@@ -226,14 +226,16 @@ def _substeps(fn, model, data, n, pulse, kicker_ctrl, ctrl, touch_now, touch):
 
 def _rows_view(a: np.ndarray, addresses: np.ndarray) -> np.ndarray | None:
     """``a[addresses]`` for an (n, k) address table as a strided view of ``a`` when the
-    rows are evenly spaced runs of consecutive addresses, else None."""
+    rows are evenly spaced runs of consecutive addresses, else None (MuJoCo's arrays
+    never move, so the view stays valid)."""
     n, k = addresses.shape
     start = int(addresses[0, 0])
     stride = int(addresses[1, 0] - addresses[0, 0]) if n > 1 else k
     want = start + stride * np.arange(n)[:, None] + np.arange(k)[None, :]
-    if stride < k or not np.array_equal(addresses, want) or start + stride * n > a.shape[0]:
+    if stride < k or not np.array_equal(addresses, want) or start + stride * (n - 1) + k > len(a):
         return None
-    return a[start : start + stride * n].reshape(n, stride)[:, :k]
+    step = a.strides[0]
+    return np.lib.stride_tricks.as_strided(a[start:], shape=(n, k), strides=(stride * step, step))
 
 
 class Simulator:
@@ -274,11 +276,8 @@ class Simulator:
         self._dribbler_speed = float(self.options.robot.dribbler_speed)
         # the dribblers' controls as a strided view of ctrl when their ids are evenly
         # spaced (one robot's actuators after another's): written without fancy indexing
-        drib = self.idx.dribbler_ctrl
-        step = int(drib[1] - drib[0]) if len(drib) > 1 else 1
-        view = self._ctrl[drib[0] : drib[0] + step * len(drib) : step] if step > 0 else None
-        evenly = view is not None and np.array_equal(drib, drib[0] + step * np.arange(len(drib)))
-        self._dribbler_view = view if evenly else None
+        drib = _rows_view(self._ctrl, self.idx.dribbler_ctrl[:, None])
+        self._dribbler_view = None if drib is None else drib[:, 0]
         self._kick_recharge = self.options.robot.kick_recharge
         ix = self.idx
         self._ball_pos_slice = slice(ix.ball_qpos, ix.ball_qpos + 3)
