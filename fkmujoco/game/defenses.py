@@ -132,33 +132,35 @@ class DefenseDecision:
         arrays: tuple | None = None,
     ) -> None:
         """``arrays`` (opponents, ranking positions, times, angles) stand in for the
-        three threat containers."""
+        three threat containers, built from them when first read."""
         self.assignments = assignments
         self.kicker = kicker
         self._arrays = arrays
-        self._threats = threats if threats is not None or arrays else []
-        self._time = threat_time if threat_time is not None or arrays else {}
-        self._angle = threat_angle if threat_angle is not None or arrays else {}
+        self._threats = [] if threats is None else threats
+        self._time = {} if threat_time is None else threat_time
+        self._angle = {} if threat_angle is None else threat_angle
+
+    def _unpack(self) -> None:
+        if self._arrays is not None:
+            opponents, order, times, angles = self._arrays
+            self._threats = [opponents[j] for j in order.tolist()]
+            self._time = dict(zip(opponents, times.tolist(), strict=True))
+            self._angle = dict(zip(opponents, angles.tolist(), strict=True))
+            self._arrays = None
 
     @property
     def threats(self) -> list[int]:
-        if self._threats is None:
-            opponents, order, _, _ = self._arrays
-            self._threats = [opponents[j] for j in order.tolist()]
+        self._unpack()
         return self._threats
 
     @property
     def threat_time(self) -> dict[int, float]:
-        if self._time is None:
-            opponents, _, times, _ = self._arrays
-            self._time = dict(zip(opponents, times.tolist(), strict=True))
+        self._unpack()
         return self._time
 
     @property
     def threat_angle(self) -> dict[int, float]:
-        if self._angle is None:
-            opponents, _, _, angles = self._arrays
-            self._angle = dict(zip(opponents, angles.tolist(), strict=True))
+        self._unpack()
         return self._angle
 
     def labels(self) -> dict[int, str]:
@@ -551,7 +553,7 @@ class Defense:
         # blocker targets per (spot, kicked): pure functions of the settings, kept across episodes
         self._blocker_cache: dict[tuple[float, float, bool], tuple] = {}
         # per-frame constants of the settings, looked up once
-        self._goal_x = 1 * field.half_length
+        self._goal_x = field.half_length  # the goal defended is at +x (side 1)
         self._legal = defend._legal_params(field, rules)
         self.reset()
 
@@ -640,8 +642,7 @@ class Defense:
         # roles (goalie, interceptor, blockers, markers) and the marking: one compiled call
         prev_robot, prev_role, prev_mark = self._prev
         if self.measure is None:  # goalie only, the others stand in a far formation
-            xy_arr = np.ascontiguousarray(pose[:, :2])
-            g = _pick_goalie(xy_arr, prev_robot, prev_role, gcx)
+            g = _pick_goalie(np.ascontiguousarray(pose), prev_robot, prev_role, gcx)
             out = {g: self._goalie(g, xy, vel, bx, by, bvx, bvy, kicked)}
             ball = np.array([bx, by])
             for k, i in enumerate(i for i in BLUE if i != g):
