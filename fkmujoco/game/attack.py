@@ -13,8 +13,9 @@ of the plan is robot k + 1), 5 keeps our goal. The two steps of the paper:
    point within the paper's fixed radius of its target
    (:func:`fkmujoco.game.receiver_choice.choose_receiver`, with hysteresis
    ``CHOICE_MARGIN`` toward the receiver it is lined up for). The chosen
-   receiver redirects the ball at the goal in one touch when the turn is
-   small enough, else traps it and shoots at the widest open interval.
+   receiver traps the ball and shoots at the widest open interval, or
+   redirects it in one touch when ``REDIRECT_MAX_TURN`` allows (which, as it
+   stands, the plans never give: see its docstring).
 
 The kicker never touches the ball before it commits (touching it puts it in
 play and frees the defenders) and never after its kick (double touch); it
@@ -222,7 +223,6 @@ class FreeKickAttack:
         # the kicker's hover pose only changes with the pass choice: computed once per choice
         self._hover_for: object = _NO_CHOICE
         self._hover_row = np.zeros(3)
-        self._hover_xyyaw = (0.0, 0.0, 0.0)
 
     @property
     def active(self) -> bool:
@@ -307,12 +307,11 @@ class FreeKickAttack:
         if self.choice is not self._hover_for:
             aim = self.choice.point if self.choice is not None else goal_center(self.field)
             self._hover_row = self._hover(aim)
-            self._hover_xyyaw = tuple(self._hover_row.tolist())
             self._hover_for = self.choice
         plan.target[KICKER] = self._hover_row
         plan.ball_clearance[KICKER] = APPROACH_CLEARANCE
         kx, ky, kyaw = snap.robot_pose[KICKER].tolist()
-        hx, hy, hyaw = self._hover_xyyaw
+        hx, hy, hyaw = self._hover_row.tolist()
         in_place = (
             libm_hypot(kx - hx, ky - hy) < HOVER_TOLERANCE[0]
             and abs((kyaw - hyaw + math.pi) % (2 * math.pi) - math.pi) < HOVER_TOLERANCE[1]
