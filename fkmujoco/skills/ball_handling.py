@@ -179,12 +179,21 @@ def _unit(v: np.ndarray, fallback: tuple[float, float] = (1.0, 0.0)) -> np.ndarr
     return v / n if n > 1e-9 else np.array(fallback, dtype=float)
 
 
+def _local(
+    px: float, py: float, yaw: float, bx: float, by: float
+) -> tuple[float, float, float, float]:
+    """(forward, left) of the ball (bx, by) in the frame of a robot at (px, py, yaw),
+    and the cos and sin of its heading (the skills reuse them)."""
+    dx, dy = bx - px, by - py
+    c, s = math.cos(yaw), math.sin(yaw)
+    return c * dx + s * dy, -s * dx + c * dy, c, s
+
+
 def ball_local(snapshot: Snapshot, robot: int) -> tuple[float, float]:
     """(forward, left) of the ball centre in the robot's frame."""
-    x, y, yaw = snapshot.robot_pose[robot]
-    dx, dy = snapshot.ball_pos[0] - x, snapshot.ball_pos[1] - y
-    c, s = math.cos(yaw), math.sin(yaw)
-    return c * dx + s * dy, -s * dx + c * dy
+    x, y, yaw = snapshot.robot_pose[robot].tolist()
+    fwd, left, _, _ = _local(x, y, yaw, float(snapshot.ball_pos[0]), float(snapshot.ball_pos[1]))
+    return fwd, left
 
 
 def ball_in_mouth(snapshot: Snapshot, robot: int) -> bool:
@@ -288,9 +297,7 @@ class KickAt:
         self._ordered = False
 
         holding = self.status in ("turn", "aligned")
-        c, s = math.cos(pyaw), math.sin(pyaw)  # ball_local()
-        dx, dy = bx - px, by - py
-        fwd, left = c * dx + s * dy, -s * dx + c * dy
+        fwd, left, c, s = _local(px, py, pyaw, bx, by)
         if _in_mouth(fwd, left, bz) and (holding or fwd < HOLD_DISTANCE + GRAB_DEPTH):
             aligned = (
                 abs(err) < self.tolerance(snapshot)
@@ -480,9 +487,8 @@ class Receive:
         bv = snapshot.ball_vel.tolist()
         vx, vy = bv[0], bv[1]
         speed = libm_hypot(vx, vy)
-        c, s = math.cos(pyaw), math.sin(pyaw)  # ball_in_mouth()
-        dx, dy = bx - px, by - py
-        in_mouth = _in_mouth(c * dx + s * dy, -s * dx + c * dy, bz)
+        fwd, left, _, _ = _local(px, py, pyaw, bx, by)
+        in_mouth = _in_mouth(fwd, left, bz)
         if in_mouth and _ball_speed_rel(snapshot, i) < RECEIVED_SPEED:
             self._count += 1
         else:
