@@ -384,10 +384,11 @@ def choose_receiver(
     for k, j in enumerate(segment_argmax(score, counts).tolist()):
         if j < 0:
             continue
-        if best is None or score[j] > best.score or int(rob[k]) == prefer:
+        robot = int(rob[k])
+        if best is None or score[j] > best.score or robot == prefer:
             choice = PassChoice(
                 receiver=k,
-                robot=int(rob[k]),
+                robot=robot,
                 point=sel[j].copy(),
                 pass_speed=float(s["speed"][j]),
                 score=float(score[j]),
@@ -396,7 +397,7 @@ def choose_receiver(
                 open_angle=float(s["angle"][j]),
                 shot_distance=float(s["shot"][j]),
             )
-            if int(rob[k]) == prefer:
+            if robot == prefer:
                 kept = choice
             if best is None or choice.score > best.score:
                 best = choice

@@ -12,7 +12,9 @@ times are >= +0, never NaN or -0).
 Per point, the samples' positions go to a small array first and each defender's
 times over them are one branch-free loop (selects, not jumps): LLVM turns it into
 SIMD code, whose sqrt and division round exactly like the scalar ones. That halves
-the loop version's time (~140 -> ~90 us for a 56-point choice).
+the loop version's time (~140 -> ~90 us for a 56-point choice). Defenders are then
+visited nearest the pass's path first, and one whose every sample is provably beyond
+the margin found so far is skipped (:func:`_beyond`): ~25 % less again.
 
 The grid's whole-array shortcuts (clip only if some robot is near ``v_max``, brake
 only if some robot moves away, ...) are taken per element here: each skipped step

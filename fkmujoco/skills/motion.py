@@ -405,12 +405,7 @@ class MotionController:
     def _bind(self, plan: MotionPlan) -> tuple | None:
         """The plan's arrays if the kernel takes every one as it is, else None."""
         target = plan.target
-        if not (
-            target.__class__ is np.ndarray
-            and target.dtype == np.float64
-            and target.shape == (N_ROBOTS, 3)
-            and target.flags.c_contiguous
-        ):
+        if _floats(target) is not target or target.shape != (N_ROBOTS, 3):
             return None
         d = self._defaults
         options = (
