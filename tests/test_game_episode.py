@@ -184,6 +184,35 @@ def test_free_kick_dribble_in_aims_at_the_spot_not_the_pushed_ball():
     assert loose.target[0] == pytest.approx(ball[0] - (HOLD_DISTANCE - DRIBBLE_IN_OVERLAP))
 
 
+def test_free_kick_dribble_in_meets_a_ball_nudged_sideways_square():
+    """Across the aim line the dribble-in follows the ball: the spot alone put the mouth
+    2 cm beside a ball nudged sideways, and the kicker pressed at its side until the 10 s
+    ran out (fk4 vs Angle at (2.5, 0.5), seed 4101446602, in the 2026-12-13 study)."""
+    from fkmujoco.skills.ball_handling import DRIBBLE_IN_OVERLAP, HOLD_DISTANCE, KickAt
+    from fkmujoco.state import Snapshot
+
+    spot = np.array([2.0, 1.0])
+    aim = np.array([3.0, 1.0])  # along +x
+    ball = spot + [0.01, 0.02]  # 1 cm ahead, 2 cm to the left
+    pose = np.zeros((12, 3))
+    pose[:, 0] = -3.0
+    pose[:, 1] = np.linspace(-2.5, 2.5, 12)
+    pose[0] = (ball[0] - 0.14, ball[1], 0.0)
+    snap = Snapshot(0.0, pose, np.zeros((12, 3)), np.array([*ball, 0.0215]), np.zeros(3))
+    target = KickAt(0, aim, 4.0, anchor=spot).update(snap).target[:2]
+    u = (aim - ball) / np.linalg.norm(aim - ball)
+    across = np.array([-u[1], u[0]])
+    assert (target - ball) @ across == pytest.approx(0.0, abs=1e-12)  # on the ball's line
+    assert (target - spot) @ u == pytest.approx(-(HOLD_DISTANCE - DRIBBLE_IN_OVERLAP))
+
+
+def test_kick_with_the_ball_nudged_off_the_spot_is_taken(sim):
+    """The one kick of the 2026-12-13 study never taken (see the test above)."""
+    info = run_episode("fk4", "angle", (2.5, 0.5), 4101446602, sim=sim).info
+    assert info["kick_time"] is not None and info["kick_time"] < 6.0, info["kick_time"]
+    assert info["violations"] == []
+
+
 @pytest.mark.parametrize(
     "plan, defense, ball, seed, kind",
     [

@@ -61,7 +61,8 @@ ANCHOR_RANGE = 0.03
 while the ball is within this of the spot. Aimed into the ball where it is now, a robot
 whose roller has not caught the ball yet keeps pushing it ahead (seen: 5 cm in 1.4 s),
 and 5 cm puts the ball in play before the kick, so the kicker's next contact is a double
-touch."""
+touch. Only the along-the-aim part is the spot's: across the aim line the target follows
+the ball, or a ball nudged sideways is pressed at its side, never taken into the mouth."""
 DRIBBLE_IN_SPEED = 0.5
 """m/s: the dribbler holds the ball up to 0.5 m/s (physics study); faster pushes it away."""
 CONTACT_SPEED = 0.1
@@ -332,7 +333,10 @@ class KickAt:
             if self.anchor is not None:
                 ax, ay = self.anchor.tolist()
                 if libm_hypot(bx - ax, by - ay) < ANCHOR_RANGE:
-                    refx, refy = ax, ay
+                    # along the aim line the spot, across it the ball: a ball nudged
+                    # sideways is met square, not pressed at its side
+                    lat = (bx - ax) * -uy + (by - ay) * ux
+                    refx, refy = ax - uy * lat, ay + ux * lat
             k = HOLD_DISTANCE - DRIBBLE_IN_OVERLAP
             gap = max(fwd - HOLD_DISTANCE - CONTACT_LAG_GAP, 0.0)
             return SkillOrder(
