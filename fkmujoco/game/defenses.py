@@ -38,7 +38,6 @@ resets when time goes backwards (a new episode) or on :meth:`Defense.reset`.
 
 from __future__ import annotations
 
-import array
 import math
 from collections.abc import Iterable
 from dataclasses import dataclass
@@ -114,12 +113,19 @@ class RoleAssignment:
 class DefenseDecision:
     """The six roles of one frame, and the threat ranking behind the marking.
 
-    ``threats`` (yellow robots ranked most threatening first, kicker excluded),
-    ``threat_time`` and ``threat_angle`` (per opponent) are built from the compiled
-    core's arrays only when read: the episode reads the roles alone, and the three
-    containers were ~10 % of a frame's defense."""
+    Held as rows, one per robot in role order (goalie, interceptor, blockers, markers):
+    ``robots``, ``role_codes`` (see ``ROLE_NAMES``), ``target_rows`` (n, 3) x, y, yaw,
+    ``touch`` (may touch the ball), ``ranks`` and ``marks`` (markers' threat rank and
+    marked yellow robot, else -1). The episode copies the rows into its motion plan in
+    one compiled call; ``assignments`` (one :class:`RoleAssignment` per robot, in robot
+    order, each target a view of its row) is built when first read, as are ``threats``,
+    ``threat_time`` and ``threat_angle`` (from the compiled core's arrays): the episode
+    reads the rows alone."""
 
-    __slots__ = ("assignments", "kicker", "_threats", "_time", "_angle", "_arrays")
+    __slots__ = (
+        "robots", "role_codes", "target_rows", "touch", "ranks", "marks", "kicker",
+        "_assignments", "_threats", "_time", "_angle", "_arrays",
+    )  # fmt: skip
 
     def __init__(
         self,
@@ -128,17 +134,69 @@ class DefenseDecision:
         threat_time: dict[int, float] | None = None,
         threat_angle: dict[int, float] | None = None,
         kicker: int | None = None,
-        *,
-        arrays: tuple | None = None,
     ) -> None:
-        """``arrays`` (opponents, ranking positions, times, angles) stand in for the
-        three threat containers, built from them when first read."""
-        self.assignments = assignments
-        self.kicker = kicker
-        self._arrays = arrays
+        """A decision from role assignments (the rows copy their targets)."""
+        a = list(assignments.values())
+        self._set(
+            np.array(list(assignments), dtype=np.int64),
+            np.array([_ROLE_CODES[x.role] for x in a], dtype=np.int64),
+            np.array([np.asarray(x.target, dtype=float)[:3] for x in a]).reshape(-1, 3),
+            np.array([x.may_touch_ball for x in a], dtype=bool),
+            np.array([-1 if x.threat_rank is None else x.threat_rank for x in a], np.int64),
+            np.array([-1 if x.marked is None else x.marked for x in a], dtype=np.int64),
+            kicker,
+            None,
+        )
         self._threats = [] if threats is None else threats
         self._time = {} if threat_time is None else threat_time
         self._angle = {} if threat_angle is None else threat_angle
+
+    @classmethod
+    def of_rows(
+        cls,
+        robots: np.ndarray,
+        role_codes: np.ndarray,
+        target_rows: np.ndarray,
+        touch: np.ndarray,
+        ranks: np.ndarray,
+        marks: np.ndarray,
+        kicker: int | None,
+        arrays: tuple | None = None,
+    ) -> DefenseDecision:
+        """The decision as :meth:`Defense.assign` builds it; ``arrays`` (opponents,
+        ranking positions, times, angles) stand in for the three threat containers."""
+        d = cls.__new__(cls)
+        d._set(robots, role_codes, target_rows, touch, ranks, marks, kicker, arrays)
+        d._threats, d._time, d._angle = [], {}, {}
+        return d
+
+    def _set(self, robots, role_codes, target_rows, touch, ranks, marks, kicker, arrays):
+        self.robots = robots
+        self.role_codes = role_codes
+        self.target_rows = target_rows
+        self.touch = touch
+        self.ranks = ranks
+        self.marks = marks
+        self.kicker = kicker
+        self._arrays = arrays
+        self._assignments: dict[int, RoleAssignment] | None = None
+
+    @property
+    def assignments(self) -> dict[int, RoleAssignment]:
+        """Robot -> its role, in robot order (targets are views of ``target_rows``)."""
+        if self._assignments is None:
+            names, rows = ROLE_NAMES, self.target_rows
+            out = {}
+            for i, k in sorted(zip(self.robots.tolist(), range(len(self.robots)), strict=True)):
+                rank, mark = int(self.ranks[k]), int(self.marks[k])
+                out[i] = RoleAssignment(
+                    i, names[int(self.role_codes[k])], rows[k],
+                    threat_rank=None if rank < 0 else rank,
+                    marked=None if mark < 0 else mark,
+                    may_touch_ball=bool(self.touch[k]),
+                )  # fmt: skip
+            self._assignments = out
+        return self._assignments
 
     def _unpack(self) -> None:
         if self._arrays is not None:
@@ -166,9 +224,6 @@ class DefenseDecision:
     def labels(self) -> dict[int, str]:
         """Robot -> role label, as EpisodeTrace.roles stores them ("marker#2")."""
         return {i: a.label for i, a in self.assignments.items()}
-
-    def targets(self) -> dict[int, np.ndarray]:
-        return {i: a.target for i, a in self.assignments.items()}
 
     def with_role(self, role: str) -> list[int]:
         return sorted(i for i, a in self.assignments.items() if a.role == role)
@@ -343,7 +398,17 @@ def _mark(
     return tgt, best
 
 
-_ROLE_CODES = {GOALIE: 0, INTERCEPTOR: 1, BLOCKER: 2, MARKER: 3, IDLE: 4}
+ROLE_NAMES = (GOALIE, INTERCEPTOR, BLOCKER, MARKER, IDLE)
+"""Role by code (``DefenseDecision.role_codes``, the compiled core's codes)."""
+_ROLE_CODES = {r: k for k, r in enumerate(ROLE_NAMES)}
+_TOUCH = (np.zeros(6, dtype=bool), np.array([True, True, False, False, False, False]))
+"""``DefenseDecision.touch`` in role order before and after the kick: the goalie and the
+interceptor (rows 0 and 1) may touch the ball once it is kicked."""
+_TOUCH_GOALIE_ONLY = (_TOUCH[0], np.array([True, False, False, False, False, False]))
+"""The same for the goalie-only defense (the goalie, then five idle robots)."""
+_NO_RANK = np.full(6, -1, dtype=np.int64)
+for _a in (*_TOUCH, *_TOUCH_GOALIE_ONLY, _NO_RANK):
+    _a.flags.writeable = False
 
 
 @njit(cache=True)
@@ -432,11 +497,12 @@ def _frame(
     ``xy`` are the 12 robot positions (columns 0 and 1); blue robots are 6..11.
     Returns (ints, floats, how many blockers, how many marked opponents k): ints
     are the robots in role order (goalie, interceptor, blockers, markers, then those
-    left), their role codes and their marked opponents or -1 (6 each), then the
-    opponents' ranking (positions in ``opponents``); floats are the opponents' open
-    angles, their threat times (from the ball-model phases ``tp`` of the pass and
-    ``ts`` of the shot), then the k markers' targets (k x 3, row by row). Each
-    compiled call costs ~2 us of dispatch, more than the work in it, hence one call.
+    left), their role codes, their marked opponents or -1 and their threat ranks
+    (1 = most threatening) or -1 (6 each), then the opponents' ranking (positions in
+    ``opponents``); floats are the opponents' open angles, their threat times (from
+    the ball-model phases ``tp`` of the pass and ``ts`` of the shot), then the k
+    markers' targets (k x 3, row by row). Each compiled call costs ~2 us of
+    dispatch, more than the work in it, hence one call.
     """
     n_blue = xy.shape[0] - 6
     times = _threat_times(xy, opponents, bx, by, gx, tp, ts)
@@ -501,10 +567,12 @@ def _frame(
     roles = np.full(n_blue, 2, dtype=np.int64)  # those left block too
     roles[0], roles[1] = 0, 1
     marks = np.full(n_blue, -1, dtype=np.int64)
+    ranks = np.full(n_blue, -1, dtype=np.int64)
     for q in range(k):
         chosen[n_chosen + q] = markers[perms[row, q]]
         roles[n_chosen + q] = 3
         marks[n_chosen + q] = ranked[q]
+        ranks[n_chosen + q] = q + 1
     left = 0
     for i in range(n_m):  # markers without an opponent, in robot order
         used = False
@@ -516,11 +584,12 @@ def _frame(
             left += 1
     # two arrays out instead of seven: boxing each returned array costs a Python call
     n_opp = opponents.shape[0]
-    ints = np.empty(3 * n_blue + n_opp, dtype=np.int64)
+    ints = np.empty(4 * n_blue + n_opp, dtype=np.int64)
     ints[:n_blue] = chosen
     ints[n_blue : 2 * n_blue] = roles
     ints[2 * n_blue : 3 * n_blue] = marks
-    ints[3 * n_blue :] = order
+    ints[3 * n_blue : 4 * n_blue] = ranks
+    ints[4 * n_blue :] = order
     floats = np.empty(2 * n_opp + 3 * k)
     floats[:n_opp] = angles
     floats[n_opp : 2 * n_opp] = times
@@ -643,18 +712,25 @@ class Defense:
         prev_robot, prev_role, prev_mark = self._prev
         if self.measure is None:  # goalie only, the others stand in a far formation
             g = _pick_goalie(np.ascontiguousarray(pose), prev_robot, prev_role, gcx)
-            out = {g: self._goalie(g, xy, vel, bx, by, bvx, bvy, kicked)}
+            robots = np.array([g, *(i for i in BLUE if i != g)], dtype=np.int64)
+            rows = np.empty((len(BLUE), 3))
+            rows[0] = self._goalie(g, xy, vel, bx, by, bvx, bvy)
             ball = np.array([bx, by])
-            for k, i in enumerate(i for i in BLUE if i != g):
-                out[i] = RoleAssignment(i, IDLE, defend.formation_target(k, ball, f, side))
-            return self._finish(out, [], {}, {})
+            for k in range(1, len(BLUE)):
+                rows[k] = defend.formation_target(k - 1, ball, f, side)
+            codes = np.full(len(BLUE), _ROLE_CODES[IDLE], dtype=np.int64)
+            codes[0] = _ROLE_CODES[GOALIE]
+            self._prev = (robots, codes, _NO_RANK)  # what _frame returns on the full path
+            return DefenseDecision.of_rows(
+                robots, codes, rows, _TOUCH_GOALIE_ONLY[kicked], _NO_RANK, _NO_RANK, self._kicker
+            )
         stages, all_obstacles, all_avoid = self._blocker_stages(sx, sy, kicked)
         memo = self._stage_memo
         if memo is None or memo[0] is not stages:
             memo = self._stage_memo = (
                 stages,
                 self._stage_xy(stages),
-                [np.array(st[0]) for st in stages],
+                np.array([st[0] for st in stages]),
             )
         om = self._opponent_memo
         if om is None or om[0] != self._kicker:
@@ -674,70 +750,54 @@ class Defense:
         )  # fmt: skip
         n_opp = len(opponents)
         nb = len(BLUE)
-        self._prev = (ints[:nb], ints[nb : 2 * nb], ints[2 * nb : 3 * nb])  # robots, roles, marks
-        chosen = ints[:nb].tolist()
-        out: dict[int, RoleAssignment] = {}
+        robots, codes = ints[:nb], ints[nb : 2 * nb]
+        self._prev = (robots, codes, ints[2 * nb : 3 * nb])  # robots, roles, marks
+        chosen = robots.tolist()
+        rows = np.empty((nb, 3))  # the targets in role order
 
         # 1. goalie
-        g = chosen[0]
-        out[g] = self._goalie(g, xy, vel, bx, by, bvx, bvy, kicked)
+        rows[0] = self._goalie(chosen[0], xy, vel, bx, by, bvx, bvy)
 
         # 2. interceptor
         it = chosen[1]
         if kicked:
-            tgt_i = defend.interceptor_target(
+            rows[1] = defend.interceptor_target(
                 pose[it, :2], vel[it, :2], snap.ball_xy, snap.ball_vel, True, f, side, self.rules,
                 self.model,
             )  # fmt: skip
         else:
             if self._wait is None or self._wait[0] != (bx, by):
                 w = defend.interceptor_wait_xy(bx, by, f, side, self.rules)
-                self._wait = ((bx, by), w, np.array(w))
-            tgt_i = self._wait[2].copy()
-        out[it] = RoleAssignment(it, INTERCEPTOR, tgt_i, may_touch_ball=kicked)
+                self._wait = ((bx, by), w)
+            rows[1] = self._wait[1]
 
         # 3. blockers, from the free-kick spot (constant through the episode)
-        for k in range(n_blockers):
-            b = chosen[2 + k]
-            out[b] = RoleAssignment(b, BLOCKER, memo[2][k].copy())
+        marked_from = 2 + n_blockers
+        rows[2:marked_from] = memo[2][:n_blockers]
         self._n_blockers = max(n_blockers, 1)
 
         # 4. markers
-        order = ints[3 * nb :]
-        ranked = order[:n_marked].tolist()
-        tgt = floats[2 * n_opp :].reshape(n_marked, 3)
-        for j in range(n_marked):
-            m = chosen[2 + n_blockers + j]
-            out[m] = RoleAssignment(
-                m, MARKER, tgt[j], threat_rank=j + 1, marked=opponents[ranked[j]]
-            )
-        left = chosen[2 + n_blockers + n_marked :]
-        if left:  # nobody left to mark: block what is left
+        left_from = marked_from + n_marked
+        rows[marked_from:left_from] = floats[2 * n_opp :].reshape(n_marked, 3)
+        if left_from < nb:  # nobody left to mark: block what is left
             obstacles = list(all_obstacles[: 1 + n_blockers])
             avoid = list(all_avoid[: 2 + n_blockers])
-            for i in left:
+            for k in range(left_from, nb):
                 (x, y, yaw), _ = defend.blocker_target_xy(sx, sy, obstacles, False, avoid, field=f)
                 x, y = defend.legalize_xy(x, y, bx, by, kicked, False, f, 1, self.rules)
-                out[i] = RoleAssignment(i, BLOCKER, np.array([x, y, yaw]))
+                rows[k] = (x, y, yaw)
                 obstacles.append((x, y))
                 avoid.append((x, y))
-        return DefenseDecision(
-            dict(sorted(out.items())),
-            kicker=self._kicker,
-            arrays=(opponents, order, floats[n_opp : 2 * n_opp], floats[:n_opp]),
-        )
+        return DefenseDecision.of_rows(
+            robots, codes, rows, _TOUCH[kicked], ints[3 * nb : 4 * nb], ints[2 * nb : 3 * nb],
+            self._kicker,
+            arrays=(opponents, ints[4 * nb :], floats[n_opp : 2 * n_opp], floats[:n_opp]),
+        )  # fmt: skip
 
     def _goalie(
-        self,
-        g: int,
-        xy: list,
-        vel: np.ndarray,
-        bx: float,
-        by: float,
-        bvx: float,
-        bvy: float,
-        kicked: bool,
-    ) -> RoleAssignment:
+        self, g: int, xy: list, vel: np.ndarray, bx: float, by: float, bvx: float, bvy: float
+    ) -> tuple | np.ndarray:
+        """The goalie's target pose."""
         if bvx == 0.0 and bvy == 0.0:
             # a ball at rest (the whole wait before the kick) is no shot: the goalie's
             # target then depends on the ball's position alone, computed once
@@ -746,34 +806,16 @@ class Defense:
                 gt = defend.goalie_target_xy(
                     bx, by, 0.0, 0.0, xy[g][0], xy[g][1], field=self.field, model=self.model
                 )
-                memo = self._goalie_rest = ((bx, by), np.array(gt))
-            return RoleAssignment(g, GOALIE, memo[1].copy(), may_touch_ball=kicked)
-        gt = defend.goalie_target_xy(
+                memo = self._goalie_rest = ((bx, by), gt)
+            return memo[1]
+        return defend.goalie_target_xy(
             bx, by, bvx, bvy, xy[g][0], xy[g][1], float(vel[g, 0]), float(vel[g, 1]),
             self.field, 1, self.model,
         )  # fmt: skip
-        return RoleAssignment(g, GOALIE, np.array(gt), may_touch_ball=kicked)
 
     @staticmethod
     def _stage_xy(stages: list) -> np.ndarray:
         return np.array([stages[0][0][:2], stages[1][0][:2]])
-
-    def _finish(
-        self,
-        out: dict[int, RoleAssignment],
-        ranking: list[int],
-        times: dict[int, float],
-        angles: dict[int, float],
-    ) -> DefenseDecision:
-        codes = _ROLE_CODES
-        self._prev = (  # what _frame returns on the full path
-            np.array(list(out), dtype=np.int64),
-            np.array([codes[a.role] for a in out.values()], dtype=np.int64),
-            np.array([-1 if a.marked is None else a.marked for a in out.values()], dtype=np.int64),
-        )
-        return DefenseDecision(
-            dict(sorted(out.items())), ranking, times, angles, kicker=self._kicker
-        )
 
 
 # ----------------------------------------------------------------------
@@ -791,27 +833,35 @@ def separate_defenders(
     target is too close to one already kept step back along their ray from the ball
     (the paper's blocker rule: "further along the ray if that spot overlaps a
     defender already placed"), so they wait beside, not against, the interceptor.
-    One compiled call (:func:`fkmujoco.skills.defend._separate`);
+    One compiled call on the decision's rows (:func:`_separate_rows`);
     :func:`separate_defenders_reference` is the Python it is held to.
     """
-    items = decision.assignments
-    if not items:
+    if len(decision.robots) == 0:
         return
-    order, movable, n = _SEPARATION_ORDER, SEPARATED_ROLES, N_ROBOTS + 1
-    assignments = list(items.values())
-    # one flat float buffer (key, movable, x, y, yaw) per robot: numpy builds an array
-    # from nested lists at ~0.5 us per row, array.array from a flat list at a tenth
-    flat: list = []
-    for i, a in items.items():
-        flat.append(order.get(a.role, 4) * n + i)
-        flat.append(a.role in movable)
-        flat.extend(a.target.tolist()[:3])
-    rows = np.frombuffer(array.array("d", flat))
     area, r_min, hx, hy = defend._legal_params(field, RULES)
-    out, moved = defend._separate(rows, float(ball_xy[0]), float(ball_xy[1]), area, r_min, hx, hy)
-    for k, m in enumerate(moved.tolist()):
-        if m:
-            assignments[k].target = out[k]
+    _separate_rows(
+        decision.robots, decision.role_codes, decision.target_rows,
+        float(ball_xy[0]), float(ball_xy[1]), area, r_min, hx, hy,
+    )  # fmt: skip
+
+
+@njit(cache=True)
+def _separate_rows(robots, codes, rows, bx, by, area, r_min, hx, hy) -> None:
+    """:func:`fkmujoco.skills.defend._separate` on a decision's rows, written back in
+    place: visited by (role order, robot), blockers and markers (codes 2 and 3) movable."""
+    n = robots.shape[0]
+    flat = np.empty(5 * n)
+    for k in range(n):
+        c = codes[k]
+        flat[5 * k] = c * (N_ROBOTS + 1) + robots[k]
+        flat[5 * k + 1] = 1.0 if c == 2 or c == 3 else 0.0
+        for a in range(3):
+            flat[5 * k + 2 + a] = rows[k, a]
+    out, moved = defend._separate(flat, bx, by, area, r_min, hx, hy)
+    for k in range(n):
+        if moved[k]:
+            for a in range(3):
+                rows[k, a] = out[k, a]
 
 
 def separate_defenders_reference(
@@ -830,7 +880,7 @@ def separate_defenders_reference(
             continue
         x, y = defend._step_back(p, x, y, bx, by, kept, field)
         if (x, y) != (float(p[0]), float(p[1])):
-            a.target = np.array([x, y, math.atan2(by - y, bx - x)])
+            p[:3] = (x, y, math.atan2(by - y, bx - x))  # the decision's row, in place
         kept.append((x, y))
 
 

@@ -30,11 +30,18 @@ from collections import deque
 from dataclasses import dataclass, field
 
 import numpy as np
+from numba import njit
 
 from fkmujoco.constants import BALL, CONTROL_DT, FIELD_2015, N_ROBOTS, RULES, FieldGeometry
 from fkmujoco.errors import UserError
 from fkmujoco.game.attack import GOALIE, FreeKickAttack
-from fkmujoco.game.defenses import DEFENSE_NAMES, Defense, make_defense, separate_defenders
+from fkmujoco.game.defenses import (
+    DEFENSE_NAMES,
+    ROLE_NAMES,
+    Defense,
+    make_defense,
+    separate_defenders,
+)
 from fkmujoco.game.plans import Plan, default_plans, get_plan
 from fkmujoco.game.rules import ATTACK_GIVE_UP_FRAMES, RuleMonitor
 from fkmujoco.geometry import free_kick_spot_problem
@@ -64,6 +71,18 @@ class EpisodeResult:
     info: dict
     trace: EpisodeTrace | None = None
     events: list[Event] = field(default_factory=list)
+
+
+DEFENDER_ARRIVE_SPEED = 0.5
+"""m/s: after the kick goalie and interceptor pass through their targets at this speed
+instead of stopping there (the motion plan's ``arrive_speed``)."""
+_PLAN_CONSTANTS = (
+    ROLE_NAMES.index("goalie"),
+    ROLE_NAMES.index("interceptor"),
+    KEEP_OUT_OWN,
+    DEFENDER_BALL_CLEARANCE,
+    DEFENDER_ARRIVE_SPEED,
+)
 
 
 def _blue_start(
@@ -104,6 +123,52 @@ def _blue_start(
         if not moved:
             break
     return blue
+
+
+@njit(cache=True)
+def _start_frame(
+    robots, codes, rows, touch, kicked,
+    target, avoid, clear, keep, max_speed, arrive, max_yaw_rate, kick, dribble, consts,
+) -> int:  # fmt: skip
+    """Clear the frame's motion plan and commands, then write the defense's rows into
+    the plan; returns the goalie (the lowest such robot; -1 if none). One compiled call
+    for what were nine fills and a Python loop over the six roles.
+
+    Every defender keeps out of its own defense area but the goalie; before the kick
+    all keep DEFENDER_BALL_CLEARANCE from the ball, after it all but those that may
+    touch it avoid it, and goalie and interceptor arrive at 0.5 m/s. ``consts`` are
+    _PLAN_CONSTANTS (arguments, not globals: a cached kernel keeps the globals it was
+    compiled with)."""
+    goalie_code, interceptor_code, keep_own, clearance, arrive_speed = consts
+    target[:] = np.nan
+    avoid[:] = False
+    clear[:] = np.nan
+    keep[:] = 0
+    max_speed[:] = np.nan
+    arrive[:] = 0.0
+    max_yaw_rate[:] = np.nan
+    kick[:] = 0.0
+    dribble[:] = False
+    goalie = -1
+    for k in range(robots.shape[0]):
+        i = robots[k]
+        for a in range(3):
+            target[i, a] = rows[k, a]
+        c = codes[k]
+        if c == goalie_code:
+            if goalie < 0 or i < goalie:
+                goalie = i
+        else:
+            keep[i] = keep_own
+        if not kicked:
+            avoid[i] = True
+            clear[i] = clearance
+        else:
+            if not touch[k]:
+                avoid[i] = True
+            if c == goalie_code or c == interceptor_code:
+                arrive[i] = arrive_speed
+    return goalie
 
 
 def _ball_in_goal(ball: np.ndarray, f: FieldGeometry) -> bool:
@@ -177,36 +242,17 @@ def run_episode(
         view = _noisy(snap, rng, vision_noise) if noisy else snap
         seen.append(view)
         # defense: sees the world `latency` frames late
-        m_target[:] = np.nan
-        m_avoid[:] = False
-        m_clear[:] = np.nan
-        m_keep[:] = 0
-        mplan.max_speed[:] = np.nan
-        m_arrive[:] = 0.0
-        mplan.max_yaw_rate[:] = np.nan
-        cmd.kick_speed[:] = 0.0
-        cmd.dribble[:] = False
         kicked = monitor.kicked
         decision = dfn.assign(seen[0], kicked)
         if not kicked:
             separate_defenders(decision, seen[0].ball_pos, field)
-        goalie = None  # the referee watches the goalie's touches (first by robot index)
-        for i, a in decision.assignments.items():
-            m_target[i] = a.target
-            role = a.role
-            if role == "goalie":
-                if goalie is None:
-                    goalie = i
-            else:
-                m_keep[i] = KEEP_OUT_OWN
-            if not kicked:
-                m_avoid[i] = True
-                m_clear[i] = DEFENDER_BALL_CLEARANCE
-            else:
-                if not a.may_touch_ball:
-                    m_avoid[i] = True
-                if role == "goalie" or role == "interceptor":
-                    m_arrive[i] = 0.5
+        # the frame's plan and commands cleared, the defense's rows written into them
+        g = _start_frame(
+            decision.robots, decision.role_codes, decision.target_rows, decision.touch, kicked,
+            m_target, m_avoid, m_clear, m_keep, mplan.max_speed, m_arrive, mplan.max_yaw_rate,
+            cmd.kick_speed, cmd.dribble, _PLAN_CONSTANTS,
+        )  # fmt: skip
+        goalie = None if g < 0 else g  # the referee watches the goalie's touches
         # attack
         events += attack.update(view, mplan, cmd)
         if record:  # role labels only feed the recording
