@@ -136,9 +136,9 @@ def test_compiled_firmware_matches_its_numpy_statement():
 
 
 def test_frames_out_of_touch_reach_step_identically():
-    # frames where no robot can reach the ball run the substeps in one call;
-    # with the bound disabled (every frame checked substep by substep) the
-    # trajectory and the touches are the same
+    # frames where no robot can reach the ball run the substeps in one call, with
+    # MuJoCo's sensors skipped; with the bound disabled (every frame checked substep
+    # by substep, sensors on) the trajectory and the touches are the same
     from fkmujoco.physics.bench import WaypointDriver, _start
 
     def run(check_every_substep):
@@ -154,9 +154,11 @@ def test_frames_out_of_touch_reach_step_identically():
             out.append(np.r_[snap.robot_pose.ravel(), snap.ball_pos, snap.ball_contact])
         return np.array(out)
 
+    flags = Simulator().model.opt.disableflags
     fast, full = run(False), run(True)
     assert fast[:, -12:].any()  # the ball is touched in this run
     assert np.array_equal(fast, full)
+    assert Simulator().model.opt.disableflags == flags  # the shared model is left as it was
 
 
 @pytest.mark.parametrize(("heading", "ball_y"), [(0.0, 0.0), (2.5, 0.1)])

@@ -185,6 +185,7 @@ def _mj_step_address() -> int:
 
 
 _MJ_STEP = _mj_step_address()
+_NO_SENSORS = int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
 
 
 @intrinsic
@@ -265,6 +266,7 @@ class Simulator:
             [self.idx.reach, CONTROL_DT, TOUCH_SPEED_SLACK, TOUCH_ACCEL_SLACK, TOUCH_GAP]
         )
         self._warning = self.data.warning
+        self._opt = self.model.opt
         # MuJoCo's arrays, fetched once (each attribute access builds a new view)
         self._qpos, self._qvel = self.data.qpos, self.data.qvel
         self._ctrl, self._act_vel = self.data.ctrl, self.data.actuator_velocity
@@ -424,8 +426,16 @@ class Simulator:
                 steps[k] = touch_now
             np.greater(steps.max(axis=0), 0.0, out=self._touch)
         else:
-            # every robot is out of reach of the ball for the whole frame
-            mujoco.mj_step(m, d, self.substeps)
+            # every robot is out of reach of the ball for the whole frame: no touch to
+            # read, so MuJoCo skips the sensors (they only report; the motion is the same
+            # bit for bit, tested)
+            opt = self._opt
+            flags = opt.disableflags
+            opt.disableflags = flags | _NO_SENSORS
+            try:
+                mujoco.mj_step(m, d, self.substeps)
+            finally:
+                opt.disableflags = flags
             self._touch[:] = False
         self._check_stable()
         self.frame += 1
