@@ -64,8 +64,8 @@
       <geom name="guard_right" class="hull_ball" type="box" size="0.0106 0.003 0.012" pos="0.0935 -0.0285 0.014"/>
 
       <!-- visual: one shell in the team colour (the scene builder sets it); the flat
-           mouth shows the heading. A single visual geom: each extra one is posed
-           at every physics step (three per robot cost 5 % of a step) -->
+           mouth shows the heading. The simulator compiles the scene without
+           visual-only geoms and unused sites (MuJoCo poses each at every step) -->
       <geom name="shell" class="visual" type="mesh" mesh="hull" rgba="0.95 0.85 0.1 1"/>
 
       <!-- wheels: sites at the contact points, x axis along the rolling direction -->

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from fkmujoco.constants import N_ROBOTS
+from fkmujoco.constants import N_ROBOTS, PHYSICS_SUBSTEPS
 from fkmujoco.errors import SimulationError, UserError
 from fkmujoco.physics.simulator import Simulator
 from fkmujoco.physics.studies import hold_distance, parked_pose
@@ -238,3 +238,40 @@ def test_dribble_commands_reach_their_own_actuators(sim):
     want[[3, 8]] = sim.options.robot.dribbler_speed
     assert np.array_equal(ctrl[ix.dribbler_ctrl], want)
     assert not ctrl[ix.kicker_ctrl].any()
+
+
+def test_simulated_model_drops_only_what_nothing_reads():
+    """The simulator's model is the scene without its visual-only geoms and unused sites:
+    same bodies, masses, joints, actuators and sensors, and the same motion bit for bit
+    as the full scene under the same controls."""
+    import mujoco
+
+    from fkmujoco.physics.bench import run_controlled
+    from fkmujoco.physics.scene import SceneOptions, scene_xml
+    from fkmujoco.physics.simulator import compiled_model
+
+    full = mujoco.MjModel.from_xml_string(scene_xml())
+    lean = compiled_model(SceneOptions())
+    assert lean.ngeom < full.ngeom and lean.nsite < full.nsite
+    assert (lean.nbody, lean.nq, lean.nv, lean.nu, lean.nsensor) == (
+        full.nbody, full.nq, full.nv, full.nu, full.nsensor,
+    )  # fmt: skip
+    assert np.array_equal(lean.body_mass, full.body_mass)
+    assert np.array_equal(lean.body_inertia, full.body_inertia)
+    assert not any(
+        lean.geom_contype[g] == 0 and lean.geom_conaffinity[g] == 0 and lean.geom_group[g] == 2
+        for g in range(lean.ngeom)
+    )
+    _, start, ctrls = run_controlled(1.0, seed=3, record=True)
+    kind = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    paths = []
+    for m in (lean, full):
+        d = mujoco.MjData(m)
+        mujoco.mj_setState(m, d, start, kind)
+        path = []
+        for c in ctrls:
+            d.ctrl[:] = c
+            mujoco.mj_step(m, d, PHYSICS_SUBSTEPS)
+            path.append(np.r_[d.qpos, d.qvel])
+        paths.append(np.array(path))
+    assert np.array_equal(paths[0], paths[1])

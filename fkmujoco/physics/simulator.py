@@ -56,8 +56,27 @@ TOUCH_GAP = 0.01
 
 @functools.lru_cache(maxsize=4)
 def compiled_model(options: SceneOptions) -> mujoco.MjModel:
-    """Compile once per option set; every simulator in a process shares it."""
-    return mujoco.MjModel.from_xml_string(scene_xml(options))
+    """Compile once per option set; every simulator in a process shares it.
+
+    The scene is compiled without its visual-only geoms and sites (robot shells, field
+    markings, the mouth markers): MuJoCo poses every geom and site at every step
+    whether anything reads it or not, and they were ~1-3 % of a step. Nothing else
+    changes: the motion is the same bit for bit (tested). ``scene_xml`` keeps them for
+    viewers."""
+    spec = mujoco.MjSpec.from_string(scene_xml(options))
+    paired = {n for p in spec.pairs for n in (p.geomname1, p.geomname2)}
+    static = {g.name for g in spec.worldbody.geoms}  # massless wherever their density
+    for g in list(spec.geoms):
+        collides = g.contype or g.conaffinity or g.name in paired
+        if not collides and (g.density == 0 or g.name in static):
+            spec.delete(g)
+    used = {a.target for a in spec.actuators} | {
+        n for sensor in spec.sensors for n in (sensor.objname, sensor.refname)
+    }
+    for site in list(spec.sites):
+        if site.name not in used:
+            spec.delete(site)
+    return spec.compile()
 
 
 @dataclass(frozen=True)
