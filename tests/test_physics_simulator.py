@@ -241,9 +241,9 @@ def test_dribble_commands_reach_their_own_actuators(sim):
 
 
 def test_simulated_model_drops_only_what_nothing_reads():
-    """The simulator's model is the scene without its visual-only geoms and unused sites:
-    same bodies, masses, joints, actuators and sensors, and the same motion bit for bit
-    as the full scene under the same controls."""
+    """The simulator's model is the scene without its visual-only geoms, static frames
+    and unused sites: the same moving bodies and masses, joints, actuators and sensors,
+    and the same motion bit for bit as the full scene under the same controls."""
     import mujoco
 
     from fkmujoco.physics.bench import run_controlled
@@ -252,12 +252,12 @@ def test_simulated_model_drops_only_what_nothing_reads():
 
     full = mujoco.MjModel.from_xml_string(scene_xml())
     lean = compiled_model(SceneOptions())
-    assert lean.ngeom < full.ngeom and lean.nsite < full.nsite
-    assert (lean.nbody, lean.nq, lean.nv, lean.nu, lean.nsensor) == (
-        full.nbody, full.nq, full.nv, full.nu, full.nsensor,
-    )  # fmt: skip
-    assert np.array_equal(lean.body_mass, full.body_mass)
-    assert np.array_equal(lean.body_inertia, full.body_inertia)
+    assert lean.ngeom < full.ngeom and lean.nsite < full.nsite and lean.nbody < full.nbody
+    assert (lean.nq, lean.nv, lean.nu, lean.nsensor) == (full.nq, full.nv, full.nu, full.nsensor)
+    moving = [full.body(b).name for b in range(full.nbody) if full.body_mass[b] > 0]
+    for name in moving:
+        assert lean.body(name).mass == full.body(name).mass
+        assert np.array_equal(lean.body(name).inertia, full.body(name).inertia)
     assert not any(
         lean.geom_contype[g] == 0 and lean.geom_conaffinity[g] == 0 and lean.geom_group[g] == 2
         for g in range(lean.ngeom)

@@ -58,18 +58,16 @@ TOUCH_GAP = 0.01
 def compiled_model(options: SceneOptions) -> mujoco.MjModel:
     """Compile once per option set; every simulator in a process shares it.
 
-    The scene is compiled without its visual-only geoms and sites (robot shells, field
-    markings, the mouth markers): MuJoCo poses every geom and site at every step
-    whether anything reads it or not, and they were ~1-3 % of a step. Nothing else
-    changes: the motion is the same bit for bit (tested). ``scene_xml`` keeps them for
-    viewers."""
+    Compiled lean: MuJoCo poses every body, geom and site at every step whether
+    anything reads it or not, so the scene loses what only a viewer needs. MuJoCo's
+    own passes drop the visual-only geoms (robot shells, field markings:
+    ``MjSpec.discard_visual``) and fuse the 12 robots' static attachment frames
+    into the world (``MjSpec.fuse_static``); sites no actuator or sensor uses (the
+    mouth markers) go too: about 1-2 us of a 33 us step in A/B runs. The motion is the same
+    bit for bit (tested). ``scene_xml`` and ``models/`` keep everything for viewers."""
     spec = mujoco.MjSpec.from_string(scene_xml(options))
-    paired = {n for p in spec.pairs for n in (p.geomname1, p.geomname2)}
-    static = {g.name for g in spec.worldbody.geoms}  # massless wherever their density
-    for g in list(spec.geoms):
-        collides = g.contype or g.conaffinity or g.name in paired
-        if not collides and (g.density == 0 or g.name in static):
-            spec.delete(g)
+    spec.discard_visual()
+    spec.fuse_static()
     used = {a.target for a in spec.actuators} | {
         n for sensor in spec.sensors for n in (sensor.objname, sensor.refname)
     }
