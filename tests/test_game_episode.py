@@ -251,3 +251,53 @@ def test_attack_gives_up_when_the_defense_has_won_the_ball(sim):
     full = run_episode("fk2", "angle", (1.5, 1.0), 65, sim=sim, early_stop=False)
     assert any(e.kind == "attack_over" for e in early.events)
     assert early.info["reward"] == full.info["reward_full"] == 0
+
+
+def test_frame_start_writes_the_defense_rows_into_a_cleared_plan():
+    """The episode's one compiled call per frame: the plan and commands cleared, then
+    each defender's target, keep-out, ball avoidance and arrival speed by role."""
+    from fkmujoco.game.defenses import DefenseDecision, RoleAssignment
+    from fkmujoco.game.episode import (
+        _PLAN_CONSTANTS,
+        DEFENDER_ARRIVE_SPEED,
+        DEFENDER_BALL_CLEARANCE,
+        _start_frame,
+    )
+    from fkmujoco.skills.motion import KEEP_OUT_OWN, MotionPlan
+    from fkmujoco.state import Commands
+
+    dec = DefenseDecision(
+        {
+            7: RoleAssignment(7, "interceptor", np.array([1.0, 2.0, 0.5]), may_touch_ball=True),
+            6: RoleAssignment(6, "goalie", np.array([4.2, 0.1, 3.0]), may_touch_ball=True),
+            9: RoleAssignment(9, "marker", np.array([2.0, -1.0, 0.0]), threat_rank=1, marked=2),
+        }
+    )
+    plan, cmd = MotionPlan(), Commands()
+    for kicked in (False, True):
+        plan.target[:] = 7.0  # stale values of the last frame
+        plan.avoid_ball[:] = True
+        plan.max_speed[:] = 1.0
+        cmd.kick_speed[:] = 3.0
+        cmd.dribble[:] = True
+        g = _start_frame(
+            dec.robots, dec.role_codes, dec.target_rows, dec.touch, kicked,
+            plan.target, plan.avoid_ball, plan.ball_clearance, plan.keep_out_defense,
+            plan.max_speed, plan.arrive_speed, plan.max_yaw_rate, cmd.kick_speed,
+            cmd.dribble, _PLAN_CONSTANTS,
+        )  # fmt: skip
+        assert g == 6
+        assert np.array_equal(
+            plan.target[[6, 7, 9]], [[4.2, 0.1, 3.0], [1.0, 2.0, 0.5], [2.0, -1.0, 0.0]]
+        )
+        assert np.isnan(plan.target[[0, 8, 10, 11]]).all() and np.isnan(plan.max_speed).all()
+        assert not cmd.kick_speed.any() and not cmd.dribble.any()
+        assert plan.keep_out_defense.tolist() == [0] * 7 + [KEEP_OUT_OWN, 0, KEEP_OUT_OWN, 0, 0]
+        if not kicked:  # every defender keeps its distance from the ball
+            assert plan.avoid_ball.tolist() == [False] * 6 + [True, True, False, True, False, False]
+            assert (plan.ball_clearance[[6, 7, 9]] == DEFENDER_BALL_CLEARANCE).all()
+            assert not plan.arrive_speed.any()
+        else:  # goalie and interceptor may play the ball and arrive moving
+            assert plan.avoid_ball.tolist() == [False] * 9 + [True, False, False]
+            assert np.isnan(plan.ball_clearance).all()
+            assert plan.arrive_speed.tolist() == [0.0] * 6 + [DEFENDER_ARRIVE_SPEED] * 2 + [0.0] * 4

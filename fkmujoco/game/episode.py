@@ -37,11 +37,13 @@ from fkmujoco.errors import UserError
 from fkmujoco.game.attack import GOALIE, FreeKickAttack
 from fkmujoco.game.defenses import (
     DEFENSE_NAMES,
+    INTERCEPTOR,
     ROLE_NAMES,
     Defense,
     make_defense,
     separate_defenders,
 )
+from fkmujoco.game.defenses import GOALIE as GOALIE_ROLE
 from fkmujoco.game.plans import Plan, default_plans, get_plan
 from fkmujoco.game.rules import ATTACK_GIVE_UP_FRAMES, RuleMonitor
 from fkmujoco.geometry import free_kick_spot_problem
@@ -77,8 +79,8 @@ DEFENDER_ARRIVE_SPEED = 0.5
 """m/s: after the kick goalie and interceptor pass through their targets at this speed
 instead of stopping there (the motion plan's ``arrive_speed``)."""
 _PLAN_CONSTANTS = (
-    ROLE_NAMES.index("goalie"),
-    ROLE_NAMES.index("interceptor"),
+    ROLE_NAMES.index(GOALIE_ROLE),
+    ROLE_NAMES.index(INTERCEPTOR),
     KEEP_OUT_OWN,
     DEFENDER_BALL_CLEARANCE,
     DEFENDER_ARRIVE_SPEED,
@@ -136,7 +138,8 @@ def _start_frame(
 
     Every defender keeps out of its own defense area but the goalie; before the kick
     all keep DEFENDER_BALL_CLEARANCE from the ball, after it all but those that may
-    touch it avoid it, and goalie and interceptor arrive at 0.5 m/s. ``consts`` are
+    touch it avoid it, and goalie and interceptor pass through their targets at
+    DEFENDER_ARRIVE_SPEED. ``consts`` are
     _PLAN_CONSTANTS (arguments, not globals: a cached kernel keeps the globals it was
     compiled with)."""
     goalie_code, interceptor_code, keep_own, clearance, arrive_speed = consts
