@@ -235,3 +235,16 @@ def test_open_goal_angles_is_open_goal_angle_per_origin():
     px, py = rng.uniform(-1.0, 4.4, 50), rng.uniform(-3.0, 3.0, 50)
     want = [open_goal_angle((x, y), obs, ROBOT.radius) for x, y in zip(px, py, strict=True)]
     np.testing.assert_array_equal(open_goal_angles(px, py, obs, ROBOT.radius), want)
+
+
+@pytest.mark.parametrize("name", ["combined", "none"])
+def test_assign_takes_a_numpy_bool_for_kicked(name):
+    """``kicked`` may come as numpy's bool (a comparison's result): the same roles as
+    with Python's."""
+    from fkmujoco.game.defenses import benchmark_snapshots
+
+    snap, _ = benchmark_snapshots()["after_kick"]
+    a = make_defense(name).assign(snap, np.True_)
+    b = make_defense(name).assign(snap, True)
+    assert a.labels() == b.labels()
+    assert np.array_equal(a.touch, b.touch) and a.touch.any()

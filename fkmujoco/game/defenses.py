@@ -722,7 +722,13 @@ class Defense:
             codes[0] = _ROLE_CODES[GOALIE]
             self._prev = (robots, codes, _NO_RANK)  # what _frame returns on the full path
             return DefenseDecision.of_rows(
-                robots, codes, rows, _TOUCH_GOALIE_ONLY[kicked], _NO_RANK, _NO_RANK, self._kicker
+                robots,
+                codes,
+                rows,
+                _TOUCH_GOALIE_ONLY[1 if kicked else 0],
+                _NO_RANK,
+                _NO_RANK,
+                self._kicker,
             )
         stages, all_obstacles, all_avoid = self._blocker_stages(sx, sy, kicked)
         memo = self._stage_memo
@@ -789,14 +795,15 @@ class Defense:
                 obstacles.append((x, y))
                 avoid.append((x, y))
         return DefenseDecision.of_rows(
-            robots, codes, rows, _TOUCH[kicked], ints[3 * nb : 4 * nb], ints[2 * nb : 3 * nb],
+            robots, codes, rows, _TOUCH[1 if kicked else 0], ints[3 * nb : 4 * nb],
+            ints[2 * nb : 3 * nb],
             self._kicker,
             arrays=(opponents, ints[4 * nb :], floats[n_opp : 2 * n_opp], floats[:n_opp]),
         )  # fmt: skip
 
     def _goalie(
         self, g: int, xy: list, vel: np.ndarray, bx: float, by: float, bvx: float, bvy: float
-    ) -> tuple | np.ndarray:
+    ) -> defend.Pose:
         """The goalie's target pose."""
         if bvx == 0.0 and bvy == 0.0:
             # a ball at rest (the whole wait before the kick) is no shot: the goalie's
