@@ -406,8 +406,9 @@ _TOUCH = (np.zeros(6, dtype=bool), np.array([True, True, False, False, False, Fa
 interceptor (rows 0 and 1) may touch the ball once it is kicked."""
 _TOUCH_GOALIE_ONLY = (_TOUCH[0], np.array([True, False, False, False, False, False]))
 """The same for the goalie-only defense (the goalie, then five idle robots)."""
-_NO_RANK = np.full(6, -1, dtype=np.int64)
-for _a in (*_TOUCH, *_TOUCH_GOALIE_ONLY, _NO_RANK):
+_NONE_PER_ROW = np.full(6, -1, dtype=np.int64)
+"""-1 for each of the six rows: no threat rank, no marked opponent."""
+for _a in (*_TOUCH, *_TOUCH_GOALIE_ONLY, _NONE_PER_ROW):
     _a.flags.writeable = False
 
 
@@ -720,14 +721,14 @@ class Defense:
                 rows[k] = defend.formation_target(k - 1, ball, f, side)
             codes = np.full(len(BLUE), _ROLE_CODES[IDLE], dtype=np.int64)
             codes[0] = _ROLE_CODES[GOALIE]
-            self._prev = (robots, codes, _NO_RANK)  # what _frame returns on the full path
+            self._prev = (robots, codes, _NONE_PER_ROW)  # what _frame returns on the full path
             return DefenseDecision.of_rows(
                 robots,
                 codes,
                 rows,
                 _TOUCH_GOALIE_ONLY[1 if kicked else 0],
-                _NO_RANK,
-                _NO_RANK,
+                _NONE_PER_ROW,
+                _NONE_PER_ROW,
                 self._kicker,
             )
         stages, all_obstacles, all_avoid = self._blocker_stages(sx, sy, kicked)
@@ -829,6 +830,13 @@ class Defense:
 # separation of the waiting defenders (before the kick)
 # ----------------------------------------------------------------------
 _SEPARATION_ORDER = {GOALIE: 0, INTERCEPTOR: 1, BLOCKER: 2, MARKER: 3}
+_SEPARATION_ROWS = (
+    np.array([_SEPARATION_ORDER.get(r, 4) for r in ROLE_NAMES], dtype=np.int64),
+    np.array([r in SEPARATED_ROLES for r in ROLE_NAMES]),
+    N_ROBOTS + 1,
+)
+"""By role code: the visiting order, whether a target may step back, and the key's
+robot base; for the compiled separation (the same tables as the reference's)."""
 
 
 def separate_defenders(
@@ -846,22 +854,26 @@ def separate_defenders(
     if len(decision.robots) == 0:
         return
     area, r_min, hx, hy = defend._legal_params(field, RULES)
+    order, movable, base = _SEPARATION_ROWS
     _separate_rows(
-        decision.robots, decision.role_codes, decision.target_rows,
+        decision.robots, decision.role_codes, decision.target_rows, order, movable, base,
         float(ball_xy[0]), float(ball_xy[1]), area, r_min, hx, hy,
     )  # fmt: skip
 
 
 @njit(cache=True)
-def _separate_rows(robots, codes, rows, bx, by, area, r_min, hx, hy) -> None:
+def _separate_rows(
+    robots, codes, rows, order, movable, base, bx, by, area, r_min, hx, hy
+) -> None:  # fmt: skip
     """:func:`fkmujoco.skills.defend._separate` on a decision's rows, written back in
-    place: visited by (role order, robot), blockers and markers (codes 2 and 3) movable."""
+    place: visited by (``order`` of the role code, robot), movable where ``movable``
+    (``_SEPARATION_ROWS``)."""
     n = robots.shape[0]
     flat = np.empty(5 * n)
     for k in range(n):
         c = codes[k]
-        flat[5 * k] = c * (N_ROBOTS + 1) + robots[k]
-        flat[5 * k + 1] = 1.0 if c == 2 or c == 3 else 0.0
+        flat[5 * k] = order[c] * base + robots[k]
+        flat[5 * k + 1] = 1.0 if movable[c] else 0.0
         for a in range(3):
             flat[5 * k + 2 + a] = rows[k, a]
     out, moved = defend._separate(flat, bx, by, area, r_min, hx, hy)
