@@ -175,10 +175,9 @@ class RuleMonitor:
         self.events: list[Event] = []
         self.violations: list[Violation] = []
         self._distance_violation: dict[int, Violation] = {}
-        self._max_travel = 0.0
-        """The ball's farthest distance from the spot, measured until it reaches the
-        rules' kicked_distance (``_traveled``; only that threshold is ever asked)."""
         self._traveled = False
+        """Whether the ball has gone the rules' kicked_distance from the spot (in play by
+        the rule); latched, so its distance is measured only until then."""
         self._kicker_released = False
         self._others_touched = False
         self._last_toucher: int | None = None
@@ -293,10 +292,7 @@ class RuleMonitor:
         # has gone that far (the kick, or a few frames after), it need not be measured
         if not self._traveled:
             sx, sy = self._spot_xy
-            travel = libm_hypot(bx - sx, by - sy)
-            if travel > self._max_travel:
-                self._max_travel = travel
-                self._traveled = travel >= self.rules.kicked_distance - 1e-9
+            self._traveled = libm_hypot(bx - sx, by - sy) >= self.rules.kicked_distance - 1e-9
 
         if not self.kicked:
             kicked_now = self._detect_kick(snap, pose, touch, bx, by)
@@ -366,7 +362,7 @@ class RuleMonitor:
         if touched:
             bv = snap.ball_vel
             by_kicker = libm_hypot(float(bv[0]), float(bv[1])) > KICK_MOVING_SPEED
-        if not (self._max_travel >= self.rules.kicked_distance - 1e-9 or by_kicker):
+        if not (self._traveled or by_kicker):
             return False
         if k is None:
             touching = [i for i in YELLOW if touch[i]]
@@ -414,12 +410,7 @@ class RuleMonitor:
                 self._event(t, "touch", f"{team} robot {i} touches the ball", i)
             self._last_toucher = i
             self._last_toucher_goalie = i == self._goalie
-        if (
-            touch[k]
-            and self._kicker_released
-            and not self._others_touched
-            and self._max_travel >= self.rules.kicked_distance - 1e-9
-        ):
+        if touch[k] and self._kicker_released and not self._others_touched and self._traveled:
             v = self._violation(
                 t,
                 "double_touch",
