@@ -270,18 +270,30 @@
     <camera name="overview" class="/" pos="0 -7.5 7" xyaxes="1 0 0 0 0.68 0.73"/>
     <geom name="floor" class="/" type="plane" contype="0" conaffinity="0" group="0" size="5.2 3.7 0.05" material="carpet"/>
     <geom name="field_lines" class="/" type="mesh" contype="0" conaffinity="0" group="2" mesh="field_lines" rgba="1 1 1 1"/>
-    <geom name="wall_north" class="/" type="box" contype="1" conaffinity="0" group="1" size="5.3 0.05 0.08" pos="0 3.75 0.08" rgba="0.1 0.1 0.1 1"/>
-    <geom name="wall_south" class="/" type="box" contype="1" conaffinity="0" group="1" size="5.3 0.05 0.08" pos="0 -3.75 0.08" rgba="0.1 0.1 0.1 1"/>
-    <geom name="wall_east" class="/" type="box" contype="1" conaffinity="0" group="1" size="0.05 3.7 0.08" pos="5.25 0 0.08" rgba="0.1 0.1 0.1 1"/>
-    <geom name="wall_west" class="/" type="box" contype="1" conaffinity="0" group="1" size="0.05 3.7 0.08" pos="-5.25 0 0.08" rgba="0.1 0.1 0.1 1"/>
-    <geom name="goal_right_side_l" class="/" type="box" contype="1" conaffinity="0" group="1" size="0.1 0.01 0.08" pos="4.6 0.51 0.08" rgba="0.85 0.85 0.85 1"/>
-    <geom name="goal_right_side_r" class="/" type="box" contype="1" conaffinity="0" group="1" size="0.1 0.01 0.08" pos="4.6 -0.51 0.08" rgba="0.85 0.85 0.85 1"/>
-    <geom name="goal_right_back" class="/" type="box" contype="1" conaffinity="0" group="1" size="0.01 0.52 0.08" pos="4.69 0 0.08" rgba="0.85 0.85 0.85 1"/>
-    <geom name="goal_right_crossbar" class="/" type="box" contype="1" conaffinity="0" group="1" size="0.01 0.52 0.005" pos="4.51 0 0.16" rgba="0.85 0.85 0.85 1"/>
-    <geom name="goal_left_side_l" class="/" type="box" contype="1" conaffinity="0" group="1" size="0.1 0.01 0.08" pos="-4.6 0.51 0.08" rgba="0.85 0.85 0.85 1"/>
-    <geom name="goal_left_side_r" class="/" type="box" contype="1" conaffinity="0" group="1" size="0.1 0.01 0.08" pos="-4.6 -0.51 0.08" rgba="0.85 0.85 0.85 1"/>
-    <geom name="goal_left_back" class="/" type="box" contype="1" conaffinity="0" group="1" size="0.01 0.52 0.08" pos="-4.69 0 0.08" rgba="0.85 0.85 0.85 1"/>
-    <geom name="goal_left_crossbar" class="/" type="box" contype="1" conaffinity="0" group="1" size="0.01 0.52 0.005" pos="-4.51 0 0.16" rgba="0.85 0.85 0.85 1"/>
+    <body name="wall_north">
+      <geom name="wall_north" class="/" type="box" contype="1" conaffinity="0" group="1" size="5.3 0.05 0.08" pos="0 3.75 0.08" rgba="0.1 0.1 0.1 1"/>
+    </body>
+    <body name="wall_south">
+      <geom name="wall_south" class="/" type="box" contype="1" conaffinity="0" group="1" size="5.3 0.05 0.08" pos="0 -3.75 0.08" rgba="0.1 0.1 0.1 1"/>
+    </body>
+    <body name="wall_east">
+      <geom name="wall_east" class="/" type="box" contype="1" conaffinity="0" group="1" size="0.05 3.7 0.08" pos="5.25 0 0.08" rgba="0.1 0.1 0.1 1"/>
+    </body>
+    <body name="wall_west">
+      <geom name="wall_west" class="/" type="box" contype="1" conaffinity="0" group="1" size="0.05 3.7 0.08" pos="-5.25 0 0.08" rgba="0.1 0.1 0.1 1"/>
+    </body>
+    <body name="goal_right">
+      <geom name="goal_right_side_l" class="/" type="box" contype="1" conaffinity="0" group="1" size="0.1 0.01 0.08" pos="4.6 0.51 0.08" rgba="0.85 0.85 0.85 1"/>
+      <geom name="goal_right_side_r" class="/" type="box" contype="1" conaffinity="0" group="1" size="0.1 0.01 0.08" pos="4.6 -0.51 0.08" rgba="0.85 0.85 0.85 1"/>
+      <geom name="goal_right_back" class="/" type="box" contype="1" conaffinity="0" group="1" size="0.01 0.52 0.08" pos="4.69 0 0.08" rgba="0.85 0.85 0.85 1"/>
+      <geom name="goal_right_crossbar" class="/" type="box" contype="1" conaffinity="0" group="1" size="0.01 0.52 0.005" pos="4.51 0 0.16" rgba="0.85 0.85 0.85 1"/>
+    </body>
+    <body name="goal_left">
+      <geom name="goal_left_side_l" class="/" type="box" contype="1" conaffinity="0" group="1" size="0.1 0.01 0.08" pos="-4.6 0.51 0.08" rgba="0.85 0.85 0.85 1"/>
+      <geom name="goal_left_side_r" class="/" type="box" contype="1" conaffinity="0" group="1" size="0.1 0.01 0.08" pos="-4.6 -0.51 0.08" rgba="0.85 0.85 0.85 1"/>
+      <geom name="goal_left_back" class="/" type="box" contype="1" conaffinity="0" group="1" size="0.01 0.52 0.08" pos="-4.69 0 0.08" rgba="0.85 0.85 0.85 1"/>
+      <geom name="goal_left_crossbar" class="/" type="box" contype="1" conaffinity="0" group="1" size="0.01 0.52 0.005" pos="-4.51 0 0.16" rgba="0.85 0.85 0.85 1"/>
+    </body>
     <body name="ball" pos="0 0 0.0215">
       <freejoint name="ball"/>
       <inertial pos="0 0 0" mass="0.046" diaginertia="1.27581e-05 1.27581e-05 1.27581e-05"/>

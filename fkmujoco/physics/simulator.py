@@ -62,11 +62,15 @@ def compiled_model(options: SceneOptions) -> mujoco.MjModel:
     anything reads it or not, so the scene loses what only a viewer needs. MuJoCo's
     own passes drop the visual-only geoms (robot shells, field markings:
     ``MjSpec.discard_visual``) and fuse the 12 robots' static attachment frames
-    into the world (``MjSpec.fuse_static``); sites no actuator or sensor uses (the
+    into the world (``MjSpec.fuse_static``; the walls and goals stay static bodies of
+    their own, see ``_build_field``); sites no actuator or sensor uses (the
     mouth markers) go too: about 1-2 us of a 33 us step in A/B runs. The motion is the same
     bit for bit (tested). ``scene_xml`` and ``models/`` keep everything for viewers."""
     spec = mujoco.MjSpec.from_string(scene_xml(options))
     spec.discard_visual()
+    for body in spec.bodies:  # walls and goals stay bodies (see _build_field)
+        if not body.joints and any(g.contype or g.conaffinity for g in body.geoms):
+            body.fuse = 0
     spec.fuse_static()
     used = {a.target for a in spec.actuators} | {
         n for sensor in spec.sensors for n in (sensor.objname, sensor.refname)
