@@ -4,4 +4,6 @@ Each module has ``register(subparsers)``, which adds its parser and sets
 ``func`` to a callable taking the parsed arguments and returning an exit code.
 """
 
-COMMANDS = ("demo", "scene", "physics", "bench", "kick", "truth", "learn", "inspect")
+COMMANDS = (
+    "demo", "scene", "physics", "bench", "kick", "truth", "replay", "learn", "inspect",
+)  # fmt: skip

@@ -1,0 +1,118 @@
+"""Replay kicks of a finished truth study and check that they come out the same.
+
+Every kick of a study is fixed by its seed (:func:`~fkmujoco.experiments.truth.kick_seed`),
+so the same code, plans and defense must play it to the same reward, outcome,
+kick time and end time, bit for bit (the table keeps Python's shortest exact
+repr of each time). A kick that differs means that something under it changed:
+the code, MuJoCo, numpy, or the machine's floating point. This is how a speed
+change that claims to leave episodes alone is checked against the study it
+would otherwise have to rerun, and how a user checks that a machine
+reproduces the committed figures. The replay's own speed (sim-time / wall-time
+per kick, per worker) is reported too: with ``workers`` equal to the cores it
+is the per-core speed under the study's load.
+"""
+
+from __future__ import annotations
+
+import json
+import random
+import statistics
+import time
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from fkmujoco.errors import UserError
+from fkmujoco.experiments.truth import _init_worker, _play, read_kicks
+
+COMPARED = ("reward", "outcome", "kick_time", "end_time", "receiver", "violations")
+"""The kick table's fields a replay must reproduce exactly (wall time aside)."""
+
+
+@dataclass
+class ReplayReport:
+    folder: str
+    defense: str
+    kicks_in_study: int
+    replayed: int
+    differing: list[dict] = field(default_factory=list)
+    """One entry per kick that came out differently: its place, then ``study`` and
+    ``replay`` values of the fields that differ."""
+    speed_median: float = 0.0
+    """Median sim-time / wall-time of the replayed kicks (each on one worker, warmed up)."""
+    speed_p10: float = 0.0
+    wall_seconds: float = 0.0
+    workers: int = 1
+
+    def as_json(self) -> dict:
+        return {
+            "folder": self.folder,
+            "defense": self.defense,
+            "kicks_in_study": self.kicks_in_study,
+            "replayed": self.replayed,
+            "identical": self.replayed - len(self.differing),
+            "differing": self.differing,
+            "sim_over_wall_per_kick_median": self.speed_median,
+            "sim_over_wall_per_kick_p10": self.speed_p10,
+            "workers": self.workers,
+            "wall_seconds": self.wall_seconds,
+        }
+
+
+def _init_replay_worker(defense: str, plans_file: str | None, warm_up: tuple) -> None:
+    """The study's worker, warmed up by one kick (loading the compiled kernels takes
+    about a second, which would otherwise count against each worker's first kick)."""
+    _init_worker(defense, plans_file, None)
+    _play(warm_up)
+
+
+def _text(v: object) -> str:
+    """A value as the kick table writes it (None as an empty cell)."""
+    return "" if v is None else str(v)
+
+
+def replay_study(
+    folder: str | Path, kicks: int = 100, seed: int = 0, workers: int = 1
+) -> ReplayReport:
+    """Replay ``kicks`` kicks drawn (by ``seed``) from the study in ``folder``."""
+    out = Path(folder)
+    conf_path, table = out / "truth.json", out / "kicks.csv"
+    if not conf_path.is_file() or not table.is_file():
+        raise UserError(f"{folder!r} is not a truth study folder (needs truth.json and kicks.csv)")
+    if kicks < 1:
+        raise UserError(f"--kicks {kicks} must be >= 1")
+    if workers < 1:
+        raise UserError(f"--workers {workers} must be >= 1")
+    try:
+        conf = json.loads(conf_path.read_text())
+        defense, plans_file = conf["defense"], conf.get("plans_file")
+    except (ValueError, KeyError) as exc:
+        raise UserError(f"{conf_path}: not a truth study configuration ({exc})") from None
+    rows = read_kicks(table)
+    if not rows:
+        raise UserError(f"{table} has no finished kick to replay")
+    chosen = random.Random(seed).sample(rows, min(kicks, len(rows)))
+    tasks = [(r["plan"], r["x"], r["y"], r["rep"], int(r["seed"])) for r in chosen]
+    t0 = time.perf_counter()
+    pool = ProcessPoolExecutor(
+        workers, initializer=_init_replay_worker, initargs=(defense, plans_file, tasks[0])
+    )
+    try:
+        results = list(pool.map(_play, tasks))
+    finally:  # on Ctrl-C, do not wait for the kicks still queued
+        pool.shutdown(wait=False, cancel_futures=True)
+    wall = time.perf_counter() - t0
+    report = ReplayReport(str(folder), defense, len(rows), len(results), workers=workers)
+    speeds = []
+    for old, new in zip(chosen, results, strict=True):
+        diff = {f: {"study": old[f], "replay": _text(new[f])} for f in COMPARED}
+        diff = {f: d for f, d in diff.items() if _text(d["study"]) != d["replay"]}
+        if diff:
+            where = {k: old[k] for k in ("plan", "x", "y", "rep", "seed")}
+            report.differing.append({**where, **diff})
+        speeds.append(new["sim_seconds"] / max(new["wall_seconds"], 1e-9))
+    speeds.sort()
+    report.speed_median = statistics.median(speeds)
+    report.speed_p10 = speeds[len(speeds) // 10]
+    report.wall_seconds = wall
+    return report
