@@ -240,6 +240,27 @@ def test_dribble_commands_reach_their_own_actuators(sim):
     assert not ctrl[ix.kicker_ctrl].any()
 
 
+def test_walls_and_goals_stay_static_bodies_the_broadphase_can_prune():
+    """No colliding geom belongs to the world body, in the scene or the simulator's lean
+    model: MuJoCo tests world geoms against every collidable body at every step without
+    a broadphase (about 3.5 us of a 28 us step), so each wall and each goal is a static
+    body of its own, kept through ``fuse_static``."""
+    import mujoco
+
+    from fkmujoco.physics.scene import SceneOptions, scene_xml
+    from fkmujoco.physics.simulator import compiled_model
+
+    for m in (mujoco.MjModel.from_xml_string(scene_xml()), compiled_model(SceneOptions())):
+        world = [g for g in range(m.ngeom) if m.geom_bodyid[g] == 0]
+        assert not any(m.geom_contype[g] or m.geom_conaffinity[g] for g in world)
+        for name in ("wall_north", "wall_south", "wall_east", "wall_west"):
+            assert m.body(name).weldid == 0 and m.geom_bodyid[m.geom(name).id] == m.body(name).id
+        for side in ("right", "left"):
+            body = m.body(f"goal_{side}").id
+            parts = ("side_l", "side_r", "back", "crossbar")
+            assert all(m.geom_bodyid[m.geom(f"goal_{side}_{p}").id] == body for p in parts)
+
+
 def test_simulated_model_drops_only_what_nothing_reads():
     """The simulator's model is the scene without its visual-only geoms, static frames
     and unused sites: the same moving bodies and masses, joints, actuators and sensors,
