@@ -11,33 +11,17 @@ from fkmujoco.errors import UserError
 from fkmujoco.experiments.replay import replay_study
 from fkmujoco.experiments.truth import TruthConfig, run_truth
 
-PLANS = """
-schema = 1
-[[plan]]
-id = "fk1"
-name = "near post"
-description = "short runs"
-receivers = [
-  { setup = [2.5, 1.2], target = [3.4, 1.6] },
-  { setup = [2.4, 0.3], target = [3.2, 0.9] },
-  { setup = [2.0, -0.6], target = [2.7, 0.1] },
-  { setup = [1.8, 1.9], target = [2.6, 2.3] },
-]
-"""
-
 
 @pytest.fixture(scope="module")
-def study(tmp_path_factory):
-    plans = tmp_path_factory.mktemp("plans") / "one.toml"
-    plans.write_text(PLANS)
-    # 1 plan x 1 spot x 2 repetitions = 2 kicks
+def study(two_plans_file, tmp_path_factory):
+    # 2 plans x 1 spot x 1 repetition = 2 kicks
     cfg = TruthConfig(
         defense="time",
-        kicks_per_plan=2,
+        kicks_per_plan=1,
         grid_step=1.0,
         x_range=(2.5, 2.5),
         y_range=(1.5, 1.5),
-        plans_file=str(plans),
+        plans_file=str(two_plans_file),
     )
     out = tmp_path_factory.mktemp("study")
     run_truth(cfg, out, workers=1, progress=False)

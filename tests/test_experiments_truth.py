@@ -8,35 +8,9 @@ from fkmujoco.errors import UserError
 from fkmujoco.experiments.truth import TruthConfig, read_kicks, run_truth
 from fkmujoco.learning.reward_map import load_reward_map
 
-PLANS = """
-schema = 1
-[[plan]]
-id = "fk1"
-name = "near post"
-description = "short runs"
-receivers = [
-  { setup = [2.5, 1.2], target = [3.4, 1.6] },
-  { setup = [2.4, 0.3], target = [3.2, 0.9] },
-  { setup = [2.0, -0.6], target = [2.7, 0.1] },
-  { setup = [1.8, 1.9], target = [2.6, 2.3] },
-]
-[[plan]]
-id = "fk5"
-name = "midfield charge"
-description = "spread at midfield, then charge"
-receivers = [
-  { setup = [0.3, 2.2], target = [3.0, 1.6] },
-  { setup = [0.0, 0.8], target = [3.1, 0.5] },
-  { setup = [0.0, -0.8], target = [3.1, -0.6] },
-  { setup = [0.3, -2.2], target = [3.0, -1.7] },
-]
-"""
-
 
 @pytest.fixture(scope="module")
-def cfg(tmp_path_factory):
-    plans = tmp_path_factory.mktemp("plans") / "two.toml"
-    plans.write_text(PLANS)
+def cfg(two_plans_file):
     # 2 plans x 2 spots x 2 repetitions = 8 kicks
     return TruthConfig(
         defense="none",
@@ -44,7 +18,7 @@ def cfg(tmp_path_factory):
         grid_step=1.0,
         x_range=(2.0, 3.0),
         y_range=(2.0, 2.0),
-        plans_file=str(plans),
+        plans_file=str(two_plans_file),
     )
 
 

@@ -1,0 +1,35 @@
+"""Fixtures shared by several test modules."""
+
+import pytest
+
+TWO_PLANS = """
+schema = 1
+[[plan]]
+id = "fk1"
+name = "near post"
+description = "short runs"
+receivers = [
+  { setup = [2.5, 1.2], target = [3.4, 1.6] },
+  { setup = [2.4, 0.3], target = [3.2, 0.9] },
+  { setup = [2.0, -0.6], target = [2.7, 0.1] },
+  { setup = [1.8, 1.9], target = [2.6, 2.3] },
+]
+[[plan]]
+id = "fk5"
+name = "midfield charge"
+description = "spread at midfield, then charge"
+receivers = [
+  { setup = [0.3, 2.2], target = [3.0, 1.6] },
+  { setup = [0.0, 0.8], target = [3.1, 0.5] },
+  { setup = [0.0, -0.8], target = [3.1, -0.6] },
+  { setup = [0.3, -2.2], target = [3.0, -1.7] },
+]
+"""
+
+
+@pytest.fixture(scope="session")
+def two_plans_file(tmp_path_factory):
+    """A plan file of two plans, for studies small enough for a test."""
+    path = tmp_path_factory.mktemp("plans") / "two.toml"
+    path.write_text(TWO_PLANS)
+    return path
