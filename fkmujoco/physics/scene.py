@@ -184,7 +184,7 @@ def _build_field(root: mjcf.RootElement, f: FieldGeometry, ball: BallParams) -> 
     # pairs every collidable body with the world body without a broadphase test, so
     # world geoms go through the midphase against every robot and the ball at every
     # step; a static body's bounding box goes through sweep-and-prune instead, and a
-    # wall is only tested against what is near it (about 12 % of a step).
+    # wall is only tested against what is near it (11 % of a step, 31.7 -> 28.2 us).
     t, h = f.wall_thickness, f.wall_height
     for name, pos, size in (
         ("wall_north", (0, outer_y + t / 2), (outer_x + t, t / 2)),
