@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from fkmujoco.errors import UserError
-from fkmujoco.experiments.truth import _init_worker, _play, read_kicks
+from fkmujoco.experiments.truth import init_worker, play_kick, read_kicks
 
 COMPARED = ("reward", "outcome", "kick_time", "end_time", "receiver", "violations")
 """The kick table's fields a replay must reproduce exactly (wall time aside)."""
@@ -62,8 +62,8 @@ class ReplayReport:
 def _init_replay_worker(defense: str, plans_file: str | None, warm_up: tuple) -> None:
     """The study's worker, warmed up by one kick (loading the compiled kernels takes
     about a second, which would otherwise count against each worker's first kick)."""
-    _init_worker(defense, plans_file, None)
-    _play(warm_up)
+    init_worker(defense, plans_file, None)
+    play_kick(warm_up)
 
 
 def _text(v: object) -> str:
@@ -98,7 +98,7 @@ def replay_study(
         workers, initializer=_init_replay_worker, initargs=(defense, plans_file, tasks[0])
     )
     try:
-        results = list(pool.map(_play, tasks))
+        results = list(pool.map(play_kick, tasks))
     finally:  # on Ctrl-C, do not wait for the kicks still queued
         pool.shutdown(wait=False, cancel_futures=True)
     wall = time.perf_counter() - t0

@@ -80,7 +80,11 @@ def kick_seed(base: int, plan_index: int, spot_index: int, rep: int) -> int:
 _WORKER: dict = {}
 
 
-def _init_worker(defense: str, plans_file: str | None, record_dir: str | None) -> None:
+def init_worker(defense: str, plans_file: str | None, record_dir: str | None) -> None:
+    """Set up a study process: one simulator and the plans, kept for all its kicks
+    (compiling the model per kick would cost more than most kicks). Shared with
+    :mod:`fkmujoco.experiments.replay`, so that a replay plays kicks exactly as the
+    study did."""
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C
     from fkmujoco.game.plans import load_plans
@@ -91,7 +95,8 @@ def _init_worker(defense: str, plans_file: str | None, record_dir: str | None) -
     )
 
 
-def _play(task: tuple[str, float, float, int, int]) -> dict:
+def play_kick(task: tuple[str, float, float, int, int]) -> dict:
+    """One study kick, (plan, x, y, rep, seed), as its row of the kick table."""
     from fkmujoco.game.episode import run_episode
 
     plan, x, y, rep, seed = task
@@ -248,13 +253,13 @@ def _run_tasks(cfg, tasks, table: Path, workers, progress, already: int, total: 
     if cfg.record_dir:
         Path(cfg.record_dir).mkdir(parents=True, exist_ok=True)
     pool = ProcessPoolExecutor(
-        n, initializer=_init_worker, initargs=(cfg.defense, cfg.plans_file, cfg.record_dir)
+        n, initializer=init_worker, initargs=(cfg.defense, cfg.plans_file, cfg.record_dir)
     )
     pending: set = set()
     it: Iterable = iter(tasks)
     try:
         for task in it:  # keep a bounded queue so an interrupt leaves little in flight
-            pending.add(pool.submit(_play, task))
+            pending.add(pool.submit(play_kick, task))
             if len(pending) >= 4 * n:
                 break
         while pending:
@@ -264,7 +269,7 @@ def _run_tasks(cfg, tasks, table: Path, workers, progress, already: int, total: 
                 bar.update(1)
             fh.flush()
             for task in it:
-                pending.add(pool.submit(_play, task))
+                pending.add(pool.submit(play_kick, task))
                 if len(pending) >= 4 * n:
                     break
     except KeyboardInterrupt:
