@@ -401,13 +401,13 @@ def _mark(
 ROLE_NAMES = (GOALIE, INTERCEPTOR, BLOCKER, MARKER, IDLE)
 """Role by code (``DefenseDecision.role_codes``, the compiled core's codes)."""
 _ROLE_CODES = {r: k for k, r in enumerate(ROLE_NAMES)}
-_TOUCH = (np.zeros(6, dtype=bool), np.array([True, True, False, False, False, False]))
+_TOUCH = (np.zeros(ROBOTS_PER_TEAM, dtype=bool), np.arange(ROBOTS_PER_TEAM) < 2)
 """``DefenseDecision.touch`` in role order before and after the kick: the goalie and the
 interceptor (rows 0 and 1) may touch the ball once it is kicked."""
-_TOUCH_GOALIE_ONLY = (_TOUCH[0], np.array([True, False, False, False, False, False]))
+_TOUCH_GOALIE_ONLY = (_TOUCH[0], np.arange(ROBOTS_PER_TEAM) < 1)
 """The same for the goalie-only defense (the goalie, then five idle robots)."""
-_NONE_PER_ROW = np.full(6, -1, dtype=np.int64)
-"""-1 for each of the six rows: no threat rank, no marked opponent."""
+_NONE_PER_ROW = np.full(ROBOTS_PER_TEAM, -1, dtype=np.int64)
+"""-1 for each row: no threat rank, no marked opponent."""
 for _a in (*_TOUCH, *_TOUCH_GOALIE_ONLY, _NONE_PER_ROW):
     _a.flags.writeable = False
 
