@@ -32,7 +32,7 @@ def test_replayed_kicks_come_out_the_same(study):
     report = replay_study(study, kicks=5, workers=1)
     assert (report.kicks_in_study, report.replayed, report.differing) == (2, 2, [])
     assert report.defense == "time"
-    assert report.speed_median > 0
+    assert report.sim_over_wall_per_kick_median > 0
 
 
 def test_a_kick_that_changed_is_reported_and_fails_the_command(study, tmp_path, capsys):

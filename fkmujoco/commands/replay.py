@@ -34,11 +34,10 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(report.as_json()))
     else:
-        same = report.replayed - len(report.differing)
         print(
-            f"{report.folder} ({report.defense}): {same} of {report.replayed} replayed kicks "
-            f"identical (of {report.kicks_in_study} in the study), {report.wall_seconds:.0f} s "
-            f"on {report.workers} worker(s)"
+            f"{report.folder} ({report.defense}): {report.identical} of {report.replayed} "
+            f"replayed kicks identical (of {report.kicks_in_study} in the study), "
+            f"{report.wall_seconds:.0f} s on {report.workers} worker(s)"
         )
         for d in report.differing:
             fields = ", ".join(
@@ -48,7 +47,7 @@ def run(args: argparse.Namespace) -> int:
             )
             print(f"  differs: {d['plan']} at ({d['x']:g}, {d['y']:g}) seed {d['seed']}: {fields}")
         print(
-            f"  speed: median {report.speed_median:.1f}x real time per kick and worker "
-            f"(10th percentile {report.speed_p10:.1f}x)"
+            f"  speed: median {report.sim_over_wall_per_kick_median:.1f}x real time per kick "
+            f"and worker (10th percentile {report.sim_over_wall_per_kick_p10:.1f}x)"
         )
     return 1 if report.differing else 0

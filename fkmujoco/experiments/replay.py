@@ -19,7 +19,7 @@ import random
 import statistics
 import time
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from fkmujoco.errors import UserError
@@ -31,32 +31,27 @@ COMPARED = ("reward", "outcome", "kick_time", "end_time", "receiver", "violation
 
 @dataclass
 class ReplayReport:
+    """What ``fkmujoco replay --json`` prints (with ``identical``)."""
+
     folder: str
     defense: str
     kicks_in_study: int
     replayed: int
-    differing: list[dict] = field(default_factory=list)
+    differing: list[dict]
     """One entry per kick that came out differently: its place, then ``study`` and
     ``replay`` values of the fields that differ."""
-    speed_median: float = 0.0
-    """Median sim-time / wall-time of the replayed kicks (each on one worker, warmed up)."""
-    speed_p10: float = 0.0
-    wall_seconds: float = 0.0
-    workers: int = 1
+    sim_over_wall_per_kick_median: float
+    """Of the replayed kicks, each on one worker (warmed up)."""
+    sim_over_wall_per_kick_p10: float
+    workers: int
+    wall_seconds: float
+
+    @property
+    def identical(self) -> int:
+        return self.replayed - len(self.differing)
 
     def as_json(self) -> dict:
-        return {
-            "folder": self.folder,
-            "defense": self.defense,
-            "kicks_in_study": self.kicks_in_study,
-            "replayed": self.replayed,
-            "identical": self.replayed - len(self.differing),
-            "differing": self.differing,
-            "sim_over_wall_per_kick_median": self.speed_median,
-            "sim_over_wall_per_kick_p10": self.speed_p10,
-            "workers": self.workers,
-            "wall_seconds": self.wall_seconds,
-        }
+        return {**asdict(self), "identical": self.identical}
 
 
 def _init_replay_worker(defense: str, plans_file: str | None, warm_up: tuple) -> None:
@@ -102,17 +97,16 @@ def replay_study(
     finally:  # on Ctrl-C, do not wait for the kicks still queued
         pool.shutdown(wait=False, cancel_futures=True)
     wall = time.perf_counter() - t0
-    report = ReplayReport(str(folder), defense, len(rows), len(results), workers=workers)
-    speeds = []
+    differing, speeds = [], []
     for old, new in zip(chosen, results, strict=True):
         diff = {f: {"study": old[f], "replay": _text(new[f])} for f in COMPARED}
         diff = {f: d for f, d in diff.items() if _text(d["study"]) != d["replay"]}
         if diff:
             where = {k: old[k] for k in ("plan", "x", "y", "rep", "seed")}
-            report.differing.append({**where, **diff})
+            differing.append({**where, **diff})
         speeds.append(new["sim_seconds"] / max(new["wall_seconds"], 1e-9))
     speeds.sort()
-    report.speed_median = statistics.median(speeds)
-    report.speed_p10 = speeds[len(speeds) // 10]
-    report.wall_seconds = wall
-    return report
+    return ReplayReport(
+        str(folder), defense, len(rows), len(results), differing,
+        statistics.median(speeds), speeds[len(speeds) // 10], workers, wall,
+    )  # fmt: skip
