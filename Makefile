@@ -2,7 +2,9 @@
 # Both create .venv on first use and install into it exactly the versions in
 # uv.lock (hash-checked), the package itself editable. uv is brought in by pip
 # from bootstrap.lock (exact version, hash-checked too); nothing else is
-# downloaded outside the lock.
+# downloaded outside the lock. Bytecode is compiled at install time: a first
+# `make run` would otherwise spend about 9 s compiling the imported modules'
+# sources, on every run where PYTHONDONTWRITEBYTECODE is set.
 PY ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
@@ -15,7 +17,8 @@ export UV_PYTHON_DOWNLOADS := never
 $(STAMP): pyproject.toml uv.lock bootstrap.lock
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
 	$(BIN)/python -m pip install -q --disable-pip-version-check --require-hashes --no-deps -r bootstrap.lock
-	$(BIN)/uv sync -q --locked --extra dev --python $(BIN)/python
+	$(BIN)/uv sync -q --locked --extra dev --compile-bytecode --python $(BIN)/python
+	$(BIN)/python -m compileall -q fkmujoco
 	touch $(STAMP)
 
 .PHONY: run test lint slow bench upgrade test-latest
