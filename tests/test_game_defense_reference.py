@@ -37,7 +37,7 @@ def _walk(rng: np.random.Generator, frames: int):
         )
 
 
-@pytest.mark.parametrize("name", ["time", "angle", "combined"])
+@pytest.mark.parametrize("name", ["time", "angle", "combined", "combined-shotblock"])
 def test_frame_kernel_matches_its_reference(name, monkeypatch):
     calls = []
     kernel = roles._frame
@@ -48,7 +48,7 @@ def test_frame_kernel_matches_its_reference(name, monkeypatch):
         return out
 
     monkeypatch.setattr(roles, "_frame", recording)
-    rng = np.random.default_rng({"time": 1, "angle": 2, "combined": 3}[name])
+    rng = np.random.default_rng({"time": 1, "angle": 2, "combined": 3}.get(name, 4))
     for _ in range(6):
         d = make_defense(name)
         for snap, kicked in _walk(rng, 40):

@@ -56,13 +56,22 @@ def registered():
     unregister_defense("still")
 
 
+BUILTINS = (
+    "time", "angle", "combined", "none", "time-shotblock", "angle-shotblock", "combined-shotblock",
+)  # fmt: skip
+
+
 def test_the_builtins_are_registered_in_order():
-    assert tuple(DEFENSE_NAMES) == ("time", "angle", "combined", "none")
-    assert DEFENSE_NAMES == ("time", "angle", "combined", "none")
-    assert describe_defenses() == "time, angle, combined, none (goalie only)"
+    assert tuple(DEFENSE_NAMES) == BUILTINS
+    assert DEFENSE_NAMES == BUILTINS
+    assert describe_defenses().startswith("time, angle, combined, none (goalie only), ")
+    assert "time-shotblock (shot-blocking variant)" in describe_defenses()
     assert isinstance(make_defense("combined"), RoleDefense)
     assert isinstance(make_defense("none"), GoalieOnlyDefense)
     assert make_defense("angle").name == "angle"
+    variant = make_defense("angle-shotblock")
+    assert variant.name == "angle-shotblock" and variant.measure == "angle"
+    assert variant.shot_blocking and not make_defense("angle").shot_blocking
 
 
 def test_a_registered_defense_is_known_everywhere(registered):
@@ -71,7 +80,7 @@ def test_a_registered_defense_is_known_everywhere(registered):
     assert defense_name(" Still ") == "still"
     assert isinstance(make_defense("still", tag="x"), Still)
     assert make_defense("still", tag="x").tag == "x"
-    with pytest.raises(UserError, match=r"unknown defense 'zonal' \(choose from .*none, still\)"):
+    with pytest.raises(UserError, match=r"unknown defense 'zonal' \(choose from .*k, still\)"):
         make_defense("zonal")
 
 

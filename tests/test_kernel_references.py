@@ -90,6 +90,7 @@ REFERENCE_TESTS: dict[tuple[str, str], tuple[str, ...]] = {
         "skills.defend._legalize",
         "skills.defend._marker_target",
         "skills.defend._marker_targets",
+        "skills.defend._standoff",
     ),
     ("test_skills_intercept_kernel.py", "test_rolling_intercept_matches_the_path_arrays"): (
         "skills.intercept._first_reached",
@@ -296,6 +297,20 @@ def test_legal_targets():
         assert tyaw == math.atan2(by - ty, bx - tx)
         many = defend.marker_targets_xy(np.array([[ox, oy]]), bx, by, kicked)
         assert many[0].tolist() == [tx, ty, tyaw]
+        # the shot-blocking variant: 55 % of the way out from the goal, at most 3 m from it
+        frac, cap = defend.SHOT_BLOCK_MARKER
+        r = max(n - min(frac * n, cap), 0.0)
+        mx, my = legalize_reference(
+            ox + ux / n * r, oy + uy / n * r, bx, by, kicked, False, f, defend.RULES
+        )
+        vx, vy, _ = defend.marker_target_xy(
+            ox, oy, bx, by, kicked, goal_standoff=defend.SHOT_BLOCK_MARKER
+        )
+        assert abs(vx - mx) <= TOL and abs(vy - my) <= TOL
+        many = defend.marker_targets_xy(
+            np.array([[ox, oy]]), bx, by, kicked, goal_standoff=defend.SHOT_BLOCK_MARKER
+        )
+        assert many[0, :2].tolist() == [vx, vy]
     assert pushed > 150
 
 

@@ -48,6 +48,18 @@ BLOCKER_STEP = 0.05
 """m: a blocker that would overlap another defender steps back along its ray by this."""
 BLOCKER_MAX_DISTANCE = 2.0
 """m: no further from the ball than this, however crowded the ray is."""
+SHOT_BLOCK_BLOCKER = (0.31, 2.0)
+"""The shot-blocking variant's blockers (fraction, cap): on the ray from the ball to the
+gap, 31 % of the way out from the goal and at most 2 m from it, never nearer the ball
+than BLOCKER_BALL_DISTANCE. From the derived open code of
+shared/reference/defense-sources.md, as docs/defense-audit.md proposed (change 4); a
+variant for the library of known opponents, not the paper's defenses."""
+SHOT_BLOCK_MARKER = (0.55, 3.0)
+"""The shot-blocking variant's markers (fraction, cap): on the opponent-to-goal line, 55 %
+of the way out from the goal and at most 3 m from it (0.9 m in front of an opponent
+2 m out), instead of MARK_DISTANCE goal-side; same source as SHOT_BLOCK_BLOCKER."""
+NO_GOAL_STANDOFF = (0.0, math.inf)
+"""(fraction, cap) that keeps the fixed distances: the paper's defenses."""
 DEFENDER_SEPARATION = SAFETY_RADIUS + AVOID_MARGIN + 0.05
 """m centre to centre between defenders' targets before the kick (0.30): the motion
 controller keeps robots SAFETY_RADIUS + AVOID_MARGIN (0.25) apart, so two targets closer
@@ -409,6 +421,7 @@ def blocker_target(
     field: FieldGeometry = FIELD_2015,
     side: int = 1,
     rules: Rules = RULES,
+    goal_standoff: tuple[float, float] = NO_GOAL_STANDOFF,
 ) -> tuple[np.ndarray, float]:
     """Block the widest open goal interval seen from the ball.
 
@@ -419,13 +432,17 @@ def blocker_target(
     open interval, ``distance`` from the ball, or further along the ray if
     that spot overlaps a defender already placed. Returns (pose, width of that
     interval in rad before blocking; 0 if the goal is already covered, in
-    which case it covers the goal centre).
+    which case it covers the goal centre). ``goal_standoff`` (fraction, cap), when its
+    fraction is positive, puts the blocker that fraction of the way out from the goal
+    along the same ray, at most cap from the goal and never nearer the ball than
+    ``distance`` (the shot-blocking variant, SHOT_BLOCK_BLOCKER).
     """
     obs = np.asarray(obstacles, dtype=float).reshape(-1, 2).tolist()
     keep = None if avoid is None else np.asarray(avoid, dtype=float).reshape(-1, 2).tolist()
     pose, width = blocker_target_xy(
-        float(ball_xy[0]), float(ball_xy[1]), obs, kicked, keep, distance, field, side, rules
-    )
+        float(ball_xy[0]), float(ball_xy[1]), obs, kicked, keep, distance, field, side, rules,
+        goal_standoff,
+    )  # fmt: skip
     return np.array(pose), width
 
 
@@ -439,6 +456,7 @@ def blocker_target_xy(
     field: FieldGeometry = FIELD_2015,
     side: int = 1,
     rules: Rules = RULES,
+    goal_standoff: tuple[float, float] = NO_GOAL_STANDOFF,
 ) -> tuple[Pose, float]:
     """:func:`blocker_target` on floats; obstacles and avoid are lists of (x, y)."""
     iv = open_goal_intervals((bx, by), obstacles, ROBOT.radius, field, side, BALL.radius)
@@ -455,9 +473,12 @@ def blocker_target_xy(
     m = max(math.hypot(ux, uy), 1e-9)
     ux, uy = ux / m, uy / m
     keep_clear = obstacles if avoid is None else avoid
-    r = distance
+    r, r_max = distance, BLOCKER_MAX_DISTANCE
+    if goal_standoff[0] > 0.0:  # the shot-blocking variant: measured out from the goal
+        r = max(distance, _standoff(m, distance, goal_standoff[0], goal_standoff[1]))
+        r_max = max(r_max, m)
     x, y = legalize_xy(bx + ux * r, by + uy * r, bx, by, kicked, False, field, side, rules)
-    while r < BLOCKER_MAX_DISTANCE and len(keep_clear):
+    while r < r_max and len(keep_clear):
         if min(math.hypot(k[0] - x, k[1] - y) for k in keep_clear) >= BLOCKER_CLEARANCE:
             break
         r += BLOCKER_STEP
@@ -588,13 +609,17 @@ def marker_target(
     field: FieldGeometry = FIELD_2015,
     side: int = 1,
     rules: Rules = RULES,
+    goal_standoff: tuple[float, float] = NO_GOAL_STANDOFF,
 ) -> np.ndarray:
     """Goal-side marking: ``distance`` from the opponent toward the goal centre.
 
     Goal side rather than on the pass line because the threat measures
     rank opponents by their shot (time to shoot, open angle), and a
     goal-side marker both shadows that shot and meets a pass that the
-    opponent would have to turn with. Faces the ball.
+    opponent would have to turn with. Faces the ball. ``goal_standoff`` (fraction,
+    cap), when its fraction is positive, puts the marker that fraction of the way out
+    from the goal on the same line, at most cap from it (the shot-blocking variant,
+    SHOT_BLOCK_MARKER).
     """
     return np.array(
         marker_target_xy(
@@ -607,6 +632,7 @@ def marker_target(
             field,
             side,
             rules,
+            goal_standoff,
         )
     )
 
@@ -621,11 +647,12 @@ def marker_target_xy(
     field: FieldGeometry = FIELD_2015,
     side: int = 1,
     rules: Rules = RULES,
+    goal_standoff: tuple[float, float] = NO_GOAL_STANDOFF,
 ) -> Pose:
     """:func:`marker_target` on floats."""
     return _marker_target(
-        float(ox), float(oy), float(bx), float(by), bool(kicked), float(distance), int(side),
-        *_legal_params(field, rules),
+        float(ox), float(oy), float(bx), float(by), bool(kicked),
+        _marking_standoff(distance, goal_standoff), int(side), *_legal_params(field, rules),
     )  # fmt: skip
 
 
@@ -638,12 +665,28 @@ def marker_targets_xy(
     field: FieldGeometry = FIELD_2015,
     side: int = 1,
     rules: Rules = RULES,
+    goal_standoff: tuple[float, float] = NO_GOAL_STANDOFF,
 ) -> np.ndarray:
     """:func:`marker_target` for opponents (N, 2) at once, (N, 3): one call per frame."""
     return _marker_targets(
         np.ascontiguousarray(opponents_xy, dtype=float), float(bx), float(by), bool(kicked),
-        float(distance), int(side), *_legal_params(field, rules),
+        _marking_standoff(distance, goal_standoff), int(side), *_legal_params(field, rules),
     )  # fmt: skip
+
+
+def _marking_standoff(distance: float, goal_standoff: tuple[float, float]) -> tuple:
+    """The marker kernels' ``standoff`` argument: (distance, fraction, cap) as floats."""
+    return (float(distance), float(goal_standoff[0]), float(goal_standoff[1]))
+
+
+@kernel
+def _standoff(n: float, distance: float, fraction: float, cap: float) -> float:
+    """How far from a point ``n`` from the goal a defender stands toward the goal:
+    ``distance`` (at most ``n``) when ``fraction`` is 0 (the paper's defenses), else
+    ``fraction`` of the way out from the goal, at most ``cap`` from it."""
+    if fraction > 0.0:
+        return max(n - min(fraction * n, cap), 0.0)
+    return min(distance, n)
 
 
 @kernel
@@ -653,7 +696,7 @@ def _marker_target(
     bx: float,
     by: float,
     kicked: bool,
-    distance: float,
+    standoff: tuple,
     side: int,
     area: tuple,
     r_min: float,
@@ -661,13 +704,14 @@ def _marker_target(
     hy: float,
     clearance: float,
 ) -> Pose:
+    """The marker's target; ``standoff`` is (distance, fraction, cap), see :func:`_standoff`."""
     ux, uy = side * area[0] - ox, 0.0 - oy
     n = math.hypot(ux, uy)
     if n > 1e-9:
         ux, uy = ux / n, uy / n
     else:
         ux, uy = float(side), 0.0
-    r = min(distance, n)
+    r = _standoff(n, standoff[0], standoff[1], standoff[2])
     x, y = _legalize(
         ox + ux * r, oy + uy * r, bx, by, kicked, False, side, area, r_min, hx, hy, clearance
     )
@@ -681,7 +725,7 @@ def _marker_targets(
     bx: float,
     by: float,
     kicked: bool,
-    distance: float,
+    standoff: tuple,
     side: int,
     area: tuple,
     r_min: float,
@@ -692,7 +736,7 @@ def _marker_targets(
     out = np.empty((oxy.shape[0], 3))
     for i in range(oxy.shape[0]):
         out[i, 0], out[i, 1], out[i, 2] = _marker_target(
-            oxy[i, 0], oxy[i, 1], bx, by, kicked, distance, side, area, r_min, hx, hy, clearance
+            oxy[i, 0], oxy[i, 1], bx, by, kicked, standoff, side, area, r_min, hx, hy, clearance
         )
     return out
 

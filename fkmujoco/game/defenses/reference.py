@@ -87,7 +87,7 @@ class RoleFrame:
 def role_frame_reference(
     xy, prev_robot, prev_role, prev_mark, n_blockers_before, stage_xy, second_gap, second_need,
     opponents, tp, ts, measure, phi_max, sx, sy, bx, by, kicked, area, r_min, hx, hy,
-    clearance, r, gx, half, hyst, mark_distance,
+    clearance, r, gx, half, hyst, mark_standoff,
 ) -> RoleFrame:  # fmt: skip
     """:func:`~.roles._frame` (same arguments) in plain Python; see the module docstring."""
     pos = [(float(p[0]), float(p[1])) for p in np.asarray(xy)]
@@ -142,7 +142,7 @@ def role_frame_reference(
     # 4. markers: goal-side targets of the k most threatening, and the pairing of least
     # travel (a kept pairing saves hyst; a later one must be better by 1e-9)
     targets = [
-        _marker_target(*pos[o], bx, by, kicked, mark_distance, 1, area, r_min, hx, hy, clearance)
+        _marker_target(*pos[o], bx, by, kicked, mark_standoff, 1, area, r_min, hx, hy, clearance)
         for o in ranked
     ]
     best, best_cost = None, np.inf

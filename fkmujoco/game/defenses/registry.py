@@ -128,14 +128,22 @@ DEFENSE_NAMES: Sequence[str] = _Names()
 # ----------------------------------------------------------------------
 # the built-ins
 # ----------------------------------------------------------------------
-def _marking(measure: str) -> DefenseFactory:
+def _marking(measure: str, shot_blocking: bool = False) -> DefenseFactory:
     def build(**settings: Any) -> Defense:
         from fkmujoco.game.defenses.roles import RoleDefense
 
+        if shot_blocking:
+            settings = {"shot_blocking": True, "name": f"{measure}-shotblock", **settings}
         return RoleDefense(measure, **settings)
 
-    build.__name__ = build.__qualname__ = f"{measure}_defense"
-    build.__doc__ = f"The paper's {measure.capitalize()} defense (a RoleDefense)."
+    tag = "_shotblock" if shot_blocking else ""
+    build.__name__ = build.__qualname__ = f"{measure}{tag}_defense"
+    build.__doc__ = (
+        f"The {measure.capitalize()} defense with the shot-blocking variant's distances "
+        "(a RoleDefense with shot_blocking=True; not the paper's)."
+        if shot_blocking
+        else f"The paper's {measure.capitalize()} defense (a RoleDefense)."
+    )
     return build
 
 
@@ -149,3 +157,10 @@ def _goalie_only(phi_max: float | None = None, **settings: Any) -> Defense:
 for _m in ("time", "angle", "combined"):
     register_defense(_m, _marking(_m))
 register_defense("none", _goalie_only, description="goalie only")
+# variants for the library of known opponents (docs/defense-audit.md, change 4)
+for _m in ("time", "angle", "combined"):
+    register_defense(
+        f"{_m}-shotblock",
+        _marking(_m, shot_blocking=True),
+        description="shot-blocking variant",
+    )

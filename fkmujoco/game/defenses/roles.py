@@ -88,7 +88,7 @@ def _mark(
     bx: float,
     by: float,
     kicked: bool,
-    distance: float,
+    standoff: tuple,
     side: int,
     area: tuple,
     r_min: float,
@@ -107,7 +107,7 @@ def _mark(
     for i in range(opponents.shape[0]):
         o = opponents[i]
         tgt[i, 0], tgt[i, 1], tgt[i, 2] = _marker_target(
-            pose[o, 0], pose[o, 1], bx, by, kicked, distance, side, area, r_min, hx, hy, clearance
+            pose[o, 0], pose[o, 1], bx, by, kicked, standoff, side, area, r_min, hx, hy, clearance
         )
     best, best_cost = -1, math.inf
     for p in range(perms.shape[0]):
@@ -179,7 +179,7 @@ def _frame(
     gx: float,
     half: float,
     hyst: float,
-    mark_distance: float,
+    mark_standoff: tuple,
 ) -> tuple[np.ndarray, np.ndarray, int, int]:
     """Who does what this frame, and the marking, in one compiled call.
 
@@ -192,9 +192,9 @@ def _frame(
     the ball-model phases ``tp`` of the pass from the spot (``sx``, ``sy``) and ``ts`` of
     the shot), then the k markers' targets (k x 3, row by row). The second blocker is
     placed while the gap it closes, ``second_gap``, is wider than ``second_need`` (half of
-    it to stay). ``hyst`` is ROLE_HYSTERESIS, ``mark_distance`` MARK_DISTANCE (arguments: a
-    kernel freezes globals). Each compiled call costs ~2 us of dispatch, more than the
-    work in it, hence one call.
+    it to stay). ``hyst`` is ROLE_HYSTERESIS, ``mark_standoff`` (MARK_DISTANCE, fraction,
+    cap) the markers' place (``defend._standoff``; arguments: a kernel freezes globals).
+    Each compiled call costs ~2 us of dispatch, more than the work in it, hence one call.
     """
     n_blue = xy.shape[0] - 6
     times = _threat_times(xy, opponents, sx, sy, gx, tp, ts)
@@ -254,7 +254,7 @@ def _frame(
     perms = _k_permutations(n_m, k)
     tgt, row = _mark(
         xy, ranked, markers, incumbent, hyst, perms, bx, by, kicked,
-        mark_distance, 1, area, r_min, hx, hy, clearance,
+        mark_standoff, 1, area, r_min, hx, hy, clearance,
     )  # fmt: skip
     roles = np.full(n_blue, 2, dtype=np.int64)  # those left block too
     roles[0], roles[1] = 0, 1
@@ -299,6 +299,12 @@ class RoleDefense(DefenseBase):
     """A defense of the paper's kind: goalie, interceptor, blockers, then markers of the
     opponents ranked by a threat ``measure`` ("time", "angle" or "combined",
     :data:`~fkmujoco.game.defenses.threats.MEASURE_CODES`), with memory for stable roles.
+
+    ``shot_blocking`` places the blockers and markers as the derived open code of the
+    CMDragons defense does (``defend.SHOT_BLOCK_BLOCKER``, ``SHOT_BLOCK_MARKER``: out
+    from the goal, shadowing shots) instead of near the ball and 0.30 m goal-side of
+    the opponents: a variant for the library of known opponents (docs/defense-audit.md,
+    change 4), not the paper's defenses.
     """
 
     def __init__(
@@ -309,12 +315,17 @@ class RoleDefense(DefenseBase):
         model: BallModel = DEFAULT_BALL_MODEL,
         phi_max: float = PHI_MAX,
         name: str | None = None,
+        shot_blocking: bool = False,
     ) -> None:
         if measure not in MEASURE_CODES:
             raise ValueError(f"unknown threat measure {measure!r}")
         self.measure = measure
         self._measure_code = MEASURE_CODES[measure]
         self.phi_max = phi_max
+        self.shot_blocking = bool(shot_blocking)
+        self._blocker_standoff = (
+            defend.SHOT_BLOCK_BLOCKER if shot_blocking else defend.NO_GOAL_STANDOFF
+        )
         # blocker targets per (spot, kicked): pure functions of the settings, kept across episodes
         self._blocker_cache: dict[tuple[float, float, bool], tuple] = {}
         # per-frame constants of the settings, looked up once
@@ -336,7 +347,11 @@ class RoleDefense(DefenseBase):
         f = self.field
         self._frame_consts = (ROBOT.radius + BALL.radius, f.goal_width / 2 - BALL.radius)
         # the modules' constants that _frame uses, read here (not frozen in the kernel)
-        self._marking = (float(stability.ROLE_HYSTERESIS), float(defend.MARK_DISTANCE))
+        marker = defend.SHOT_BLOCK_MARKER if self.shot_blocking else defend.NO_GOAL_STANDOFF
+        self._marking = (
+            float(stability.ROLE_HYSTERESIS),
+            defend._marking_standoff(defend.MARK_DISTANCE, marker),
+        )
 
     # -- helpers -----------------------------------------------------------
     def _blocker_stages(self, sx: float, sy: float, kicked: bool) -> tuple:
@@ -361,8 +376,9 @@ class RoleDefense(DefenseBase):
         stages = []
         for _ in range(2):
             (x, y, yaw), gap = defend.blocker_target_xy(
-                sx, sy, obstacles, False, avoid, field=f, side=1
-            )
+                sx, sy, obstacles, False, avoid, field=f, side=1,
+                goal_standoff=self._blocker_standoff,
+            )  # fmt: skip
             x, y = defend.legalize_xy(x, y, sx, sy, kicked, False, f, 1, self.rules)
             stages.append(((x, y, yaw), gap))
             obstacles = obstacles + [(x, y)]
