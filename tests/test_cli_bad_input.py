@@ -13,7 +13,7 @@ import os
 from pathlib import Path
 
 import pytest
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
 
 from fkmujoco.cli import main
@@ -123,6 +123,8 @@ def test_learn_paths(root, option, kind):
 
 @_FAST
 @given(prefix=st.sampled_from(FAST_REFUSALS), value=REFUSED_NUMBERS)
+# a huge grid step was taken once (a study of one spot, 6000 kicks): always tried
+@example(prefix=["truth", "--defense", "time", "--grid"], value="99999999999999999999999")
 def test_numbers_refused_before_anything_runs(root, prefix, value):
     # a ball coordinate of -1 is on the field (y = -1 is a legal spot): the one value of
     # the list that a spot may take

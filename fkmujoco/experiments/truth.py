@@ -89,9 +89,12 @@ class TruthConfig:
         _whole(self.kicks_per_plan, "--kicks-per-plan", 1, MAX_KICKS_PER_PLAN)
         _whole(self.seed, "--seed", 0, MAX_SEED)
         step = _finite(self.grid_step, "--grid")
-        if step < MIN_GRID_STEP:
-            raise UserError(f"--grid {step!r} must be >= {MIN_GRID_STEP} m")
         half = (FIELD_2015.half_length, FIELD_2015.half_width)
+        if not MIN_GRID_STEP <= step <= half[0]:
+            raise UserError(
+                f"--grid {step!r} must be in [{MIN_GRID_STEP}, {half[0]}] m "
+                "(a step beyond the half field spans one spot)"
+            )
         for flag, pair, h in (
             ("--x-range", self.x_range, half[0]),
             ("--y-range", self.y_range, half[1]),
