@@ -323,11 +323,9 @@ class RoleDefense(DefenseBase):
         self._measure_code = MEASURE_CODES[measure]
         self.phi_max = phi_max
         self.shot_blocking = bool(shot_blocking)
-        self._blocker_standoff = (
-            defend.SHOT_BLOCK_BLOCKER if shot_blocking else defend.NO_GOAL_STANDOFF
-        )
-        # blocker targets per (spot, kicked): pure functions of the settings, kept across episodes
-        self._blocker_cache: dict[tuple[float, float, bool], tuple] = {}
+        # blocker targets per (spot, kicked, standoff): pure functions of the settings,
+        # kept across episodes
+        self._blocker_cache: dict[tuple, tuple] = {}
         # per-frame constants of the settings, looked up once
         self._legal = defend._legal_params(field, rules)
         super().__init__(measure if name is None else name, field, rules, model)
@@ -346,8 +344,13 @@ class RoleDefense(DefenseBase):
         self._opponent_memo: tuple | None = None  # (kicker, opponents, as an array)
         f = self.field
         self._frame_consts = (ROBOT.radius + BALL.radius, f.goal_width / 2 - BALL.radius)
-        # the modules' constants that _frame uses, read here (not frozen in the kernel)
-        marker = defend.SHOT_BLOCK_MARKER if self.shot_blocking else defend.NO_GOAL_STANDOFF
+        # the modules' constants that _frame and the blockers use, read here (not frozen
+        # in the kernel): both standoffs follow shot_blocking, in this one place
+        if self.shot_blocking:
+            self._blocker_standoff = defend.SHOT_BLOCK_BLOCKER
+            marker = defend.SHOT_BLOCK_MARKER
+        else:
+            self._blocker_standoff = marker = defend.NO_GOAL_STANDOFF
         self._marking = (
             float(stability.ROLE_HYSTERESIS),
             defend._marking_standoff(defend.MARK_DISTANCE, marker),
@@ -359,9 +362,10 @@ class RoleDefense(DefenseBase):
 
         Returns ([(target pose, gap before placing it)] for the first and
         second blocker, obstacles, avoid, the gap that needs the second), exactly
-        what the per-frame loop of the paper's rule computes, cached per (spot, kicked).
+        what the per-frame loop of the paper's rule computes, cached per (spot, kicked) and
+        blocker standoff.
         """
-        key = (sx, sy, kicked)
+        key = (sx, sy, kicked, self._blocker_standoff)
         hit = self._blocker_cache.get(key)
         if hit is not None:
             return hit
