@@ -69,3 +69,37 @@ def test_summary_keeps_the_ratios_and_the_noise_floor_and_drops_the_curves():
     assert s["defenses"]["time"]["noise_floor"]["band95"] == [0.01, 0.02]
     assert s["positive_control"]["0.4"] == {"contrast": {"median": 0.1}, "learners": lr}
     assert s["settings"] == {"runs": 2}
+
+
+def _variant_root(tmp_path, names):
+    """A variants root whose maps are copies of a committed map (structure, not values)."""
+    import shutil
+
+    for n in names:
+        (tmp_path / f"truth-{n}").mkdir()
+        shutil.copy("runs/paper/truth-angle/map.csv", tmp_path / f"truth-{n}" / "map.csv")
+    return tmp_path
+
+
+def test_variant_maps_are_all_or_none(tmp_path):
+    from fkmujoco.experiments.controls import VARIANTS, variant_maps
+
+    assert variant_maps(None) == {} and variant_maps(tmp_path) == {}
+    _variant_root(tmp_path, VARIANTS[:2])
+    with pytest.raises(ValueError, match=VARIANTS[2]):
+        variant_maps(tmp_path)
+    _variant_root(tmp_path, VARIANTS[2:])
+    assert sorted(variant_maps(tmp_path)) == sorted(VARIANTS)
+
+
+def test_leave_one_out_with_variants_never_holds_the_opponent(tmp_path):
+    from fkmujoco.experiments.controls import VARIANTS, _maps_and_truths, learners
+
+    maps, truths = _maps_and_truths("runs/paper", None)
+    assert "library-loo-variants" not in learners(truths["time"], "time", maps)
+    maps, truths = _maps_and_truths("runs/paper", _variant_root(tmp_path, VARIANTS))
+    for d in ("time", "angle", "combined"):
+        pol = learners(truths[d], d, maps)["library-loo-variants"]()
+        assert len(pol.library) == 6  # two other defenses, goalie-only, three variants
+        assert not any(m is maps[d] for m in pol.library)
+        assert all(any(m is maps[v] for m in pol.library) for v in VARIANTS)

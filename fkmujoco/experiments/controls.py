@@ -16,7 +16,9 @@ spots and, for the same plan, the same outcome (common random numbers, see
   Regret below this band cannot be told from zero with maps of this precision.
 * **random, best-fixed, oracle**: the baselines of Figure 6.
 * **learning from known opponents** (issue 16, item 7): GP-UCB with the library
-  mixture prior, with the defense's own map in the library and leave-one-out.
+  mixture prior, with the defense's own map in the library and leave-one-out; and,
+  when the shot-blocking variants' maps exist (``runs/variants``), leave-one-out with
+  the variants added (``library-loo-variants``): a library of five known opponents.
 
 Per learner and defense: the regret at kick 1, the mean regret at kicks 16-25, and
 their ratio with a paired 95 % bootstrap interval (runs resampled, both numbers of a
@@ -41,6 +43,10 @@ from fkmujoco.learning.sources import SurrogateSource
 DEFENSES = ("time", "angle", "combined")
 LIBRARY = ("time", "angle", "combined", "none")
 """The known opponents' maps: the three defenses and the goalie-only one (runs/paper)."""
+VARIANTS = tuple(f"{d}-shotblock" for d in DEFENSES)
+"""The shot-blocking variants (docs/defense-audit.md, change 4): more known opponents
+for the leave-one-out library, never the defense a control runs against."""
+VARIANTS_ROOT = "runs/variants"
 RUNS = 100
 """Runs per learner and map: the study's surrogate runs (experiments/reproduce.py)."""
 KICKS = 40
@@ -73,6 +79,21 @@ def load_maps(root: str | Path, names: Sequence[str] = LIBRARY) -> dict[str, Rew
         n: load_reward_map(Path(root) / f"truth-{n}" / "map.csv", FIELD_2015, RULES, False)
         for n in names
     }
+
+
+def variant_maps(variants_root: str | Path | None) -> dict[str, RewardMap]:
+    """The variants' maps under ``variants_root``, all or none (None, or not yet run:
+    the controls then run without ``library-loo-variants`` and their settings say so).
+    A partial set is an error: a library with some variants would be a different one."""
+    if variants_root is None:
+        return {}
+    have = [(Path(variants_root) / f"truth-{n}" / "map.csv").exists() for n in VARIANTS]
+    if not any(have):
+        return {}
+    if not all(have):
+        missing = [n for n, h in zip(VARIANTS, have, strict=True) if not h]
+        raise ValueError(f"variant maps missing under {variants_root}: {', '.join(missing)}")
+    return load_maps(variants_root, VARIANTS)
 
 
 def contrast_map(c: float, points: np.ndarray, plans: Sequence[str]) -> RewardMap:
@@ -227,12 +248,21 @@ def learners(
         out["bayes-maps"] = lambda: BayesMapLearner(plans, bayes_lib)
         out["library-own"] = lambda: LibraryPriorGPUCB(plans, own)
         out["library-loo"] = lambda: LibraryPriorGPUCB(plans, loo)
+        if all(v in maps for v in VARIANTS):
+            loo_v = loo + [maps[v] for v in VARIANTS]
+            out["library-loo-variants"] = lambda: LibraryPriorGPUCB(plans, loo_v)
     return out
 
 
-def _maps_and_truths(root: str | Path) -> tuple[dict[str, RewardMap], dict[str, RewardMap]]:
-    """The library maps, and every map a control runs on (the defenses' and synthetic)."""
-    maps = load_maps(root)
+def _maps_and_truths(
+    root: str | Path, variants_root: str | Path | None = VARIANTS_ROOT
+) -> tuple[dict[str, RewardMap], dict[str, RewardMap]]:
+    """The library maps (with the variants' when they exist), and every map a control
+    runs on (the defenses' and the synthetic ones)."""
+    maps = {**load_maps(root), **variant_maps(variants_root)}
+    for n, m in maps.items():
+        if set(m.plans) != set(maps["time"].plans):
+            raise ValueError(f"the map of {n} has plans {', '.join(m.plans)}, not the study's")
     truths = {d: maps[d] for d in DEFENSES}
     pts, plans = maps["time"].points, maps["time"].plans
     for c in CONTRASTS:
@@ -242,8 +272,8 @@ def _maps_and_truths(root: str | Path) -> tuple[dict[str, RewardMap], dict[str, 
 
 def _job(args: tuple) -> str:
     """One (map, learner) of the controls into its cache file (a worker process)."""
-    root, key, name, runs, kicks, cache = args
-    maps, truths = _maps_and_truths(root)
+    root, variants_root, key, name, runs, kicks, cache = args
+    maps, truths = _maps_and_truths(root, variants_root)
     truth = truths[key]
     factory = learners(truth, key if key in DEFENSES else None, maps)[name]
     regret_runs(factory, truth, runs, kicks, cache=Path(cache))
@@ -253,22 +283,25 @@ def _job(args: tuple) -> str:
 def run_controls(
     root: str | Path = "runs/paper", out: str | Path = "runs/diagnostics",
     runs: int = RUNS, kicks: int = KICKS, replicates: int = NOISE_FLOOR_REPLICATES,
-    workers: int = 1,
+    workers: int = 1, variants_root: str | Path | None = VARIANTS_ROOT,
 ) -> dict:  # fmt: skip
     """Every control; writes ``out/controls.json`` and returns it. Each (map, learner) is
-    cached as it finishes (``out/controls-cache``), ``workers`` processes at a time."""
+    cached as it finishes (``out/controls-cache``), ``workers`` processes at a time.
+    ``variants_root`` holds the variants' truth maps (None: leave them out)."""
     from concurrent.futures import ProcessPoolExecutor
 
-    maps, truths = _maps_and_truths(root)
+    maps, truths = _maps_and_truths(root, variants_root)
+    variants = [v for v in VARIANTS if v in maps]
     cache = Path(out) / "controls-cache"
     jobs = []
     for key, truth in truths.items():
         for name in learners(truth, key if key in DEFENSES else None, maps):
             f = cache / f"{key}_{name}.npy"
             if not f.exists() or np.load(f).shape[0] < runs or np.load(f).shape[1] < kicks:
-                jobs.append((str(root), key, name, runs, kicks, str(f)))
+                vroot = None if variants_root is None else str(variants_root)
+                jobs.append((str(root), vroot, key, name, runs, kicks, str(f)))
     # the slow learners (GP refits) first, so the pool ends evenly
-    jobs.sort(key=lambda j: j[2] not in ("library-own", "library-loo", "gp-ucb"))
+    jobs.sort(key=lambda j: not (j[3].startswith("library") or j[3] == "gp-ucb"))
     if jobs:
         with ProcessPoolExecutor(workers) as pool:
             for done in pool.map(_job, jobs):
@@ -279,6 +312,8 @@ def run_controls(
             "source": "surrogate (Bernoulli draws from the map)",
             "first": "kick 1", "late": "kicks 16-25", "bootstrap": BOOTSTRAP,
             "library": list(LIBRARY), "bayes_library": list(DEFENSES),
+            "library_variants": variants,
+            "variants_root": None if not variants else str(variants_root),
             "synthetic_mean": SYNTHETIC_MEAN, "synthetic_width": SYNTHETIC_WIDTH,
         },
         "defenses": {}, "positive_control": {},
@@ -314,7 +349,7 @@ def plot_controls(result: dict, path: str | Path) -> None:
     style = {
         "gp-ucb": ("C0", "-"), "random": ("0.5", ":"), "best-fixed": ("C2", "--"),
         "oracle": ("k", "-"), "bayes-maps": ("C3", "-."), "library-own": ("C1", "-"),
-        "library-loo": ("C4", "-"),
+        "library-loo": ("C4", "-"), "library-loo-variants": ("C6", "-"),
     }  # fmt: skip
     for ax, (title, e) in zip(axes.ravel(), panels, strict=True):
         k = np.arange(1, len(next(iter(e["curves"].values()))["mean"]) + 1)
@@ -322,7 +357,7 @@ def plot_controls(result: dict, path: str | Path) -> None:
             color, ls = style.get(name, ("C5", "-"))
             m, ci = np.array(cv["mean"]), np.array(cv["ci95"])
             ax.plot(k, m, color=color, ls=ls, label=name, lw=1.5)
-            if name in ("gp-ucb", "library-loo", "library-own"):
+            if name in ("gp-ucb", "library-loo", "library-own", "library-loo-variants"):
                 ax.fill_between(k, m - ci, m + ci, color=color, alpha=0.15, lw=0)
         if "noise_floor" in e:
             lo, hi = e["noise_floor"]["band95"]
