@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from fkmujoco.errors import UserError
@@ -9,6 +10,7 @@ from fkmujoco.experiments.transects import (
     Line,
     read_transect_kicks,
     run_transects,
+    static_lines,
     transect_tasks,
 )
 
@@ -66,3 +68,14 @@ def test_grid_neighbours_splits_pairs_by_what_differs():
     # one blocker at (2.0, 1.5) and (2.5, 2.0), two at (2.5, 1.5): the settled decisions
     assert out["blockers differ"]["pairs"] == 2 and "same blockers" not in out
     assert 0 < out["all"]["noise_expectation"] < 0.3
+
+
+def test_the_fine_transect_crosses_the_second_blocker_switch():
+    """Its stated ground: one and two blockers both occur along the fine line, and its
+    points are legal, 0.25 m apart."""
+    from fkmujoco.experiments.transects import FINE_DEFENSES, FINE_LINES, FINE_PLANS
+
+    pts = FINE_LINES[0].points()
+    assert len(pts) == 10 and np.allclose(np.diff(pts[:, 0]), 0.25)
+    rows = static_lines(FINE_LINES, FINE_PLANS, FINE_DEFENSES, 0.25)
+    assert {int(r["blockers_setup"]) for r in rows} == {1, 2}

@@ -79,6 +79,23 @@ DEFAULT_PLANS = ("fk1", "fk4")
 fk4 against Angle and Combined): the roughness of the best-plan map is theirs."""
 DEFAULT_DEFENSES = ("time", "angle", "combined")
 
+FINE_LINES = (Line("y=1.0-fine", "x", 1.0, 0.5, 3.0, 0.25),)
+"""The fine transect (issue 16, item 1: +-0.05 a point), chosen 2026-12-17 before any of
+its kicks: along x at y = 1.0, the line that crosses the second blocker's switch (at
+x = 1.85 for fk1 against Time, settled statically on the audited game) and the most
+receiver switches of the coarse run (``static.csv``), at 0.25 m, the issue's
+coarsest step (11 points): the budget of one session after the variants' maps (about
+45 core-minutes) affords one line, one plan and one defense at this precision."""
+FINE_PLANS = ("fk1",)
+"""The best plan at the most spots of the committed map against Time (runs/paper)."""
+FINE_DEFENSES = ("time",)
+"""The hardest defense here, and the one the paper's learner nearly solved."""
+FINE_REPS = 384
+"""Kicks a point for a 95 % half-width of 0.05 at a goal rate of 0.5:
+1.96^2 x 0.25 / 0.05^2 = 384. Seed-major, so a stopped run has as many at every point."""
+FINE_SEED = 1
+"""Not the coarse run's 0: its seeds would replay the coarse kicks where points coincide."""
+
 TRANSECT_FIELDS = (
     "defense", "plan", "line", "x", "y", "rep", "seed", "reward", "outcome", "phase",
     "receiver", "pass_x", "pass_y", "kick_time", "latency", "blockers_setup", "marks_setup",
@@ -420,11 +437,28 @@ def run_transects(
 
 
 def main(argv: Sequence[str] | None = None) -> None:
-    """``python -m fkmujoco.experiments.transects OUT REPS [WORKERS]``: the default transects."""
+    """``python -m fkmujoco.experiments.transects OUT REPS [WORKERS] [--fine]``: the
+    default transects, or with ``--fine`` the fine one (FINE_*; REPS 0 means FINE_REPS),
+    with its settled decisions every 0.05 m in ``OUT/static.csv``."""
     args = list(sys.argv[1:] if argv is None else argv)
+    fine = "--fine" in args
+    args = [a for a in args if a != "--fine"]
     if len(args) not in (2, 3):
-        raise SystemExit("usage: python -m fkmujoco.experiments.transects OUT REPS [WORKERS]")
-    run_transects(args[0], int(args[1]), workers=int(args[2]) if len(args) == 3 else 1)
+        raise SystemExit(
+            "usage: python -m fkmujoco.experiments.transects OUT REPS [WORKERS] [--fine]"
+        )
+    reps, workers = int(args[1]), int(args[2]) if len(args) == 3 else 1
+    if not fine:
+        run_transects(args[0], reps, workers=workers)
+        return
+    out = Path(args[0])
+    out.mkdir(parents=True, exist_ok=True)
+    static = static_lines(FINE_LINES, FINE_PLANS, FINE_DEFENSES, 0.05)
+    with open(out / "static.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, list(static[0]))
+        w.writeheader()
+        w.writerows(static)
+    run_transects(out, reps or FINE_REPS, FINE_LINES, FINE_PLANS, FINE_DEFENSES, FINE_SEED, workers)
 
 
 if __name__ == "__main__":
