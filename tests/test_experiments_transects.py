@@ -79,3 +79,19 @@ def test_the_fine_transect_crosses_the_second_blocker_switch():
     assert len(pts) == 10 and np.allclose(np.diff(pts[:, 0]), 0.25)
     rows = static_lines(FINE_LINES, FINE_PLANS, FINE_DEFENSES, 0.25)
     assert {int(r["blockers_setup"]) for r in rows} == {1, 2}
+
+
+def test_receiver_split_separates_the_goal_rate_by_receiver():
+    from fkmujoco.experiments.transects import MIN_SPLIT, receiver_split
+
+    rows = []
+    for rep in range(3 * MIN_SPLIT):
+        rec = 2 if rep % 3 else 3  # receiver 2 in two thirds of the kicks, always scoring
+        rows.append({"defense": "time", "plan": "fk1", "line": "y=1.0", "x": 1.0, "y": 1.0,
+                     "rep": rep, "receiver": rec, "reward": int(rec == 2)})  # fmt: skip
+    rows.append({"defense": "time", "plan": "fk1", "line": "y=1.0", "x": 1.0, "y": 1.0,
+                 "rep": 999, "receiver": "", "reward": 0})  # fmt: skip
+    [pt] = receiver_split(rows)["time/fk1/y=1.0"]
+    assert pt["n"] == 3 * MIN_SPLIT + 1
+    assert pt["receivers"]["2"]["goal_rate"] == 1.0 and pt["receivers"]["3"]["goal_rate"] == 0.0
+    assert pt["receivers"]["2"]["n"] == 2 * MIN_SPLIT and "none" not in pt["receivers"]

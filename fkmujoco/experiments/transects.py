@@ -760,3 +760,30 @@ def grid_neighbours(rows: Sequence[dict], defense: str, step: float = 0.5) -> di
             else None,
         }
     return out
+
+
+MIN_SPLIT = 20
+"""Kicks a receiver needs at a point to be reported (a 95 % half-width of about 0.2)."""
+
+
+def receiver_split(rows: Sequence[dict]) -> dict:
+    """The goal rate at each point split by the receiver the kicker chose, per (defense,
+    plan, line). Where the choice varies between seeds at one point, a receiver scoring
+    clearly more than the other says the pass score misranks them there: the switch of
+    an argmax changes the reward only if its score is not calibrated (docs/diagnostics.md).
+    Receivers chosen in fewer than ``MIN_SPLIT`` kicks of a point are left out."""
+    out: dict = {}
+    for (d, p, line), by_pos in sorted(_groups(rows).items()):
+        pts = []
+        for x in sorted(by_pos):
+            reps = list(by_pos[x].values())
+            split = {}
+            for rec in sorted({str(r["receiver"]) for r in reps}):
+                rew = [r["reward"] for r in reps if str(r["receiver"]) == rec]
+                if len(rew) >= MIN_SPLIT:
+                    m, h = _mean_ci(rew)
+                    split[rec or "none"] = {"n": len(rew), "goal_rate": round(m, 4),
+                                            "ci95": round(h, 4)}  # fmt: skip
+            pts.append({"at": x, "n": len(reps), "receivers": split})
+        out[f"{d}/{p}/{line}"] = pts
+    return out
