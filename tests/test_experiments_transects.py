@@ -95,3 +95,26 @@ def test_receiver_split_separates_the_goal_rate_by_receiver():
     assert pt["n"] == 3 * MIN_SPLIT + 1
     assert pt["receivers"]["2"]["goal_rate"] == 1.0 and pt["receivers"]["3"]["goal_rate"] == 0.0
     assert pt["receivers"]["2"]["n"] == 2 * MIN_SPLIT and "none" not in pt["receivers"]
+
+
+def test_report_writes_the_summary_and_a_figure_and_refuses_an_empty_table(tmp_path):
+    import csv
+    import json
+
+    from fkmujoco.experiments.transects import TRANSECT_FIELDS, report_transects
+
+    with pytest.raises(UserError, match="no transect kicks"):
+        report_transects(tmp_path, tmp_path / "img")
+    with open(tmp_path / "kicks.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, TRANSECT_FIELDS)
+        w.writeheader()
+        for rep in range(4):
+            for x in (1.0, 1.25):
+                row = dict.fromkeys(TRANSECT_FIELDS, "1")
+                row.update(defense="time", plan="fk1", line="y=1.0", x=x, y=1.0, rep=rep)
+                row.update(reward=int(x > 1.1), outcome="goal", phase="none", receiver=3)
+                w.writerow(row)
+    s = json.loads(report_transects(tmp_path, tmp_path / "img").read_text())
+    [step] = s["series"]["time/fk1/y=1.0"]["steps"]
+    assert step["paired_diff"] == 1.0 and step["n"] == 4
+    assert (tmp_path / "img" / "transect_y1.0.png").exists()

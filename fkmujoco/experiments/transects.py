@@ -439,8 +439,13 @@ def run_transects(
 def main(argv: Sequence[str] | None = None) -> None:
     """``python -m fkmujoco.experiments.transects OUT REPS [WORKERS] [--fine]``: the
     default transects, or with ``--fine`` the fine one (FINE_*; REPS 0 means FINE_REPS),
-    with its settled decisions every 0.05 m in ``OUT/static.csv``."""
+    with its settled decisions every 0.05 m in ``OUT/static.csv``.
+    ``python -m fkmujoco.experiments.transects OUT --report FIGDIR``: the summary and
+    figures of OUT's kicks (:func:`report_transects`)."""
     args = list(sys.argv[1:] if argv is None else argv)
+    if len(args) == 3 and args[1] == "--report":
+        print(report_transects(args[0], args[2]))
+        return
     fine = "--fine" in args
     args = [a for a in args if a != "--fine"]
     if len(args) not in (2, 3):
@@ -459,10 +464,6 @@ def main(argv: Sequence[str] | None = None) -> None:
         w.writeheader()
         w.writerows(static)
     run_transects(out, reps or FINE_REPS, FINE_LINES, FINE_PLANS, FINE_DEFENSES, FINE_SEED, workers)
-
-
-if __name__ == "__main__":
-    main()
 
 
 # ------------------------------------------------------------------ analysis
@@ -644,7 +645,8 @@ def plot_transects(rows: Sequence[dict], static: Sequence[dict], out_dir: str | 
     paths = []
     for line in lines:
         fig, axes = plt.subplots(
-            len(defenses), len(plans), figsize=(5.5 * len(plans), 2.8 * len(defenses)),
+            len(defenses), len(plans),
+            figsize=(max(9.0, 5.5 * len(plans)), 1.0 + 2.8 * len(defenses)),
             sharex=True, sharey=True, squeeze=False,
         )  # fmt: skip
         for i, d in enumerate(defenses):
@@ -669,6 +671,8 @@ def plot_transects(rows: Sequence[dict], static: Sequence[dict], out_dir: str | 
                         ax.axvline(sw["at"] - 0.025, color="C2", lw=0.8, alpha=0.6)
                     elif sw["decision"] == "marks_targets":
                         ax.axvline(sw["at"] - 0.025, color="C1", lw=0.8, ls=":", alpha=0.8)
+                    elif sw["decision"] == "receiver_targets":
+                        ax.axvline(sw["at"] - 0.025, color="C7", lw=0.8, ls="--", alpha=0.8)
                 n = min(pt["n"] for pt in s["points"])
                 ax.set_title(f"{d}, {p} (n >= {n} a point)", fontsize=9)
                 ax.set_ylim(-0.05, 1.05)
@@ -677,8 +681,9 @@ def plot_transects(rows: Sequence[dict], static: Sequence[dict], out_dir: str | 
         for j in range(len(plans)):
             axes[-1, j].set_xlabel(f"{_axis(line)} (m) along {line}")
         fig.suptitle(
-            f"Transect {line}: same seeds at every point; red = second blocker switches, "
-            "green = marks at setup, orange dotted = marks at targets; numbers = modal receiver",
+            f"Transect {line}: same seeds at every point; red = second blocker switches,\n"
+            "green = marks at setup, orange dotted = marks at targets, grey dashed = receiver at "
+            "targets; numbers = modal receiver",
             fontsize=9,
         )
         fig.tight_layout()
@@ -787,3 +792,28 @@ def receiver_split(rows: Sequence[dict]) -> dict:
             pts.append({"at": x, "n": len(reps), "receivers": split})
         out[f"{d}/{p}/{line}"] = pts
     return out
+
+
+def report_transects(out_dir: str | Path, fig_dir: str | Path) -> Path:
+    """``out_dir/summary.json`` (:func:`summarize_transects` and :func:`receiver_split` of
+    ``out_dir/kicks.csv`` and ``static.csv``) and the figures into ``fig_dir``."""
+    import json
+
+    out = Path(out_dir)
+    rows = read_transect_kicks(out / "kicks.csv")
+    if not rows:
+        raise UserError(f"{out / 'kicks.csv'}: no transect kicks to report")
+    static: list[dict] = []
+    if (out / "static.csv").exists():
+        with open(out / "static.csv", newline="") as fh:
+            static = list(csv.DictReader(fh))
+    summary = summarize_transects(rows, static)
+    summary["receiver_split"] = receiver_split(rows)
+    (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
+    Path(fig_dir).mkdir(parents=True, exist_ok=True)
+    plot_transects(rows, static, fig_dir)
+    return out / "summary.json"
+
+
+if __name__ == "__main__":
+    main()
