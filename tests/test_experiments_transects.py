@@ -118,3 +118,19 @@ def test_report_writes_the_summary_and_a_figure_and_refuses_an_empty_table(tmp_p
     [step] = s["series"]["time/fk1/y=1.0"]["steps"]
     assert step["paired_diff"] == 1.0 and step["n"] == 4
     assert (tmp_path / "img" / "transect_y1.0.png").exists()
+
+
+def test_the_table_before_the_pass_terms_is_still_read(tmp_path):
+    import csv
+
+    from fkmujoco.experiments.transects import TRANSECT_FIELDS, TRANSECT_FIELDS_V1
+
+    path = tmp_path / "kicks.csv"
+    with open(path, "w", newline="") as fh:
+        w = csv.DictWriter(fh, TRANSECT_FIELDS_V1)
+        w.writeheader()
+        row = dict.fromkeys(TRANSECT_FIELDS_V1, "1")
+        row.update(defense="time", plan="fk1", line="y=1.0", x=1.0, y=1.0, rep=0, reward=1)
+        w.writerow(row)
+    [r] = read_transect_kicks(path)
+    assert set(TRANSECT_FIELDS) <= set(r) and r["pass_score"] == "" and r["reward"] == 1

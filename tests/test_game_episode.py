@@ -302,3 +302,14 @@ def test_frame_start_writes_the_defense_rows_into_a_cleared_plan():
             assert plan.avoid_ball.tolist() == [False] * 9 + [True, False, False]
             assert np.isnan(plan.ball_clearance).all()
             assert plan.arrive_speed.tolist() == [0.0] * 6 + [DEFENDER_ARRIVE_SPEED] * 2 + [0.0] * 4
+
+
+def test_info_logs_the_committed_pass_score_and_its_terms(recorded):
+    """``pass_*`` are the committed choice's: the score the pass_planned event printed,
+    a product of terms in [0, 1), and a runner-up from the plan's other receivers."""
+    info = recorded.info
+    [ev] = [e for e in recorded.trace.events if e.kind == "pass_planned"]
+    assert f"score {info['pass_score']:.2f}" in ev.text
+    assert 0.0 < info["pass_score"] < 1.0 and 0.0 <= info["pass_runner_up"] < 1.0
+    assert info["pass_open_angle"] > 0 and info["pass_shot_distance"] > 0
+    assert info["pass_point"] is not None and info["receiver"] is not None

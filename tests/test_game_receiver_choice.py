@@ -79,3 +79,16 @@ def test_hysteresis_keeps_the_receiver_lined_up_for():
     switched = choose_receiver(s, receivers, targets, prefer=2, margin=gap - 1e-6)
     assert switched is not None and switched.robot == 1
     assert choose_receiver(s, receivers, targets, prefer=1, margin=0.5).robot == 1
+
+
+def test_runner_up_is_the_best_other_receivers_score():
+    """``runner_up`` is how close the argmax was: the other receiver's own best score,
+    also when hysteresis keeps the worse one; -inf with a single receiver."""
+    s, receivers, targets = scene(marked_first=False)  # robot 1 open, robot 2 marked
+    best = choose_receiver(s, receivers, targets)
+    one = choose_receiver(s, [1], targets[:1])
+    other = choose_receiver(s, [2], targets[1:])
+    assert best.runner_up == other.score < best.score
+    assert one.runner_up == other.runner_up == -np.inf
+    kept = choose_receiver(s, receivers, targets, prefer=2, margin=1.0)
+    assert kept.robot == 2 and kept.runner_up == best.score > kept.score

@@ -38,6 +38,7 @@ from pathlib import Path
 import numpy as np
 
 from fkmujoco.errors import UserError
+from fkmujoco.game.episode import PASS_TERMS
 from fkmujoco.geometry import is_legal_free_kick_spot
 
 SETTLE_FRAME_TIME = 0.5
@@ -96,11 +97,16 @@ FINE_REPS = 384
 FINE_SEED = 1
 """Not the coarse run's 0: its seeds would replay the coarse kicks where points coincide."""
 
-TRANSECT_FIELDS = (
+TRANSECT_FIELDS_V1 = (
     "defense", "plan", "line", "x", "y", "rep", "seed", "reward", "outcome", "phase",
     "receiver", "pass_x", "pass_y", "kick_time", "latency", "blockers_setup", "marks_setup",
     "blockers_kick", "marks_kick", "threats_kick", "roles_match", "wall_seconds",
 )  # fmt: skip
+"""The table before the pass terms were logged (runs/diagnostics/transects): read, its
+rows' pass terms empty."""
+TRANSECT_FIELDS = (
+    TRANSECT_FIELDS_V1[:-1] + tuple(f"pass_{t}" for t in PASS_TERMS) + ("wall_seconds",)
+)
 
 
 def transect_seed(base: int, rep: int) -> int:
@@ -336,6 +342,8 @@ def play_transect_kick(task: tuple[str, str, str, float, float, int, int]) -> di
         "pass_y": "" if pp is None else round(pp[1], 4),
         "kick_time": "" if info["kick_time"] is None else round(info["kick_time"], 4),
         "latency": info["defense_latency_frames"], **log,
+        **{f"pass_{t}": "" if info[f"pass_{t}"] is None else round(info[f"pass_{t}"], 5)
+           for t in PASS_TERMS},
         "wall_seconds": round(info["wall_seconds"], 4),
     }  # fmt: skip
 
@@ -351,9 +359,13 @@ def read_transect_kicks(path: Path) -> list[dict]:
         return []
     with open(path, newline="") as fh:
         reader = csv.DictReader(fh)
-        if reader.fieldnames is None or tuple(reader.fieldnames) != TRANSECT_FIELDS:
+        head = None if reader.fieldnames is None else tuple(reader.fieldnames)
+        if head not in (TRANSECT_FIELDS, TRANSECT_FIELDS_V1):
             raise UserError(f"{path}: not a transect table of this version (header differs)")
         rows = [r for r in reader if None not in r.values() and r["wall_seconds"] not in ("",)]
+    for r in rows:
+        for f in TRANSECT_FIELDS:
+            r.setdefault(f, "")
     for r in rows:
         r["x"], r["y"], r["rep"], r["reward"] = (
             float(r["x"]),

@@ -73,6 +73,21 @@ PHASES = ("none", "pass", "reception", "shot", "goalie")
 """The phase of the free kick that ended it (``info["phase"]``, see :func:`failed_phase`)."""
 
 
+PASS_TERMS = ("score", "runner_up", "lane", "slack", "open_angle", "shot_distance")
+"""The committed pass's score and its terms (``receiver_choice``), in ``info`` as
+``pass_<term>``: what a calibration of the pass score against outcomes needs."""
+
+
+def pass_terms(choice) -> dict[str, float | None]:
+    """``info``'s ``pass_*`` entries of a committed :class:`PassChoice` (None: no pass,
+    or a term without a finite value, e.g. the runner-up of a single receiver)."""
+    out: dict[str, float | None] = {}
+    for term in PASS_TERMS:
+        v = None if choice is None else float(getattr(choice, term))
+        out[f"pass_{term}"] = v if v is not None and math.isfinite(v) else None
+    return out
+
+
 def failed_phase(outcome: str, received: bool, shot: bool) -> str:
     """Which phase of the plan ended a kick that did not score.
 
@@ -357,6 +372,7 @@ def run_episode(
         "pass_point": None
         if attack.committed is None
         else [float(v) for v in attack.committed.point],
+        **pass_terms(attack.committed),
         "violations": res["violations"],
         "phase": failed_phase(res["outcome"] or "timeout", attack.received, attack.shot_taken),
         "defense_latency_frames": latency,

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -64,7 +64,9 @@ SHOT_SCALE = 4.0
 
 @dataclass(frozen=True)
 class PassChoice:
-    """The chosen pass; ``receiver`` indexes the receivers passed in."""
+    """The chosen pass; ``receiver`` indexes the receivers passed in. ``runner_up`` is
+    the best score of any other receiver (-inf if there is none): how close the argmax
+    was, for calibrating the score against outcomes (docs/diagnostics.md)."""
 
     receiver: int
     robot: int
@@ -75,6 +77,7 @@ class PassChoice:
     slack: float
     open_angle: float
     shot_distance: float
+    runner_up: float = -math.inf
 
 
 _RING_OFFSETS: dict[float, np.ndarray] = {}
@@ -381,9 +384,11 @@ def choose_receiver(
     score = s["score"]
     best: PassChoice | None = None
     kept: PassChoice | None = None
+    per_receiver = [-math.inf] * len(rob)
     for k, j in enumerate(segment_argmax(score, counts).tolist()):
         if j < 0:
             continue
+        per_receiver[k] = float(score[j])
         robot = int(rob[k])
         if best is None or score[j] > best.score or robot == prefer:
             choice = PassChoice(
@@ -401,6 +406,10 @@ def choose_receiver(
                 kept = choice
             if best is None or choice.score > best.score:
                 best = choice
+    out = best
     if kept is not None and best is not None and best.score <= kept.score + margin:
-        return kept
-    return best
+        out = kept
+    if out is None:
+        return None
+    others = [v for k, v in enumerate(per_receiver) if k != out.receiver]
+    return replace(out, runner_up=max(others, default=-math.inf))
