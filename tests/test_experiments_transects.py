@@ -134,3 +134,49 @@ def test_the_table_before_the_pass_terms_is_still_read(tmp_path):
         w.writerow(row)
     [r] = read_transect_kicks(path)
     assert set(TRANSECT_FIELDS) <= set(r) and r["pass_score"] == "" and r["reward"] == 1
+
+
+def test_a_kicks_row_logs_pass_terms_whose_factors_multiply_to_its_score():
+    import math
+
+    from fkmujoco.experiments.transects import _factors, play_transect_kick
+
+    row = play_transect_kick(("time", "fk1", "y=1.0", 2.0, 1.0, 0, 7))
+    row = {k: str(v) for k, v in row.items()}
+    assert float(row["pass_score"]) > 0
+    assert math.prod(_factors(row).values()) == pytest.approx(float(row["pass_score"]), abs=1e-4)
+
+
+def test_pass_calibration_sees_an_informative_and_an_uninformative_score():
+    from fkmujoco.experiments.transects import CALIBRATION_BINS, pass_calibration
+
+    rng = np.random.default_rng(0)
+
+    def rows(informative: bool) -> list[dict]:
+        out = []
+        for _ in range(400):
+            s = rng.uniform(0.1, 0.6)
+            goal = rng.random() < (s if informative else 0.35)
+            out.append({"reward": int(goal), "phase": "none" if goal else "pass",
+                        "pass_score": str(s), "pass_runner_up": str(s - 0.05),
+                        "pass_lane": "0.1", "pass_slack": "0.2", "pass_open_angle": "0.2",
+                        "pass_shot_distance": "2.0"})  # fmt: skip
+        return out
+
+    good, flat = pass_calibration(rows(True)), pass_calibration(rows(False))
+    assert good["score_auc_goal"]["ci95"][0] > 0.6
+    assert flat["score_auc_goal"]["ci95"][0] < 0.5 < flat["score_auc_goal"]["ci95"][1]
+    rates = [b["goal_rate"] for b in good["bins"]]
+    assert len(rates) == CALIBRATION_BINS and rates[-1] > rates[0]
+    assert pass_calibration([{"pass_score": ""}]) == {"kicks": 0}
+
+
+def test_roc_auc_is_sklearns():
+    from sklearn.metrics import roc_auc_score
+
+    from fkmujoco.experiments.transects import roc_auc
+
+    rng = np.random.default_rng(1)
+    y = rng.integers(0, 2, 300)
+    s = np.round(rng.normal(size=300) + 0.5 * y, 1)  # rounded: ties too
+    assert roc_auc(y, s) == pytest.approx(roc_auc_score(y, s), abs=1e-12)

@@ -807,8 +807,9 @@ def receiver_split(rows: Sequence[dict]) -> dict:
 
 
 def report_transects(out_dir: str | Path, fig_dir: str | Path) -> Path:
-    """``out_dir/summary.json`` (:func:`summarize_transects` and :func:`receiver_split` of
-    ``out_dir/kicks.csv`` and ``static.csv``) and the figures into ``fig_dir``."""
+    """``out_dir/summary.json`` (:func:`summarize_transects`, :func:`receiver_split` and
+    :func:`pass_calibration` of ``out_dir/kicks.csv`` and ``static.csv``) and the
+    figures into ``fig_dir``."""
     import json
 
     out = Path(out_dir)
@@ -821,6 +822,7 @@ def report_transects(out_dir: str | Path, fig_dir: str | Path) -> Path:
             static = list(csv.DictReader(fh))
     summary = summarize_transects(rows, static)
     summary["receiver_split"] = receiver_split(rows)
+    summary["pass_calibration"] = pass_calibration(rows)
     (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
     Path(fig_dir).mkdir(parents=True, exist_ok=True)
     plot_transects(rows, static, fig_dir)
@@ -829,3 +831,99 @@ def report_transects(out_dir: str | Path, fig_dir: str | Path) -> Path:
 
 if __name__ == "__main__":
     main()
+
+
+CALIBRATION_BINS = 5
+"""Quantile bins of the committed pass score in :func:`pass_calibration`."""
+
+
+def _factors(r: dict) -> dict[str, float]:
+    """The pass score's four factors (receiver_choice's formula) from a row's terms. An
+    empty margin was infinite: +inf (no defender near the path) if the score is positive,
+    -inf (the ball never arrives) if it is 0."""
+    from fkmujoco.game.receiver_choice import ANGLE_HALF, SHOT_SCALE, TIME_SCALE, _sigmoid
+
+    def sig(v: str) -> float:
+        if v == "":
+            return 1.0 if float(r["pass_score"]) > 0 else 0.0
+        return float(_sigmoid(np.array(float(v) / TIME_SCALE)))
+
+    a = float(r["pass_open_angle"])
+    return {
+        "lane": sig(r["pass_lane"]),
+        "slack": sig(r["pass_slack"]),
+        "angle": a / (a + ANGLE_HALF),
+        "shot": math.exp(-float(r["pass_shot_distance"]) / SHOT_SCALE),
+    }
+
+
+def roc_auc(y: np.ndarray, s: np.ndarray) -> float:
+    """ROC AUC of score ``s`` for binary ``y`` (Mann-Whitney, ties counted half): the
+    same number as ``sklearn.metrics.roc_auc_score`` (a test holds it to that), without
+    its per-call validation, which a bootstrap of a thousand calls would pay for."""
+    from scipy.stats import rankdata
+
+    pos = y == 1
+    n1, n0 = int(pos.sum()), int((~pos).sum())
+    ranks = rankdata(s)
+    return float((ranks[pos].sum() - n1 * (n1 + 1) / 2) / (n1 * n0))
+
+
+def _auc_ci(y: np.ndarray, s: np.ndarray, seed: int = 0, n_boot: int = 1000) -> dict:
+    """:func:`roc_auc` of score ``s`` for outcome ``y`` with a 95 % bootstrap interval."""
+    if len(set(y.tolist())) < 2:
+        return {"auc": None, "ci95": None, "n": len(y)}
+    rng = np.random.default_rng(seed)
+    boots = []
+    for _ in range(n_boot):
+        i = rng.integers(0, len(y), len(y))
+        if 0 < y[i].sum() < len(i):
+            boots.append(roc_auc(y[i], s[i]))
+    lo, hi = np.percentile(boots, [2.5, 97.5])
+    return {"auc": round(roc_auc(y, s), 4),
+            "ci95": [round(float(lo), 4), round(float(hi), 4)], "n": len(y)}  # fmt: skip
+
+
+def pass_calibration(rows: Sequence[dict]) -> dict:
+    """How well the committed pass's score predicts the kick's outcome, over the rows that
+    log it (a pass was committed). A calibrated score makes an argmax's switches smooth in
+    reward (both options equally good where they swap); an uninformative one makes them
+    coin flips. Reports the score's ROC AUC for a goal and for the pass phase succeeding
+    (``phase`` not ``pass``), each factor's AUC for a goal, and the goal rate in
+    ``CALIBRATION_BINS`` quantile bins of the score; also ``score - runner_up`` (how
+    close the choice was) against the goal rate."""
+    got = [r for r in rows if r.get("pass_score", "") not in ("", None)]
+    if not got:
+        return {"kicks": 0}
+    y = np.array([int(r["reward"]) for r in got])
+    passed = np.array([int(r["phase"] != "pass") for r in got])
+    s = np.array([float(r["pass_score"]) for r in got])
+    fac = [_factors(r) for r in got]
+    out: dict = {
+        "kicks": len(got),
+        "goal_rate": round(float(y.mean()), 4),
+        "score_auc_goal": _auc_ci(y, s),
+        "score_auc_pass": _auc_ci(passed, s),
+        "factor_auc_goal": {k: _auc_ci(y, np.array([f[k] for f in fac])) for k in fac[0]},
+        "bins": [],
+    }
+    edges = np.quantile(s, np.linspace(0, 1, CALIBRATION_BINS + 1))
+    which = np.clip(np.searchsorted(edges, s, side="right") - 1, 0, CALIBRATION_BINS - 1)
+    for b in range(CALIBRATION_BINS):
+        sel = which == b
+        if sel.any():
+            m, h = _mean_ci(y[sel].tolist())
+            out["bins"].append({"score_from": round(float(edges[b]), 4),
+                                "score_to": round(float(edges[b + 1]), 4),
+                                "mean_score": round(float(s[sel].mean()), 4), "n": int(sel.sum()),
+                                "goal_rate": round(m, 4), "ci95": round(h, 4)})  # fmt: skip
+    ru = np.array(
+        [np.nan if r["pass_runner_up"] == "" else float(r["pass_runner_up"]) for r in got]
+    )
+    close = np.isfinite(ru)
+    if close.any():
+        gap = s[close] - ru[close]
+        out["gap_auc_goal"] = _auc_ci(y[close], gap)
+        out["gap_median"] = round(float(np.median(gap)), 4)
+        out["kept_below_runner_up"] = round(float(np.mean(gap < 0)), 4)
+    return out
