@@ -180,3 +180,15 @@ def test_roc_auc_is_sklearns():
     y = rng.integers(0, 2, 300)
     s = np.round(rng.normal(size=300) + 0.5 * y, 1)  # rounded: ties too
     assert roc_auc(y, s) == pytest.approx(roc_auc_score(y, s), abs=1e-12)
+
+
+def test_module_main_refuses_bad_input_in_one_line(tmp_path):
+    from fkmujoco.experiments.transects import main
+
+    for argv, word in (([str(tmp_path), "many"], "'many'"),
+                       ([str(tmp_path), "--report", str(tmp_path)], "no transect kicks"),
+                       ([str(tmp_path), "0"], "reps 0")):  # fmt: skip
+        with pytest.raises(SystemExit) as e:
+            main(argv)
+        msg = str(e.value)
+        assert word in msg and "\n" not in msg

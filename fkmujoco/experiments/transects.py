@@ -454,7 +454,13 @@ def main(argv: Sequence[str] | None = None) -> None:
     with its settled decisions every 0.05 m in ``OUT/static.csv``.
     ``python -m fkmujoco.experiments.transects OUT --report FIGDIR``: the summary and
     figures of OUT's kicks (:func:`report_transects`)."""
-    args = list(sys.argv[1:] if argv is None else argv)
+    try:
+        _main(list(sys.argv[1:] if argv is None else argv))
+    except UserError as e:  # one line, no traceback
+        raise SystemExit(f"transects: {e}") from None
+
+
+def _main(args: list[str]) -> None:
     if len(args) == 3 and args[1] == "--report":
         print(report_transects(args[0], args[2]))
         return
@@ -464,7 +470,10 @@ def main(argv: Sequence[str] | None = None) -> None:
         raise SystemExit(
             "usage: python -m fkmujoco.experiments.transects OUT REPS [WORKERS] [--fine]"
         )
-    reps, workers = int(args[1]), int(args[2]) if len(args) == 3 else 1
+    try:
+        reps, workers = int(args[1]), int(args[2]) if len(args) == 3 else 1
+    except ValueError:
+        raise UserError(f"REPS and WORKERS must be integers, not {' '.join(args[1:])!r}") from None
     if not fine:
         run_transects(args[0], reps, workers=workers)
         return
