@@ -12,4 +12,9 @@ done
 for d in time angle combined; do
   $F learn --config runs/paper/learn-$d.toml > /dev/null
 done
+# the shot-blocking variants: known opponents of the controls' library learner
+# (library-loo-variants; runs/variants/README.md), about 75 min more
+for d in time angle combined; do
+  $F truth --config runs/variants/truth-$d-shotblock.toml --no-progress
+done
 .venv/bin/python -m fkmujoco.experiments.reproduce --started "$t0"
