@@ -118,6 +118,15 @@ def test_report_writes_the_summary_and_a_figure_and_refuses_an_empty_table(tmp_p
     [step] = s["series"]["time/fk1/y=1.0"]["steps"]
     assert step["paired_diff"] == 1.0 and step["n"] == 4
     assert (tmp_path / "img" / "transect_y1.0.png").exists()
+    # and as the module's entry point (every function it calls defined before it runs)
+    import subprocess
+    import sys
+
+    (tmp_path / "summary.json").unlink()
+    cmd = [sys.executable, "-m", "fkmujoco.experiments.transects", str(tmp_path), "--report",
+           str(tmp_path / "img")]  # fmt: skip
+    subprocess.run(cmd, check=True, capture_output=True)
+    assert "pass_calibration" in json.loads((tmp_path / "summary.json").read_text())
 
 
 def test_the_table_before_the_pass_terms_is_still_read(tmp_path):

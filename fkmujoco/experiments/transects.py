@@ -85,8 +85,9 @@ FINE_LINES = (Line("y=1.0-fine", "x", 1.0, 0.5, 3.0, 0.25),)
 its kicks: along x at y = 1.0, the line that crosses the second blocker's switch (at
 x = 1.85 for fk1 against Time, settled statically on the audited game) and the most
 receiver switches of the coarse run (``static.csv``), at 0.25 m, the issue's
-coarsest step (11 points): the budget of one session after the variants' maps (about
-45 core-minutes) affords one line, one plan and one defense at this precision."""
+coarsest step (10 legal points; x = 3.0 is too near the defense area): the budget of
+one session after the variants' maps (about 45 core-minutes) affords one line, one
+plan and one defense at this precision."""
 FINE_PLANS = ("fk1",)
 """The best plan at the most spots of the committed map against Time (runs/paper)."""
 FINE_DEFENSES = ("time",)
@@ -838,10 +839,6 @@ def report_transects(out_dir: str | Path, fig_dir: str | Path) -> Path:
     return out / "summary.json"
 
 
-if __name__ == "__main__":
-    main()
-
-
 CALIBRATION_BINS = 5
 """Quantile bins of the committed pass score in :func:`pass_calibration`."""
 
@@ -936,3 +933,7 @@ def pass_calibration(rows: Sequence[dict]) -> dict:
         out["gap_median"] = round(float(np.median(gap)), 4)
         out["kept_below_runner_up"] = round(float(np.mean(gap < 0)), 4)
     return out
+
+
+if __name__ == "__main__":
+    main()
