@@ -109,6 +109,10 @@ _FAST = settings(
 
 @_FAST
 @given(option=st.sampled_from(LEARN_NUMBERS), value=NUMBERS)
+# drawn once by Hypothesis in a fresh clone's make test (2026-12-17): amplitude**2
+# overflowed; a denormal length scale gave NaN predictions. Always tried now.
+@example(option="--amplitude", value="1.3407807929942597e+154")
+@example(option="--length-scale", value="1e-320")
 def test_learn_numbers(root, option, value):
     if option in ("--runs", "--kicks", "--workers") and value.isdigit() and int(value) > 1:
         value = "-" + value  # valid, but more runs or processes would only be slow

@@ -14,6 +14,7 @@ halves share their data.
 
 from __future__ import annotations
 
+import math
 import warnings
 from collections.abc import Callable, Mapping, Sequence
 
@@ -99,17 +100,28 @@ def _one_prior(prior: float | PriorFn) -> PriorFn:
     return lambda s: np.full(len(s), c)
 
 
+MIN_LENGTH_SCALE = 1e-3
+"""m: a shorter length scale has no meaning over ball positions (the ball is 43 mm wide)
+and makes the RBF's distances overflow into NaN predictions (a 1e-320 m one did)."""
+
+
 def default_kernel(
     length_scale: float = DEFAULT_LENGTH_SCALE,
     amplitude: float = DEFAULT_AMPLITUDE,
     noise: float | None = None,
 ) -> Kernel:
     """amplitude^2 * RBF(length_scale) [+ WhiteKernel(noise) when it is to be fitted]."""
-    if not length_scale > 0:
-        raise UserError(f"length scale {length_scale!r} must be > 0")
+    if not MIN_LENGTH_SCALE <= length_scale < math.inf:
+        raise UserError(f"length scale {length_scale!r} must be finite and >= {MIN_LENGTH_SCALE} m")
     if not amplitude > 0:
         raise UserError(f"amplitude {amplitude!r} must be > 0")
-    k = ConstantKernel(amplitude**2, (1e-3, 1.0)) * RBF(length_scale, (0.2, 5.0))
+    try:
+        variance = float(amplitude) ** 2
+    except OverflowError:
+        variance = math.inf
+    if not 0 < variance < math.inf:  # the kernel's variance: a huge or tiny amplitude
+        raise UserError(f"amplitude {amplitude!r} must square to a finite positive variance")
+    k = ConstantKernel(variance, (1e-3, 1.0)) * RBF(length_scale, (0.2, 5.0))
     if noise is not None:
         k = k + WhiteKernel(noise, (1e-3, 0.5))
     return k
