@@ -293,12 +293,12 @@ def run_controls(
     maps, truths = _maps_and_truths(root, variants_root)
     variants = [v for v in VARIANTS if v in maps]
     cache = Path(out) / "controls-cache"
+    vroot = None if variants_root is None else str(variants_root)
     jobs = []
     for key, truth in truths.items():
         for name in learners(truth, key if key in DEFENSES else None, maps):
             f = cache / f"{key}_{name}.npy"
             if not f.exists() or np.load(f).shape[0] < runs or np.load(f).shape[1] < kicks:
-                vroot = None if variants_root is None else str(variants_root)
                 jobs.append((str(root), vroot, key, name, runs, kicks, str(f)))
     # the slow learners (GP refits) first, so the pool ends evenly
     jobs.sort(key=lambda j: not (j[3].startswith("library") or j[3] == "gp-ucb"))

@@ -366,8 +366,7 @@ def read_transect_kicks(path: Path) -> list[dict]:
         rows = [r for r in reader if None not in r.values() and r["wall_seconds"] not in ("",)]
     for r in rows:
         for f in TRANSECT_FIELDS:
-            r.setdefault(f, "")
-    for r in rows:
+            r.setdefault(f, "")  # a V1 table's rows: no pass terms
         r["x"], r["y"], r["rep"], r["reward"] = (
             float(r["x"]),
             float(r["y"]),
@@ -451,8 +450,8 @@ def run_transects(
 
 def main(argv: Sequence[str] | None = None) -> None:
     """``python -m fkmujoco.experiments.transects OUT REPS [WORKERS] [--fine]``: the
-    default transects, or with ``--fine`` the fine one (FINE_*; REPS 0 means FINE_REPS),
-    with its settled decisions every 0.05 m in ``OUT/static.csv``.
+    default transects, or with ``--fine`` the fine one (FINE_*; its design's REPS is
+    FINE_REPS), with its settled decisions every 0.05 m in ``OUT/static.csv``.
     ``python -m fkmujoco.experiments.transects OUT --report FIGDIR``: the summary and
     figures of OUT's kicks (:func:`report_transects`)."""
     try:
@@ -485,7 +484,7 @@ def _main(args: list[str]) -> None:
         w = csv.DictWriter(fh, list(static[0]))
         w.writeheader()
         w.writerows(static)
-    run_transects(out, reps or FINE_REPS, FINE_LINES, FINE_PLANS, FINE_DEFENSES, FINE_SEED, workers)
+    run_transects(out, reps, FINE_LINES, FINE_PLANS, FINE_DEFENSES, FINE_SEED, workers)
 
 
 # ------------------------------------------------------------------ analysis
