@@ -32,6 +32,7 @@ import math
 import numpy as np
 
 from fkmujoco.constants import CONTROL_HZ, FIELD_2015, ROBOT, RULES, FieldGeometry
+from fkmujoco.game.pass_scores import PassScore
 from fkmujoco.game.plans import ConcretePlan
 from fkmujoco.game.receiver_choice import PassChoice, choose_receiver
 from fkmujoco.geometry import (
@@ -199,8 +200,13 @@ class FreeKickAttack:
         rng: np.random.Generator,
         field: FieldGeometry = FIELD_2015,
         settle_time: float = 0.5,
+        pass_score: PassScore | None = None,
     ):
+        """``pass_score``: how the kicker rates its candidate passes, already started
+        for the episode (:mod:`fkmujoco.game.pass_scores`); None is the default
+        heuristic."""
         self.plan = plan
+        self.pass_score = pass_score
         self.rng = rng
         self.field = field
         self.settle_time = settle_time
@@ -345,7 +351,7 @@ class FreeKickAttack:
         prefer = None if self.choice is None else self.choice.robot
         return choose_receiver(
             snap, RECEIVERS, self.plan.targets, field=self.field,
-            prefer=prefer, margin=CHOICE_MARGIN,
+            prefer=prefer, margin=CHOICE_MARGIN, pass_score=self.pass_score,
         )  # fmt: skip
 
     def _commit(self, snap: Snapshot) -> None:

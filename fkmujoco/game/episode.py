@@ -47,6 +47,7 @@ from fkmujoco.game.defenses.decision import INTERCEPTOR, ROLE_NAMES, DefenseDeci
 from fkmujoco.game.defenses.protocol import Defense
 from fkmujoco.game.defenses.registry import as_defense
 from fkmujoco.game.defenses.separation import separate_defenders
+from fkmujoco.game.pass_scores import PassScore, as_pass_score
 from fkmujoco.game.plans import Plan, default_plans, get_plan
 from fkmujoco.game.rules import ATTACK_GIVE_UP_FRAMES, RuleMonitor
 from fkmujoco.geometry import free_kick_spot_problem
@@ -67,6 +68,10 @@ body plus 17 cm of margin for braking, vision latency and being jostled by other
 START_SEPARATION = 0.26
 """m centre to centre between robots at the start (0.18 is touching): the referee's
 placement leaves room, and robots placed in contact would spring apart."""
+
+
+PASS_SCORE_STREAM = 0x9A55
+"""A second seed word: a pass score's own random stream, apart from the episode's."""
 
 
 PHASES = ("none", "pass", "reception", "shot", "goalie")
@@ -259,13 +264,19 @@ def run_episode(
     vision_noise: float = 0.0,
     field: FieldGeometry = FIELD_2015,
     sim: Simulator | None = None,
+    pass_score: str | PassScore | None = None,
 ) -> EpisodeResult:
     """Play one free kick and return its JSON result (and the trace if ``record``).
 
     ``plan`` is a plan id (looked up in ``plans``, by default the package's plan set) or a
     :class:`Plan`; ``defense`` a registered name (:mod:`fkmujoco.game.defenses.registry`)
     or an object implementing :class:`~fkmujoco.game.defenses.protocol.Defense`, which is
-    reset first and then called every frame."""
+    reset first and then called every frame. ``pass_score`` is how the kicker rates its
+    passes, a registered name or an object (:mod:`fkmujoco.game.pass_scores`); None or
+    "heuristic" is the default, and then ``info`` has no ``pass_scorer`` entry (episodes
+    as every study before 2026-12-17 played them). Any other score draws its episode
+    randomness from its own stream of ``seed``, so the episode's own draws (placement,
+    latency, aim) are those of the default game."""
     wall0 = time.perf_counter()
     if isinstance(plan, str):
         plan = get_plan(plans if plans is not None else default_plans(), plan)
@@ -281,10 +292,13 @@ def run_episode(
         raise UserError(problem)
     if vision_noise < 0 or not math.isfinite(vision_noise):
         raise UserError(f"vision noise {vision_noise!r} must be a finite number >= 0")
+    scorer = as_pass_score(pass_score)
     rng = np.random.default_rng(seed)
+    if scorer is not None:
+        scorer = scorer.start_episode(np.random.default_rng([int(seed), PASS_SCORE_STREAM]))
     sim = sim or Simulator()
     concrete = plan.for_ball(np.array([bx, by]), field)
-    attack = FreeKickAttack(concrete, rng, field, settle_time=SETTLE_TIME)
+    attack = FreeKickAttack(concrete, rng, field, settle_time=SETTLE_TIME, pass_score=scorer)
     dfn.reset()
     ball3 = np.array([bx, by, BALL.radius])
     yellow = attack.initial_pose()
@@ -379,6 +393,8 @@ def run_episode(
         "sim_seconds": float(snap.t - t_start),
         "wall_seconds": time.perf_counter() - wall0,
     }
+    if scorer is not None:
+        info["pass_scorer"] = scorer.name
     if not early_stop:
         info["reward_full"] = int(goal_any_time is not None)
     trace = None

@@ -238,10 +238,13 @@ def _score(
     v_max: float,
     a_max: float,
     paths: tuple | None = None,
+    pass_score=None,
 ) -> dict[str, np.ndarray]:
     """:func:`score_points` for points (N,) as x/y arrays and one receiver per point
     (receiver positions and velocities (N,) too). ``paths`` is :func:`_paths` of the
-    points, when the caller has it already."""
+    points, when the caller has it already. ``pass_score`` (a
+    :class:`~fkmujoco.game.pass_scores.PassScore`) replaces the module docstring's
+    score; None computes that one inline, as every study before 2026-12-17 did."""
     n = len(px)
     dist, ux, uy, speed, t_arr, finite, any_finite, shot, shot_quality = paths or _paths(
         px, py, bx, by, field, model
@@ -254,13 +257,16 @@ def _score(
     t_recv = reach_times(rx, ry, rvx, rvy, px, py, v_max, a_max, BALL_REACH)
     slack = np.where(finite, t_arr - t_recv, -math.inf)
     angle = open_goal_angles(px, py, defs, ROBOT.radius, field)
-    score = (
-        _sigmoid(lane / TIME_SCALE)
-        * _sigmoid(slack / TIME_SCALE)
-        * angle
-        / (angle + ANGLE_HALF)
-        * shot_quality
-    )
+    if pass_score is None:
+        score = (
+            _sigmoid(lane / TIME_SCALE)
+            * _sigmoid(slack / TIME_SCALE)
+            * angle
+            / (angle + ANGLE_HALF)
+            * shot_quality
+        )
+    else:
+        score = pass_score.score(lane, slack, angle, shot, shot_quality)
     return {
         "score": score,
         "lane": lane,
@@ -283,10 +289,12 @@ def score_points(
     model: BallModel = DEFAULT_BALL_MODEL,
     v_max: float = ROBOT_MAX_SPEED,
     a_max: float = ROBOT_MAX_ACCEL,
+    pass_score=None,
 ) -> dict[str, np.ndarray]:
     """Score terms for passes from ``ball_xy`` to each of ``points`` (N, 2).
 
-    All points, all path samples and all defenders in one set of array operations.
+    All points, all path samples and all defenders in one set of array operations;
+    ``pass_score`` as in :func:`choose_receiver`.
     """
     pts = np.asarray(points, dtype=float).reshape(-1, 2)
     b = np.asarray(ball_xy, dtype=float)
@@ -298,7 +306,7 @@ def score_points(
         np.full(n, r[0]), np.full(n, r[1]), np.full(n, rv[0]), np.full(n, rv[1]),
         np.asarray(defenders_xy, dtype=float).reshape(-1, 2),
         np.asarray(defenders_vel, dtype=float).reshape(-1, 2),
-        field, model, v_max, a_max,
+        field, model, v_max, a_max, None, pass_score,
     )  # fmt: skip
 
 
@@ -353,6 +361,7 @@ def choose_receiver(
     model: BallModel = DEFAULT_BALL_MODEL,
     prefer: int | None = None,
     margin: float = 0.0,
+    pass_score=None,
 ) -> PassChoice | None:
     """Best (receiver, point, pass speed, score) for a pass kicked now.
 
@@ -365,6 +374,9 @@ def choose_receiver(
     more than ``margin``. Without it two passes of near-equal score in opposite
     directions make the kicker's hover pose jump across the ball at every
     re-evaluation, and it never gets in place to commit.
+
+    ``pass_score`` (a :class:`~fkmujoco.game.pass_scores.PassScore`, already started
+    for the episode) rates the candidates instead of the module docstring's score.
     """
     pose, vel = snapshot.robot_pose, snapshot.robot_vel
     bx, by = float(snapshot.ball_pos[0]), float(snapshot.ball_pos[1])
@@ -379,7 +391,7 @@ def choose_receiver(
         sel[:, 0], sel[:, 1], bx, by,
         pose[rr, 0], pose[rr, 1], vel[rr, 0], vel[rr, 1],
         pose[6:12, :2], vel[6:12, :2], field, model, ROBOT_MAX_SPEED, ROBOT_MAX_ACCEL,
-        paths,
+        paths, pass_score,
     )  # fmt: skip
     score = s["score"]
     best: PassChoice | None = None
