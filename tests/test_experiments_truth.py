@@ -64,3 +64,26 @@ def test_other_options_refuse_to_mix(cfg, full):
     other = TruthConfig(**{**cfg.__dict__, "defense": "time"})
     with pytest.raises(UserError, match="other options"):
         run_truth(other, full[0], workers=1, progress=False)
+
+
+def test_pass_score_is_a_study_option_only_when_not_the_default(cfg, full, tmp_path):
+    """A study that names no pass score is the study it always was (truth.json has no
+    pass_score); another score is recorded, refuses to mix, and is played."""
+    import json
+
+    from fkmujoco.experiments.truth import study_config
+
+    out, _ = full
+    assert "pass_score" not in json.loads((out / "truth.json").read_text())
+    assert "pass_score" not in study_config(cfg, ["fk1"])
+    uni = TruthConfig(**{**cfg.__dict__, "pass_score": "uniform", "kicks_per_plan": 2})
+    assert study_config(uni, ["fk1"])["pass_score"] == "uniform"
+    with pytest.raises(UserError, match="other options"):
+        run_truth(uni, out, workers=1, progress=False)
+    with pytest.raises(UserError, match="unknown pass score 'nope'"):
+        TruthConfig(**{**cfg.__dict__, "pass_score": "nope"}).validate()
+    s = run_truth(uni, tmp_path / "uni", workers=1, progress=False)
+    assert s["kicks"] == 4
+    from fkmujoco.experiments.replay import replay_study
+
+    assert replay_study(tmp_path / "uni", kicks=2).identical == 2

@@ -10,6 +10,7 @@ from pathlib import Path
 
 from fkmujoco.errors import UserError
 from fkmujoco.game.defenses.registry import describe_defenses
+from fkmujoco.game.pass_scores import describe_pass_scores
 
 
 def _number(text: str) -> float:
@@ -48,6 +49,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--plans", metavar="FILE", help="plan file (TOML); default: the built-in six")
     p.add_argument("--record", metavar="FILE.rrd", help="write the episode as a Rerun recording")
     p.add_argument(
+        "--pass-score",
+        metavar="NAME",
+        default=None,
+        help=f"how the kicker rates its passes: {describe_pass_scores()} (default heuristic)",
+    )
+    p.add_argument(
         "--vision-noise", type=_number, default=0.0, metavar="SIGMA", help="position noise (m)"
     )
     p.add_argument(
@@ -82,6 +89,7 @@ def run(args: argparse.Namespace) -> int:
         record=bool(args.record),
         early_stop=not args.full,
         vision_noise=args.vision_noise,
+        pass_score=args.pass_score,
     )
     if args.record:
         from fkmujoco.recording.episode import write_episode_recording

@@ -7,6 +7,7 @@ import json
 
 from fkmujoco.errors import UserError
 from fkmujoco.game.defenses.registry import describe_defenses
+from fkmujoco.game.pass_scores import describe_pass_scores
 
 _KEYS = {
     "defense": str,
@@ -21,6 +22,7 @@ _KEYS = {
     "out": str,
     "plans": str,
     "record": str,
+    "pass_score": str,
     "json": bool,
 }
 _PATHS = ("out", "plans", "record")
@@ -75,6 +77,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--out", metavar="DIR", help="output folder (default runs/truth-D)")
     p.add_argument("--plans", metavar="FILE", help="plan file (default: the built-in six)")
     p.add_argument("--record", metavar="DIR", help="record one episode per (plan, spot) here")
+    p.add_argument(
+        "--pass-score",
+        metavar="NAME",
+        help=f"how the kicker rates its passes: {describe_pass_scores()} (default heuristic)",
+    )
     p.add_argument("--json", action="store_true", default=None, help="print the summary as JSON")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=run)

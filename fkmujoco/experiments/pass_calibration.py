@@ -42,7 +42,8 @@ import numpy as np
 
 from fkmujoco.errors import UserError
 from fkmujoco.experiments.store import FolderLock, Table, check_config, prepare_folder, write_config
-from fkmujoco.game.pass_scores import CALIBRATED_PATH, FEATURES, TIME_CLIP, LogisticPassScore
+from fkmujoco.game.pass_score_models import LogisticPassScore
+from fkmujoco.game.pass_scores import CALIBRATED_PATH, FEATURES, TIME_CLIP
 from fkmujoco.geometry import is_legal_free_kick_spot
 from fkmujoco.provenance import environment
 
@@ -93,14 +94,13 @@ def tasks(plans: Sequence[tuple[str | None, str]], seed: int = SEED) -> list[tup
     has (almost) the same number of kicks in every cell."""
     out = []
     k = 0
-    for rep in range(KICKS_PER_CELL):
+    for _rep in range(KICKS_PER_CELL):
         for d in DEFENSES:
             for pf, pid in plans:
                 x, y = spot(seed, k)
                 kick_seed = int(np.random.SeedSequence([seed, 2, k]).generate_state(1)[0])
                 out.append((d, pf, pid, k, x, y, kick_seed))
                 k += 1
-    del rep
     return out
 
 
@@ -203,7 +203,7 @@ def terms(rows: Sequence[dict]) -> tuple[np.ndarray, np.ndarray]:
 
 def heuristic(x: np.ndarray) -> np.ndarray:
     """The heuristic score of terms (N, 4), by the game's own formula."""
-    from fkmujoco.game.pass_scores import HeuristicPassScore
+    from fkmujoco.game.pass_score_models import HeuristicPassScore
     from fkmujoco.game.receiver_choice import SHOT_SCALE
 
     lane, slack, angle, shot = x.T
@@ -291,8 +291,13 @@ def check_on(rows: Sequence[dict], model: LogisticPassScore) -> dict:
     }
 
 
-def fit(out_dir: str | Path, model_path: str | Path = CALIBRATED_PATH,
-        holdout: str | Path | None = "runs/diagnostics/transect-fine/kicks.csv") -> dict:  # fmt: skip
+HOLDOUT = "runs/diagnostics/transect-fine/kicks.csv"
+"""The fine transect's kicks: the heuristic kicker's own passes, not in the sample."""
+
+
+def fit(
+    out_dir: str | Path, model_path: str | Path = CALIBRATED_PATH, holdout: str | None = HOLDOUT
+) -> dict:
     """Fit the model to the sample in ``out_dir``, check it, write ``model_path``."""
     out = Path(out_dir)
     rows = table(out).read()
@@ -320,7 +325,10 @@ def fit(out_dir: str | Path, model_path: str | Path = CALIBRATED_PATH,
     if holdout is not None and Path(holdout).exists():
         from fkmujoco.experiments.transects import read_transect_kicks
 
-        report["holdout"] = {"table": str(holdout), **check_on(read_transect_kicks(Path(holdout)), model)}
+        report["holdout"] = {
+            "table": str(holdout),
+            **check_on(read_transect_kicks(Path(holdout)), model),
+        }
     Path(model_path).write_text(json.dumps(report, indent=2) + "\n")
     return report
 

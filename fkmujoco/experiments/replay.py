@@ -25,6 +25,7 @@ from fkmujoco.errors import UserError
 from fkmujoco.experiments.progress import progress_bar
 from fkmujoco.experiments.runner import Backend, LocalBackend
 from fkmujoco.experiments.truth import init_worker, play_kick, read_kicks
+from fkmujoco.game.pass_scores import HEURISTIC, pass_score_name
 from fkmujoco.provenance import differences
 
 COMPARED = ("reward", "outcome", "kick_time", "end_time", "receiver", "violations")
@@ -59,10 +60,12 @@ class ReplayReport:
         return {**asdict(self), "identical": self.identical}
 
 
-def _init_replay_worker(defense: str, plans_file: str | None, warm_up: tuple) -> None:
+def _init_replay_worker(
+    defense: str, plans_file: str | None, warm_up: tuple, pass_score: str = HEURISTIC
+) -> None:
     """The study's worker, warmed up by one kick (loading the compiled kernels takes
     about a second, which would otherwise count against each worker's first kick)."""
-    init_worker(defense, plans_file, None)
+    init_worker(defense, plans_file, None, pass_score)
     play_kick(warm_up)
 
 
@@ -92,6 +95,7 @@ def replay_study(
     try:
         conf = json.loads(conf_path.read_text())
         defense, plans_file = conf["defense"], conf.get("plans_file")
+        pass_score = pass_score_name(conf.get("pass_score", HEURISTIC))
         recorded = conf.get("environment")
     except (ValueError, KeyError, TypeError, AttributeError, UnicodeDecodeError) as exc:
         raise UserError(f"{conf_path}: not a truth study configuration ({exc})") from None
@@ -104,7 +108,7 @@ def replay_study(
     by_task: dict[tuple, dict] = {}
     bar = progress_bar(len(tasks), f"replay {defense}", "kick", progress)
     try:
-        init_args = (defense, plans_file, tasks[0])
+        init_args = (defense, plans_file, tasks[0], pass_score)
         for row in runner.run(_init_replay_worker, init_args, play_kick, tasks):
             by_task[(row["plan"], row["x"], row["y"], row["rep"], row["seed"])] = row
             bar.update(1)

@@ -37,6 +37,7 @@ from fkmujoco.experiments.store import (
     write_config,
 )
 from fkmujoco.game.defenses.registry import defense_name
+from fkmujoco.game.pass_scores import HEURISTIC, pass_score_name
 from fkmujoco.geometry import forward_left_grid
 from fkmujoco.learning.reward_map import RewardMap
 from fkmujoco.provenance import environment
@@ -76,6 +77,10 @@ class TruthConfig:
     plans_file: str | None = None
     record_dir: str | None = None
     """Write the first repetition of every (plan, spot) as an .rrd recording here."""
+    pass_score: str = HEURISTIC
+    """How the kicker rates its passes (:mod:`fkmujoco.game.pass_scores`); the default
+    is left out of ``truth.json``, so that every study made before the option exists
+    is the same study still."""
 
     def spots(self) -> np.ndarray:
         return forward_left_grid(self.grid_step, self.x_range, self.y_range)
@@ -86,6 +91,7 @@ class TruthConfig:
     def validate(self) -> None:
         """Every option in its meaning, or a UserError naming the flag and the value."""
         defense_name(self.defense)  # a known defense, or a UserError naming the known ones
+        pass_score_name(self.pass_score)
         _whole(self.kicks_per_plan, "--kicks-per-plan", 1, MAX_KICKS_PER_PLAN)
         _whole(self.seed, "--seed", 0, MAX_SEED)
         step = _finite(self.grid_step, "--grid")
@@ -149,7 +155,9 @@ def kick_seed(base: int, plan_index: int, spot_index: int, rep: int) -> int:
 _WORKER: dict = {}
 
 
-def init_worker(defense: str, plans_file: str | None, record_dir: str | None) -> None:
+def init_worker(
+    defense: str, plans_file: str | None, record_dir: str | None, pass_score: str = HEURISTIC
+) -> None:
     """Set up a study process: one simulator and the plans, kept for all its kicks
     (compiling the model per kick would cost more than most kicks). Shared with
     :mod:`fkmujoco.experiments.replay`, so that a replay plays kicks exactly as the
@@ -160,7 +168,11 @@ def init_worker(defense: str, plans_file: str | None, record_dir: str | None) ->
     from fkmujoco.physics.simulator import Simulator
 
     _WORKER.update(
-        defense=defense, plans=load_plans(plans_file), sim=Simulator(), record_dir=record_dir
+        defense=defense,
+        plans=load_plans(plans_file),
+        sim=Simulator(),
+        record_dir=record_dir,
+        pass_score=pass_score,
     )
 
 
@@ -178,6 +190,7 @@ def play_kick(task: tuple[str, float, float, int, int]) -> dict:
         plans=_WORKER["plans"],
         sim=_WORKER["sim"],
         record=record,
+        pass_score=_WORKER["pass_score"],
     )
     if record:
         from fkmujoco.recording.episode import write_episode_recording
@@ -235,6 +248,8 @@ def study_config(cfg: TruthConfig, plans: Sequence[str]) -> dict:
     and the environment (recording does not change the kicks, so it is not in it)."""
     conf = {**asdict(cfg), "plans": list(plans)}
     conf.pop("record_dir")
+    if pass_score_name(conf["pass_score"]) == HEURISTIC:
+        conf.pop("pass_score")
     return {**conf, "environment": environment()}
 
 
@@ -287,7 +302,7 @@ def run_truth(
                     len(have) + len(tasks), f"truth {cfg.defense}", "kick", progress, len(have)
                 )
                 try:
-                    init_args = (cfg.defense, cfg.plans_file, cfg.record_dir)
+                    init_args = (cfg.defense, cfg.plans_file, cfg.record_dir, cfg.pass_score)
                     for row in runner.run(init_worker, init_args, play_kick, tasks):
                         table.append(row)
                         bar.update(1)
