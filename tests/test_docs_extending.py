@@ -10,6 +10,7 @@ from pathlib import Path
 
 import pytest
 
+from fkmujoco.game import pass_scores as pass_score_registry
 from fkmujoco.game.defenses import registry as defense_registry
 from fkmujoco.learning import registry as policy_registry
 
@@ -24,10 +25,16 @@ def code_blocks(text: str) -> list[str]:
 def clean_registries():
     defenses = dict(defense_registry._FACTORIES), dict(defense_registry._DESCRIPTIONS)
     policies = dict(policy_registry._SPECS)
+    scores = dict(pass_score_registry._FACTORIES)
     yield
     for saved, now in zip(
-        (*defenses, policies),
-        (defense_registry._FACTORIES, defense_registry._DESCRIPTIONS, policy_registry._SPECS),
+        (*defenses, policies, scores),
+        (
+            defense_registry._FACTORIES,
+            defense_registry._DESCRIPTIONS,
+            policy_registry._SPECS,
+            pass_score_registry._FACTORIES,
+        ),
         strict=True,
     ):
         now.clear()
@@ -52,8 +59,10 @@ def test_extending_md_runs(clean_registries, tmp_path, monkeypatch, capsys):
     assert namespace["by_name"]["defense"] == "wall"
     assert namespace["res"]["plan"] == "box"
     assert {p.id for p in namespace["plans"]} == {"wide", "box"}
+    assert namespace["greedy"]["pass_scorer"] == "open-angle"
 
 
 def test_the_page_leaves_the_registries_as_they_were():
     assert "wall" not in defense_registry.DEFENSE_NAMES
     assert "win-rate" not in policy_registry.POLICIES
+    assert "open-angle" not in pass_score_registry.pass_score_names()

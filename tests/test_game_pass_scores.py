@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from fkmujoco.errors import UserError
+from fkmujoco.game import pass_scores
 from fkmujoco.game.pass_score_models import (
     HeuristicPassScore,
     LogisticPassScore,
@@ -49,7 +50,7 @@ def test_names_and_errors():
         as_pass_score(object())
 
 
-def test_a_user_score_is_used_by_name():
+def test_a_user_score_is_used_by_name(request):
     """A script registers its own score; the kicker then maximises it (here: the
     open goal angle alone), by name, like a built-in."""
 
@@ -63,6 +64,7 @@ def test_a_user_score_is_used_by_name():
             return self
 
     register_pass_score("angle-only", AngleOnly, replace=True)
+    request.addfinalizer(lambda: pass_scores._FACTORIES.pop("angle-only", None))
     s, receivers, targets = scene(True)
     c = choose_receiver(s, receivers, targets, pass_score=make_pass_score("angle-only"))
     terms = score_points(
