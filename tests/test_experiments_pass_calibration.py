@@ -10,7 +10,7 @@ import pytest
 
 from fkmujoco.errors import UserError
 from fkmujoco.experiments import pass_calibration as pc
-from fkmujoco.game.pass_score_models import LogisticPassScore
+from fkmujoco.game.pass_score_models import SplineLogisticPassScore
 from fkmujoco.geometry import is_legal_free_kick_spot
 
 
@@ -35,60 +35,67 @@ def test_tasks_cover_every_cell_k_major():
     assert len({t[6] for t in ts}) == len(ts)
 
 
-def _synthetic(n, coef, intercept, seed=0):
+def _synthetic_rows(n, seed=0):
+    """Kick-table rows whose goal depends on the lane and on the turn (a U shape no
+    linear term can fit), through the logged columns only."""
     rng = np.random.default_rng(seed)
-    lane = rng.uniform(-0.8, 0.8, n)
-    lane[:20] = np.inf  # passes no defender can reach
-    slack = rng.uniform(-0.8, 0.8, n)
-    angle = rng.uniform(0.0, 0.4, n)
-    shot = rng.uniform(1.0, 5.0, n)
-    x = np.c_[lane, slack, angle, shot]
-    p = LogisticPassScore(intercept, coef).score(*x.T)
-    return x, (rng.random(n) < p).astype(int)
+    rows = []
+    for k in range(n):
+        bx, by = rng.uniform(0.5, 3.0), rng.uniform(0.5, 2.5)
+        px, py = bx + rng.uniform(-1.5, 1.0), by + rng.uniform(-1.5, 0.5)
+        lane = rng.uniform(-0.8, 0.8) if k >= 20 else np.inf  # no defender can reach
+        turn = abs((np.arctan2(by - py, bx - px) - np.arctan2(-py, 4.5 - px) + np.pi)
+                   % (2 * np.pi) - np.pi)  # fmt: skip
+        z = -0.5 + 3.0 * np.clip(lane, -0.5, 0.5) - 2.0 * (turn - 1.6) ** 2
+        goal = int(rng.random() < 1 / (1 + np.exp(-z)))
+        rows.append({
+            "defense": "time", "plan": "fk1", "k": k, "x": bx, "y": by, "seed": k,
+            "reward": goal, "outcome": "goal" if goal else "intercepted",
+            "phase": "none" if goal else "pass", "receiver": 1, "pass_x": px, "pass_y": py,
+            "pass_lane": "" if not np.isfinite(lane) else lane,
+            "pass_slack": rng.uniform(-0.5, 0.5), "pass_open_angle": rng.uniform(0, 0.4),
+            "pass_shot_distance": float(np.hypot(4.5 - px, py)), "wall_seconds": 0.1,
+        })  # fmt: skip
+    return rows
 
 
-def test_fit_recovers_a_known_model_and_beats_the_heuristic_on_its_data():
-    coef, intercept = (2.0, 1.5, 4.0, -0.4), 0.2
-    x, y = _synthetic(6000, coef, intercept)
-    m = pc.fit_model(x, y)
-    assert m.coef == pytest.approx(coef, abs=0.5)
-    assert m.intercept == pytest.approx(intercept, abs=0.4)
-    ev = pc.evaluate(x, y)
-    loss = ev["cv_log_loss"]
-    assert loss["calibrated"] < loss["heuristic"] < loss["constant"] + 1e-3
-    assert ev["cv_auc"]["calibrated"] > 0.6
-
-
-def _write_table(path, x, y):
+def _write_table(path, rows):
     with open(path, "w", newline="") as fh:
         w = csv.DictWriter(fh, pc.FIELDS)
         w.writeheader()
-        for k, (row, goal) in enumerate(zip(x, y, strict=True)):
-            lane, slack, angle, shot = row
-            w.writerow({
-                "defense": "time", "plan": "fk1", "k": k, "x": 2.0, "y": 1.0, "seed": k,
-                "reward": int(goal), "outcome": "goal" if goal else "intercepted",
-                "phase": "none" if goal else "pass", "receiver": 1, "pass_x": 2.5, "pass_y": 1.0,
-                "pass_lane": "" if not np.isfinite(lane) else lane, "pass_slack": slack,
-                "pass_open_angle": angle, "pass_shot_distance": shot, "wall_seconds": 0.1,
-            })  # fmt: skip
+        w.writerows(rows)
 
 
-def test_fit_writes_a_model_the_game_reads(tmp_path):
-    x, y = _synthetic(800, (2.0, 1.5, 4.0, -0.4), 0.2)
-    _write_table(tmp_path / "kicks.csv", x, y)
-    model = tmp_path / "model.json"
-    rep = pc.fit(tmp_path, model, holdout=None)
-    m = LogisticPassScore.from_json(model)
-    assert m.coef == tuple(rep["model"]["coef"])
-    lo, hi = rep["coef_95"]["open_angle"]
-    assert lo < m.coef[2] < hi
-    assert json.loads(model.read_text())["sample"]["kicks_played"] == 800
+def test_row_terms_derive_the_turn_and_the_length():
+    rows = _synthetic_rows(30)
+    terms, y = pc.row_terms(rows)
+    assert len(y) == 30 and np.isinf(terms["lane"][:20]).all()
+    r = rows[25]
+    assert terms["pass_distance"][25] == pytest.approx(
+        np.hypot(r["pass_x"] - r["x"], r["pass_y"] - r["y"])
+    )
+    assert 0.0 <= terms["turn"].min() and terms["turn"].max() <= np.pi
+
+
+def test_fit_finds_a_shape_the_linear_model_misses(tmp_path):
+    """The spline model beats the linear four-term model and the heuristic where the
+    goal depends on the turn in a U shape; the model written is the one the game reads."""
+    _write_table(tmp_path / "kicks.csv", _synthetic_rows(3000))
+    model_path = tmp_path / "model.json"
+    rep = pc.fit(tmp_path, model_path, holdout=None)
+    loss = rep["fit"]["cv_log_loss"]
+    best = loss[f"spline C={rep['fit']['c']:g}"]
+    assert best < loss["linear four"] - 0.02 and best < loss["heuristic"] - 0.02
+    assert best < loss["constant"]
+    m = SplineLogisticPassScore.from_json(model_path)
+    assert m.features == pc.FEATURES
+    turn = rep["effects"]["turn"]["log_odds"]
+    assert turn[0] < turn[1] > turn[2]  # the U (inverted in the log-odds) is found
+    assert json.loads(model_path.read_text())["sample"]["kicks_played"] == 3000
 
 
 def test_fit_refuses_too_few_kicks(tmp_path):
-    x, y = _synthetic(30, (2.0, 1.5, 4.0, -0.4), 0.2)
-    _write_table(tmp_path / "kicks.csv", x, y)
+    _write_table(tmp_path / "kicks.csv", _synthetic_rows(50))
     with pytest.raises(UserError, match="too few"):
         pc.fit(tmp_path, tmp_path / "m.json", holdout=None)
 

@@ -1,7 +1,6 @@
 """Pass scores: the registry, the built-in models, and how the episode uses them."""
 
 import json
-import math
 
 import numpy as np
 import pytest
@@ -10,12 +9,11 @@ from fkmujoco.errors import UserError
 from fkmujoco.game import pass_scores
 from fkmujoco.game.pass_score_models import (
     HeuristicPassScore,
-    LogisticPassScore,
+    SplineLogisticPassScore,
     UniformPassScore,
+    bspline_basis,
 )
 from fkmujoco.game.pass_scores import (
-    FEATURES,
-    TIME_CLIP,
     as_pass_score,
     make_pass_score,
     pass_score_name,
@@ -57,8 +55,8 @@ def test_a_user_score_is_used_by_name(request):
     class AngleOnly:
         name = "angle-only"
 
-        def score(self, lane, slack, angle, shot, shot_quality):
-            return np.where(np.isfinite(slack), angle, -1.0)
+        def score(self, terms):
+            return np.where(np.isfinite(terms["slack"]), terms["open_angle"], -1.0)
 
         def start_episode(self, rng):
             return self
@@ -86,38 +84,72 @@ def test_uniform_is_fixed_per_episode_and_varies_between_them():
         picks.add((first.robot, tuple(np.round(first.point, 6))))
     assert len(picks) >= 6  # 12 draws over about 30 candidates
     with pytest.raises(UserError, match="start_episode"):
-        UniformPassScore().score(np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3))
+        UniformPassScore().score({"slack": np.zeros(3)})
 
 
-def test_logistic_score_clips_and_refuses_unreachable_points():
-    m = LogisticPassScore(0.1, (1.0, 2.0, 3.0, -0.5))
-    lane = np.array([math.inf, 0.2, 10.0, -math.inf])
-    slack = np.array([0.0, 0.1, 0.0, -math.inf])
-    angle, shot = np.full(4, 0.2), np.full(4, 2.0)
-    f = m.features(lane, slack, angle, shot)
-    assert f[0, 0] == TIME_CLIP and f[2, 0] == TIME_CLIP and f[3, 0] == -TIME_CLIP
-    p = m.score(lane, slack, angle, shot)
-    z = 0.1 + 1.0 * 0.2 + 2.0 * 0.1 + 3.0 * 0.2 - 0.5 * 2.0
-    assert p[1] == pytest.approx(1 / (1 + math.exp(-z)))
-    assert p[0] == p[2] and p[3] == 0.0  # beyond the clip nothing changes; unreachable: 0
-    with pytest.raises(UserError, match="not 6 numbers"):
-        LogisticPassScore(float("nan"), (1.0, 2.0, 3.0, 4.0))
+def _fitted_pipeline(seed=0, n=600):
+    from sklearn.linear_model import LogisticRegression
+    from sklearn.preprocessing import SplineTransformer
+
+    rng = np.random.default_rng(seed)
+    x = np.c_[rng.uniform(-0.5, 0.5, n), rng.uniform(0.0, 0.4, n)]
+    y = (rng.random(n) < 1 / (1 + np.exp(-(2 * x[:, 0] + 5 * x[:, 1] - 1)))).astype(int)
+    spl = SplineTransformer(n_knots=5, degree=3, extrapolation="constant").fit(x)
+    lr = LogisticRegression(C=1.0, max_iter=3000).fit(spl.transform(x), y)
+    per = len(spl.bsplines_[0].t) - 4
+    model = SplineLogisticPassScore(
+        ("lane", "open_angle"),
+        tuple(tuple(b.t) for b in spl.bsplines_),
+        tuple(tuple(r) for r in lr.coef_[0].reshape(2, per)),
+        float(lr.intercept_[0]),
+    )
+    return spl, lr, model
 
 
-def test_logistic_from_json(tmp_path):
+def test_bspline_basis_is_scikit_learns_including_beyond_the_range():
+    spl, _, _ = _fitted_pipeline()
+    x = np.r_[np.linspace(-1.0, 1.0, 101), -0.5, 0.5]  # in range, beyond it, the edges
+    ours = bspline_basis(x, np.asarray(spl.bsplines_[0].t), 3)
+    theirs = spl.transform(np.c_[x, np.full_like(x, 0.2)])[:, :7]
+    np.testing.assert_allclose(ours, theirs, atol=1e-12)
+    np.testing.assert_allclose(ours.sum(axis=1), 1.0)  # a partition of unity
+
+
+def test_spline_score_is_the_fitted_pipelines_probability():
+    spl, lr, model = _fitted_pipeline()
+    rng = np.random.default_rng(1)
+    lane = np.r_[rng.uniform(-0.8, 0.8, 50), np.inf, -np.inf]
+    angle = rng.uniform(-0.1, 0.5, 52)
+    slack = np.r_[np.zeros(51), -np.inf]
+    p = model.score({"lane": lane, "open_angle": angle, "slack": slack})
+    x = np.c_[np.clip(lane, -0.5, 0.5), angle]
+    expect = lr.predict_proba(spl.transform(x))[:, 1]
+    np.testing.assert_allclose(p[:51], expect[:51], rtol=1e-10)
+    assert p[51] == 0.0  # a point the pass cannot reach
+
+
+def test_spline_model_round_trips_and_refuses_bad_files(tmp_path):
+    _, _, model = _fitted_pipeline()
     path = tmp_path / "m.json"
-    model = {"features": list(FEATURES), "intercept": -1.0, "coef": [1, 2, 3, -4], "clip": 0.5}
-    path.write_text(json.dumps({"model": model}))
-    m = LogisticPassScore.from_json(path)
-    assert m.coef == (1.0, 2.0, 3.0, -4.0) and m.intercept == -1.0
+    path.write_text(json.dumps({"model": model.as_json()}))
+    assert SplineLogisticPassScore.from_json(path) == model
     with pytest.raises(UserError, match="no calibrated pass score"):
-        LogisticPassScore.from_json(tmp_path / "missing.json")
-    path.write_text(json.dumps({"model": {**model, "features": ["lane"]}}))
-    with pytest.raises(UserError, match="features"):
-        LogisticPassScore.from_json(path)
+        SplineLogisticPassScore.from_json(tmp_path / "missing.json")
+    bad = model.as_json()
+    bad["coef"] = bad["coef"][:1]
+    path.write_text(json.dumps({"model": bad}))
+    with pytest.raises(UserError, match="do not fit together"):
+        SplineLogisticPassScore.from_json(path)
     path.write_text("{}")
     with pytest.raises(UserError, match="not a pass score model"):
-        LogisticPassScore.from_json(path)
+        SplineLogisticPassScore.from_json(path)
+
+
+def test_the_packaged_model_loads_and_rates_the_scene():
+    """The committed calibration is readable, and rates every candidate in [0, 1)."""
+    s, receivers, targets = scene(True)
+    c = choose_receiver(s, receivers, targets, pass_score=make_pass_score("calibrated"))
+    assert c is not None and 0.0 < c.score < 1.0
 
 
 def test_episode_with_a_score_is_seeded_and_labelled():

@@ -13,15 +13,22 @@ a score that predicts the goal is the faithful choice. It is measured, not tuned
   choice. Spots uniform over the forward-left quadrant (the paper's protocol), each
   of the 12 plans (the draft six and the principled six) against each of the three
   defenses, ``KICKS_PER_CELL`` kicks a cell, seeds from ``SEED``.
-* **The model** (fixed before the fit): P(goal) = sigmoid(b0 + b . [lane, slack,
-  open angle, shot distance]) with the two time margins clipped to +-0.5 s
-  (:class:`~fkmujoco.game.pass_scores.LogisticPassScore`), fitted by maximum
-  likelihood (no penalty: 5 parameters, thousands of kicks). One model for every
-  plan and defense: the kicker does not know the defense.
-* **The checks**: 5-fold cross-validated log loss and ROC AUC of the model against
-  the heuristic score's on the same kicks, bootstrap intervals of the coefficients,
-  and the AUC of both on the fine transect's kicks (the heuristic kicker's own
-  choices, a sample the model was not fitted to).
+* **The model.** The design first named a linear logistic model on the heuristic's four
+  terms. On the sample it predicts the goal hardly better than the heuristic does
+  (cross-validated log loss 0.574 against 0.578 on the first 2172 kicks, a constant
+  0.584), so, before any kick with a fitted score, the model became an **additive
+  logistic model with one cubic B-spline per term** (5 uniform knots over the sample's
+  range, held constant beyond it) on eight decision-time quantities: the four terms,
+  the receiver's turn from the ball to the goal (what the receive-and-shoot skill
+  must do after the trap), the pass's length and the receive point (x, y). Its L2
+  penalty is the one of ``C_GRID`` with the lowest cross-validated log loss. One
+  model for every plan and defense: the kicker does not know the defense. Each
+  term's effect is smooth, and the value is a goal probability
+  (:class:`~fkmujoco.game.pass_score_models.SplineLogisticPassScore`).
+* **The checks**: 5-fold cross-validated log loss and ROC AUC of the model against the
+  linear four-term model, the heuristic score and a constant on the same kicks, and
+  the AUC of the model and the heuristic on the fine transect's kicks (the heuristic
+  kicker's own choices, a sample the model was not fitted to).
 
 ``python -m fkmujoco.experiments.pass_calibration run OUT [WORKERS]`` plays the sample
 (resumable, kick by kick); ``... fit OUT [MODEL.json]`` fits and writes the model
@@ -42,8 +49,8 @@ import numpy as np
 
 from fkmujoco.errors import UserError
 from fkmujoco.experiments.store import FolderLock, Table, check_config, prepare_folder, write_config
-from fkmujoco.game.pass_score_models import LogisticPassScore
-from fkmujoco.game.pass_scores import CALIBRATED_PATH, FEATURES, TIME_CLIP
+from fkmujoco.game.pass_score_models import SplineLogisticPassScore, bspline_basis
+from fkmujoco.game.pass_scores import CALIBRATED_PATH, TIME_CLIP, TIME_TERMS
 from fkmujoco.geometry import is_legal_free_kick_spot
 from fkmujoco.provenance import environment
 
@@ -60,9 +67,11 @@ Y_RANGE = (0.5, 2.5)
 FOLDS = 5
 BOOTSTRAP = 200
 
+LOGGED = ("lane", "slack", "open_angle", "shot_distance")
+"""The committed pass's terms the table keeps (``info["pass_*"]``)."""
 FIELDS = (
     "defense", "plan", "k", "x", "y", "seed", "reward", "outcome", "phase", "receiver",
-    "pass_x", "pass_y", *(f"pass_{t}" for t in FEATURES), "wall_seconds",
+    "pass_x", "pass_y", *(f"pass_{t}" for t in LOGGED), "wall_seconds",
 )  # fmt: skip
 
 
@@ -140,7 +149,7 @@ def play(task: tuple) -> dict:
         "receiver": info["receiver"],
         "pass_x": None if pp is None else round(pp[0], 4),
         "pass_y": None if pp is None else round(pp[1], 4),
-        **{f"pass_{t}": info[f"pass_{t}"] for t in FEATURES},
+        **{f"pass_{t}": info[f"pass_{t}"] for t in LOGGED},
         "wall_seconds": round(info["wall_seconds"], 4),
     }  # fmt: skip
 
@@ -185,38 +194,96 @@ def run(out_dir: str | Path, workers: int = 1, limit: int | None = None) -> Path
 
 
 # ------------------------------------------------------------------ the fit
-def terms(rows: Sequence[dict]) -> tuple[np.ndarray, np.ndarray]:
-    """The four terms (N, 4) and the goals (N,) of the rows that played a pass.
+FEATURES = (
+    "lane", "slack", "open_angle", "shot_distance", "turn", "pass_distance", "point_x",
+    "point_y",
+)  # fmt: skip
+"""The model's inputs (``pass_scores.TERMS``): the heuristic's four terms, and what the
+receive-and-shoot skill and the place make of a pass besides (see the module docstring)."""
+N_KNOTS = 5
+DEGREE = 3
+C_GRID = (0.1, 1.0, 10.0)
+"""The inverse L2 penalty, chosen by cross-validated log loss on the sample."""
+LINEAR_FOUR = ("lane", "slack", "open_angle", "shot_distance")
+"""The model the design first named (a linear logistic on the four terms), reported."""
+
+
+def row_terms(rows: Sequence[dict]) -> tuple[dict[str, np.ndarray], np.ndarray]:
+    """The terms (``pass_scores.TERMS`` but the heuristic's shot factor) of the rows that
+    played a pass, and their goals. The kick tables log the four terms, the ball and
+    the pass point; the turn and the pass's length follow from those.
 
     An empty lane is a pass no defender can reach (+inf, logged as empty: it enters the
     model clipped); a row with an empty slack made no reachable pass and is dropped."""
-    x, y = [], []
-    for r in rows:
-        if r["pass_slack"] in ("", None):
-            continue
-        lane = math.inf if r["pass_lane"] in ("", None) else float(r["pass_lane"])
-        x.append([lane, float(r["pass_slack"]), float(r["pass_open_angle"]),
-                  float(r["pass_shot_distance"])])  # fmt: skip
-        y.append(int(r["reward"]))
-    return np.array(x, dtype=float).reshape(-1, 4), np.array(y, dtype=int)
+    from fkmujoco.constants import FIELD_2015
+
+    keep = [r for r in rows if r["pass_slack"] not in ("", None)]
+
+    def col(name: str, empty: float = math.nan) -> np.ndarray:
+        return np.array([empty if r[name] in ("", None) else float(r[name]) for r in keep])
+
+    px, py, bx, by = col("pass_x"), col("pass_y"), col("x"), col("y")
+    gx = FIELD_2015.half_length
+    turn = np.abs(
+        (np.arctan2(by - py, bx - px) - np.arctan2(-py, gx - px) + math.pi) % (2 * math.pi)
+        - math.pi
+    )
+    terms = {
+        "lane": col("pass_lane", math.inf), "slack": col("pass_slack"),
+        "open_angle": col("pass_open_angle"), "shot_distance": col("pass_shot_distance"),
+        "turn": turn, "pass_distance": np.hypot(px - bx, py - by), "point_x": px,
+        "point_y": py, "ball_x": bx, "ball_y": by,
+    }  # fmt: skip
+    return terms, np.array([int(r["reward"]) for r in keep], dtype=int)
 
 
-def heuristic(x: np.ndarray) -> np.ndarray:
-    """The heuristic score of terms (N, 4), by the game's own formula."""
+def _matrix(terms: dict[str, np.ndarray], features: Sequence[str]) -> np.ndarray:
+    cols = [np.clip(terms[f], -TIME_CLIP, TIME_CLIP) if f in TIME_TERMS else terms[f]
+            for f in features]  # fmt: skip
+    return np.stack(cols, axis=1)
+
+
+def _subset(terms: dict[str, np.ndarray], idx: np.ndarray) -> dict[str, np.ndarray]:
+    return {k: v[idx] for k, v in terms.items()}
+
+
+def heuristic(terms: dict[str, np.ndarray]) -> np.ndarray:
+    """The heuristic score of the rows' terms, by the game's own formula."""
     from fkmujoco.game.pass_score_models import HeuristicPassScore
     from fkmujoco.game.receiver_choice import SHOT_SCALE
 
-    lane, slack, angle, shot = x.T
-    return HeuristicPassScore().score(lane, slack, angle, shot, np.exp(-shot / SHOT_SCALE))
+    t = {**terms, "shot_quality": np.exp(-terms["shot_distance"] / SHOT_SCALE)}
+    return HeuristicPassScore().score(t)
 
 
-def fit_model(x: np.ndarray, y: np.ndarray) -> LogisticPassScore:
-    """Maximum-likelihood logistic model of the goal on the clipped terms."""
+def fit_model(
+    terms: dict[str, np.ndarray], y: np.ndarray, c: float = 1.0, features=FEATURES
+) -> SplineLogisticPassScore:
+    """The additive spline logistic model (scikit-learn), as the game's score object."""
+    from sklearn.linear_model import LogisticRegression
+    from sklearn.preprocessing import SplineTransformer
+
+    x = _matrix(terms, features)
+    spl = SplineTransformer(n_knots=N_KNOTS, degree=DEGREE, extrapolation="constant").fit(x)
+    lr = LogisticRegression(C=c, max_iter=5000).fit(spl.transform(x), y)
+    per = len(spl.bsplines_[0].t) - DEGREE - 1
+    w = lr.coef_[0].reshape(len(features), per)
+    return SplineLogisticPassScore(
+        tuple(features),
+        tuple(tuple(float(v) for v in b.t) for b in spl.bsplines_),
+        tuple(tuple(float(v) for v in row) for row in w),
+        float(lr.intercept_[0]),
+        DEGREE,
+        TIME_CLIP,
+    )
+
+
+def _linear(terms_tr, y_tr, terms_te) -> np.ndarray:
     from sklearn.linear_model import LogisticRegression
 
-    design_x = LogisticPassScore(0.0, (0.0,) * 4).features(*x.T)
-    lr = LogisticRegression(C=np.inf, max_iter=1000).fit(design_x, y)
-    return LogisticPassScore(float(lr.intercept_[0]), tuple(float(c) for c in lr.coef_[0]))
+    lr = LogisticRegression(C=np.inf, max_iter=2000)
+    lr.fit(_matrix(terms_tr, LINEAR_FOUR), y_tr)
+    return lr.predict_proba(_matrix(terms_te, LINEAR_FOUR))[:, 1]
 
 
 def _log_loss(y: np.ndarray, p: np.ndarray) -> float:
@@ -238,57 +305,57 @@ def _platt(s_train, y_train, s_test) -> np.ndarray:
     return lr.predict_proba(logit(s_test))[:, 1]
 
 
-def evaluate(x: np.ndarray, y: np.ndarray, seed: int = 0) -> dict:
-    """Cross-validated log loss and AUC of the model, the heuristic and a constant."""
+def evaluate(terms: dict[str, np.ndarray], y: np.ndarray, seed: int = 0) -> dict:
+    """Cross-validated log loss and AUC: the spline model at every C of ``C_GRID``, the
+    linear four-term model, the heuristic (Platt-scaled for its log loss), a constant."""
     from sklearn.metrics import roc_auc_score
     from sklearn.model_selection import StratifiedKFold
 
-    p_model, p_heur, p_const = (np.zeros(len(y)) for _ in range(3))
-    h = heuristic(x)
-    for tr, te in StratifiedKFold(FOLDS, shuffle=True, random_state=seed).split(x, y):
-        p_model[te] = fit_model(x[tr], y[tr]).score(*x[te].T)
-        p_heur[te] = _platt(h[tr], y[tr], h[te])
-        p_const[te] = y[tr].mean()
-    return {
-        "kicks": int(len(y)),
-        "goal_rate": float(y.mean()),
-        "cv_log_loss": {
-            "calibrated": _log_loss(y, p_model),
-            "heuristic": _log_loss(y, p_heur),
-            "constant": _log_loss(y, p_const),
-        },
-        "cv_auc": {
-            "calibrated": float(roc_auc_score(y, p_model)),
-            "heuristic": float(roc_auc_score(y, h)),
-        },
-    }
+    h = heuristic(terms)
+    preds = {f"spline C={c:g}": np.zeros(len(y)) for c in C_GRID}
+    preds |= {"linear four": np.zeros(len(y)), "heuristic": np.zeros(len(y))}
+    const = np.zeros(len(y))
+    folds = StratifiedKFold(FOLDS, shuffle=True, random_state=seed)
+    for tr, te in folds.split(np.zeros(len(y)), y):
+        t_tr, t_te = _subset(terms, tr), _subset(terms, te)
+        for c in C_GRID:
+            preds[f"spline C={c:g}"][te] = fit_model(t_tr, y[tr], c).score(t_te)
+        preds["linear four"][te] = _linear(t_tr, y[tr], t_te)
+        preds["heuristic"][te] = _platt(h[tr], y[tr], h[te])
+        const[te] = y[tr].mean()
+    loss = {k: _log_loss(y, p) for k, p in preds.items()} | {"constant": _log_loss(y, const)}
+    auc = {k: float(roc_auc_score(y, p)) for k, p in preds.items()}
+    auc["heuristic"] = float(roc_auc_score(y, h))
+    best_c = min(C_GRID, key=lambda c: loss[f"spline C={c:g}"])
+    return {"kicks": int(len(y)), "goal_rate": float(y.mean()), "cv_log_loss": loss,
+            "cv_auc": auc, "c": best_c}  # fmt: skip
 
 
-def bootstrap(x: np.ndarray, y: np.ndarray, seed: int = 0) -> dict:
-    """95 % bootstrap intervals of the intercept and the four weights."""
-    rng = np.random.default_rng(seed)
-    draws = []
-    for _ in range(BOOTSTRAP):
-        i = rng.integers(0, len(y), len(y))
-        m = fit_model(x[i], y[i])
-        draws.append([m.intercept, *m.coef])
-    lo, hi = np.percentile(np.array(draws), [2.5, 97.5], axis=0)
-    names = ("intercept", *FEATURES)
-    return {n: [float(a), float(b)] for n, a, b in zip(names, lo, hi, strict=True)}
-
-
-def check_on(rows: Sequence[dict], model: LogisticPassScore) -> dict:
+def check_on(rows: Sequence[dict], model: SplineLogisticPassScore) -> dict:
     """AUC for a goal of the model and of the heuristic on other kicks' logged terms."""
     from sklearn.metrics import roc_auc_score
 
-    x, y = terms(rows)
+    terms, y = row_terms(rows)
     if len(set(y.tolist())) < 2:
         return {"kicks": int(len(y))}
     return {
         "kicks": int(len(y)),
-        "auc_calibrated": float(roc_auc_score(y, model.score(*x.T))),
-        "auc_heuristic": float(roc_auc_score(y, heuristic(x))),
+        "auc_calibrated": float(roc_auc_score(y, model.score(terms))),
+        "auc_heuristic": float(roc_auc_score(y, heuristic(terms))),
     }
+
+
+def effects(model: SplineLogisticPassScore, terms: dict[str, np.ndarray]) -> dict:
+    """Each feature's partial effect on the log-odds at its 10th, 50th and 90th
+    percentile in the sample (the spline's value there minus at the median)."""
+    out = {}
+    for f, t, c in zip(model.features, model.knots, model.coef, strict=True):
+        v = _matrix(terms, [f])[:, 0]
+        q = np.percentile(v, [10, 50, 90])
+        z = bspline_basis(q, np.asarray(t), model.degree) @ np.asarray(c)
+        out[f] = {"p10_p50_p90": [round(float(a), 4) for a in q],
+                  "log_odds": [round(float(a - z[1]), 3) for a in z]}  # fmt: skip
+    return out
 
 
 HOLDOUT = "runs/diagnostics/transect-fine/kicks.csv"
@@ -301,34 +368,28 @@ def fit(
     """Fit the model to the sample in ``out_dir``, check it, write ``model_path``."""
     out = Path(out_dir)
     rows = table(out).read()
-    x, y = terms(rows)
-    if len(y) < 10 * (len(FEATURES) + 1) or len(set(y.tolist())) < 2:
-        raise UserError(f"{out}: {len(y)} kicks with a pass are too few to fit 5 parameters")
-    model = fit_model(x, y)
+    terms, y = row_terms(rows)
+    if len(y) < 200 or len(set(y.tolist())) < 2:
+        raise UserError(f"{out}: {len(y)} kicks with a pass are too few to fit the model")
+    ev = evaluate(terms, y)
+    model = fit_model(terms, y, ev["c"])
     report = {
-        "model": {
-            "features": list(FEATURES),
-            "intercept": model.intercept,
-            "coef": list(model.coef),
-            "clip": TIME_CLIP,
-        },
+        "model": model.as_json(),
         "sample": {**design(), "folder": str(out), "kicks_played": len(rows)},
-        "fit": evaluate(x, y),
-        "coef_95": bootstrap(x, y),
+        "fit": ev,
+        "effects": effects(model, terms),
         "shares": {
-            "lane_clipped_high": float(np.mean(x[:, 0] >= TIME_CLIP)),
-            "slack_clipped_high": float(np.mean(x[:, 1] >= TIME_CLIP)),
-            "slack_clipped_low": float(np.mean(x[:, 1] <= -TIME_CLIP)),
+            "lane_clipped_high": float(np.mean(terms["lane"] >= TIME_CLIP)),
+            "slack_clipped_high": float(np.mean(terms["slack"] >= TIME_CLIP)),
+            "slack_clipped_low": float(np.mean(terms["slack"] <= -TIME_CLIP)),
         },
         "environment": environment(),
     }
     if holdout is not None and Path(holdout).exists():
         from fkmujoco.experiments.transects import read_transect_kicks
 
-        report["holdout"] = {
-            "table": str(holdout),
-            **check_on(read_transect_kicks(Path(holdout)), model),
-        }
+        held = read_transect_kicks(Path(holdout))
+        report["holdout"] = {"table": str(holdout), **check_on(held, model)}
     Path(model_path).write_text(json.dumps(report, indent=2) + "\n")
     return report
 
@@ -345,7 +406,7 @@ def main(argv: Sequence[str] | None = None) -> None:
             print(run(args[1], workers))
         elif len(args) in (2, 3) and args[0] == "fit":
             rep = fit(args[1], *(args[2:] or [CALIBRATED_PATH]))
-            print(json.dumps({k: rep[k] for k in ("model", "fit", "coef_95")}, indent=2))
+            print(json.dumps({k: rep.get(k) for k in ("fit", "effects", "holdout")}, indent=2))
         else:
             raise SystemExit(
                 "usage: python -m fkmujoco.experiments.pass_calibration run OUT [WORKERS] | "

@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from fkmujoco.errors import UserError
-from fkmujoco.game.pass_scores import CALIBRATED_PATH, FEATURES, HEURISTIC, TIME_CLIP
+from fkmujoco.game.pass_scores import CALIBRATED_PATH, HEURISTIC, TIME_CLIP, TIME_TERMS
 from fkmujoco.game.receiver_choice import ANGLE_HALF, TIME_SCALE, _sigmoid
 
 
@@ -20,71 +21,119 @@ class HeuristicPassScore:
 
     name = HEURISTIC
 
-    def score(self, lane, slack, angle, shot, shot_quality) -> np.ndarray:
+    def score(self, terms: Mapping[str, np.ndarray]) -> np.ndarray:
+        angle = terms["open_angle"]
         return (
-            _sigmoid(lane / TIME_SCALE)
-            * _sigmoid(slack / TIME_SCALE)
+            _sigmoid(terms["lane"] / TIME_SCALE)
+            * _sigmoid(terms["slack"] / TIME_SCALE)
             * angle
             / (angle + ANGLE_HALF)
-            * shot_quality
+            * terms["shot_quality"]
         )
 
     def start_episode(self, rng: np.random.Generator) -> HeuristicPassScore:
         return self
 
 
-@dataclass(frozen=True)
-class LogisticPassScore:
-    """P(goal | the four terms) = sigmoid(intercept + coef . features), the lane and
-    slack clipped to +-``clip`` s; 0 for a point the pass cannot reach (no finite
-    arrival). Parameters as fitted (:func:`fkmujoco.experiments.pass_calibration.fit`);
-    the model is smooth and has one weight a term, so its argmax moves gradually with
-    the play, and its value is a goal probability that can be checked against kicks."""
+def bspline_basis(x: np.ndarray, knots: np.ndarray, degree: int) -> np.ndarray:
+    """B-spline basis (N, len(knots) - degree - 1) at ``x`` (N,), Cox-de Boor.
 
+    ``x`` is first held to the base interval [knots[degree], knots[-degree - 1]] (scikit-
+    learn's ``SplineTransformer(extrapolation="constant")``: beyond the fitted range the
+    model keeps its edge value). The readable form of what a test holds to scikit-learn."""
+    t = np.asarray(knots, dtype=float)
+    lo, hi = t[degree], t[-degree - 1]
+    x = np.clip(np.asarray(x, dtype=float), lo, np.nextafter(hi, lo))
+    b = ((t[:-1] <= x[:, None]) & (x[:, None] < t[1:])).astype(float)
+    for p in range(1, degree + 1):
+        left = (x[:, None] - t[: -p - 1]) / (t[p:-1] - t[: -p - 1])
+        right = (t[p + 1 :] - x[:, None]) / (t[p + 1 :] - t[1:-p])
+        b = left * b[:, :-1] + right * b[:, 1:]
+    return b
+
+
+@dataclass(frozen=True)
+class SplineLogisticPassScore:
+    """P(goal | the pass's terms) = sigmoid(intercept + sum_f spline_f(term_f)): an
+    additive logistic model, one cubic B-spline per term (``knots[f]``, the weights
+    ``coef[f]``), the time margins clipped to +-``clip`` s first; 0 for a point the pass
+    cannot reach. Fitted by :mod:`fkmujoco.experiments.pass_calibration` (scikit-learn's
+    ``SplineTransformer`` and ``LogisticRegression``); each term's effect is smooth, so
+    the argmax moves gradually with the play, and the value is a goal probability that
+    can be checked against kicks."""
+
+    features: tuple[str, ...]
+    knots: tuple[tuple[float, ...], ...]
+    coef: tuple[tuple[float, ...], ...]
     intercept: float
-    coef: tuple[float, float, float, float]
+    degree: int = 3
     clip: float = TIME_CLIP
     name: str = "calibrated"
 
     def __post_init__(self) -> None:
-        vals = (self.intercept, *self.coef, self.clip)
-        if len(self.coef) != len(FEATURES) or not all(math.isfinite(float(v)) for v in vals):
-            raise UserError(f"pass score {self.name!r}: coefficients {vals!r} are not 6 numbers")
-        if not self.clip > 0:
-            raise UserError(f"pass score {self.name!r}: clip {self.clip!r} must be > 0")
+        ok = len(self.features) == len(self.knots) == len(self.coef) and self.clip > 0
+        for t, c in zip(self.knots, self.coef, strict=False):
+            ok = ok and len(c) == len(t) - self.degree - 1 and np.all(np.diff(t) > 0)
+            ok = ok and bool(np.all(np.isfinite(t))) and bool(np.all(np.isfinite(c)))
+        if not ok or not math.isfinite(self.intercept):
+            raise UserError(f"pass score {self.name!r}: its knots and weights do not fit together")
 
-    def features(self, lane, slack, angle, shot) -> np.ndarray:
-        """The model's design matrix (N, 4) for the four terms (arrays of N)."""
-        c = self.clip
-        return np.stack(
-            [np.clip(lane, -c, c), np.clip(slack, -c, c), np.asarray(angle), np.asarray(shot)],
-            axis=-1,
-        )
+    def inputs(self, terms: Mapping[str, np.ndarray]) -> list[np.ndarray]:
+        """Each feature's values, the time margins clipped (infinite lanes included)."""
+        out = []
+        for f in self.features:
+            v = np.asarray(terms[f], dtype=float)
+            out.append(np.clip(v, -self.clip, self.clip) if f in TIME_TERMS else v)
+        return out
 
-    def score(self, lane, slack, angle, shot, shot_quality=None) -> np.ndarray:
-        z = self.intercept + self.features(lane, slack, angle, shot) @ np.asarray(self.coef)
+    def score(self, terms: Mapping[str, np.ndarray]) -> np.ndarray:
+        z = np.full(len(terms["slack"]), self.intercept)
+        for v, t, c in zip(self.inputs(terms), self.knots, self.coef, strict=True):
+            z += bspline_basis(v, np.asarray(t), self.degree) @ np.asarray(c)
         p = 1.0 / (1.0 + np.exp(-np.clip(z, -50.0, 50.0)))
-        return np.where(np.isfinite(slack), p, 0.0)
+        return np.where(np.isfinite(terms["slack"]), p, 0.0)
 
-    def start_episode(self, rng: np.random.Generator) -> LogisticPassScore:
+    def start_episode(self, rng: np.random.Generator) -> SplineLogisticPassScore:
         return self
 
+    def as_json(self) -> dict:
+        return {
+            "kind": "spline-logistic",
+            "features": list(self.features),
+            "knots": [list(t) for t in self.knots],
+            "coef": [list(c) for c in self.coef],
+            "intercept": self.intercept,
+            "degree": self.degree,
+            "clip": self.clip,
+        }
+
     @classmethod
-    def from_json(cls, path: str | Path = CALIBRATED_PATH) -> LogisticPassScore:
+    def from_json(cls, path: str | Path = CALIBRATED_PATH) -> SplineLogisticPassScore:
         """The model a calibration wrote (its ``model`` entry)."""
         p = Path(path)
         try:
             m = json.loads(p.read_text())["model"]
-            if tuple(m["features"]) != FEATURES:
-                raise UserError(f"{p}: features {m['features']!r} are not {FEATURES!r}")
-            return cls(float(m["intercept"]), tuple(float(v) for v in m["coef"]), float(m["clip"]))
+            if m["kind"] != "spline-logistic":
+                raise UserError(f"{p}: model kind {m['kind']!r} is not spline-logistic")
+            return cls(
+                tuple(str(f) for f in m["features"]),
+                _rows(m["knots"]),
+                _rows(m["coef"]),
+                float(m["intercept"]),
+                int(m["degree"]),
+                float(m["clip"]),
+            )
         except FileNotFoundError as exc:
             raise UserError(
                 f"no calibrated pass score at {p}: run "
                 "python -m fkmujoco.experiments.pass_calibration"
             ) from exc
         except (KeyError, TypeError, ValueError) as exc:
-            raise UserError(f"{p}: not a pass score model ({exc})") from exc
+            raise UserError(f"{p}: not a pass score model ({exc!r})") from exc
+
+
+def _rows(values: Sequence[Sequence[float]]) -> tuple[tuple[float, ...], ...]:
+    return tuple(tuple(float(v) for v in row) for row in values)
 
 
 class UniformPassScore:
@@ -99,7 +148,8 @@ class UniformPassScore:
         self._rng = rng
         self._u: dict[int, np.ndarray] = {}
 
-    def score(self, lane, slack, angle, shot, shot_quality=None) -> np.ndarray:
+    def score(self, terms: Mapping[str, np.ndarray]) -> np.ndarray:
+        slack = terms["slack"]
         n = len(slack)
         if n not in self._u:
             if self._rng is None:

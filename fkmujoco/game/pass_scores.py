@@ -5,10 +5,9 @@ location"; what *best* means is left to the implementation. The receiver choice
 (:mod:`fkmujoco.game.receiver_choice`) computes four terms per candidate point (the
 lane margin, the receiver's slack, the open goal angle from the point and the shot's
 distance) and takes the argmax of a score of them. A score is an object with a
-``name``, ``score(lane, slack, angle, shot, shot_quality) -> array`` (higher is
-better; every argument an array over the candidates) and
-``start_episode(rng) -> PassScore`` (the score used for one episode: stateless scores
-return themselves).
+``name``, ``score(terms) -> array`` (higher is better; ``terms`` maps each name of
+``TERMS`` to an array over the candidates) and ``start_episode(rng) -> PassScore``
+(the score used for one episode: stateless scores return themselves).
 
 The models live in :mod:`fkmujoco.game.pass_score_models`; this module is the
 registry and imports nothing heavy (help texts list the names). The built-ins:
@@ -17,8 +16,8 @@ registry and imports nothing heavy (help texts list the names). The built-ins:
   (``receiver_choice``'s docstring). The default, and the game of every study up to
   2026-12-17; the episode computes it inline (bit for bit as before) when no score is
   given.
-* ``calibrated``: a logistic model of the goal given the four terms
-  (:class:`LogisticPassScore`), fitted to kicks whose pass was drawn at random
+* ``calibrated``: an additive logistic model of the goal given the pass's terms
+  (``SplineLogisticPassScore``), fitted to kicks whose pass was drawn at random
   (``fkmujoco/data/pass_score.json``, written by
   :mod:`fkmujoco.experiments.pass_calibration`).
 * ``uniform``: every legal candidate equally likely, drawn once per episode: the
@@ -32,7 +31,7 @@ A user registers their own like a defense::
 from __future__ import annotations
 
 import re
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
@@ -44,8 +43,17 @@ if TYPE_CHECKING:
 HEURISTIC = "heuristic"
 """The default score's name: the one a study that names no score was played with."""
 CALIBRATED_PATH = Path(__file__).resolve().parent.parent / "data" / "pass_score.json"
-FEATURES = ("lane", "slack", "open_angle", "shot_distance")
-"""The calibrated model's inputs, in its coefficients' order (the logged ``pass_*`` terms)."""
+TERMS = (
+    "lane", "slack", "open_angle", "shot_distance", "shot_quality", "pass_distance",
+    "turn", "point_x", "point_y", "ball_x", "ball_y",
+)  # fmt: skip
+"""What a score is given per candidate point (arrays of one length): the lane margin (s,
++inf if no defender can reach the path, -inf if the pass cannot arrive), the receiver's
+slack (s; -inf: cannot arrive), the open goal angle from the point (rad), the shot's
+distance (m) and the heuristic's shot factor exp(-distance / 4 m), the pass's length
+(m), the turn the receiver makes from facing the ball to facing the goal centre (rad,
+0-pi), and the point and the ball (field frame, m)."""
+TIME_TERMS = ("lane", "slack")
 TIME_CLIP = 0.5
 """s: the lane and slack margins enter the fitted model clipped to +-0.5 s. Beyond it a
 defender (or the receiver) is a metre or more off its mark and more margin changes
@@ -59,14 +67,7 @@ class PassScore(Protocol):
 
     name: str
 
-    def score(
-        self,
-        lane: np.ndarray,
-        slack: np.ndarray,
-        angle: np.ndarray,
-        shot: np.ndarray,
-        shot_quality: np.ndarray,
-    ) -> np.ndarray: ...
+    def score(self, terms: Mapping[str, np.ndarray]) -> np.ndarray: ...
 
     def start_episode(self, rng: np.random.Generator) -> PassScore: ...
 
@@ -83,9 +84,9 @@ def _heuristic() -> PassScore:
 
 
 def _calibrated() -> PassScore:
-    from fkmujoco.game.pass_score_models import LogisticPassScore
+    from fkmujoco.game.pass_score_models import SplineLogisticPassScore
 
-    return LogisticPassScore.from_json(CALIBRATED_PATH)
+    return SplineLogisticPassScore.from_json(CALIBRATED_PATH)
 
 
 def _uniform() -> PassScore:

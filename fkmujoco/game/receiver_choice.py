@@ -266,7 +266,17 @@ def _score(
             * shot_quality
         )
     else:
-        score = pass_score.score(lane, slack, angle, shot, shot_quality)
+        gx = field.half_length
+        turn = np.abs(
+            (np.arctan2(by - py, bx - px) - np.arctan2(-py, gx - px) + math.pi) % (2 * math.pi)
+            - math.pi
+        )
+        terms = {
+            "lane": lane, "slack": slack, "open_angle": angle, "shot_distance": shot,
+            "shot_quality": shot_quality, "pass_distance": dist, "turn": turn,
+            "point_x": px, "point_y": py, "ball_x": np.full(n, bx), "ball_y": np.full(n, by),
+        }  # fmt: skip
+        score = pass_score.score(terms)
     return {
         "score": score,
         "lane": lane,
