@@ -103,3 +103,18 @@ def test_leave_one_out_with_variants_never_holds_the_opponent(tmp_path):
         assert len(pol.library) == 6  # two other defenses, goalie-only, three variants
         assert not any(m is maps[d] for m in pol.library)
         assert all(any(m is maps[v] for m in pol.library) for v in VARIANTS)
+
+
+def test_a_library_without_the_goalie_only_map():
+    """A study whose goalie-only map is not made (yet) runs its library learners on the
+    three defenses alone; a library without a defense is refused."""
+    from fkmujoco.experiments.controls import DEFENSES, _maps_and_truths, learners
+
+    maps, truths = _maps_and_truths("runs/paper", None, DEFENSES)
+    assert "none" not in maps
+    made = learners(truths["angle"], "angle", maps)
+    assert len(made["library-own"]().library) == 3
+    loo = made["library-loo"]().library
+    assert len(loo) == 2 and not any(m is maps["angle"] for m in loo)
+    with pytest.raises(ValueError, match="must hold"):
+        _maps_and_truths("runs/paper", None, ("time", "angle"))

@@ -243,8 +243,8 @@ def learners(
     }
     if defense is not None:
         bayes_lib = [maps[d] for d in DEFENSES]
-        own = [maps[d] for d in LIBRARY]
-        loo = [maps[d] for d in LIBRARY if d != defense]
+        own = [maps[d] for d in LIBRARY if d in maps]  # the library run_controls loaded
+        loo = [maps[d] for d in LIBRARY if d in maps and d != defense]
         out["bayes-maps"] = lambda: BayesMapLearner(plans, bayes_lib)
         out["library-own"] = lambda: LibraryPriorGPUCB(plans, own)
         out["library-loo"] = lambda: LibraryPriorGPUCB(plans, loo)
@@ -255,11 +255,18 @@ def learners(
 
 
 def _maps_and_truths(
-    root: str | Path, variants_root: str | Path | None = VARIANTS_ROOT
+    root: str | Path,
+    variants_root: str | Path | None = VARIANTS_ROOT,
+    library: Sequence[str] = LIBRARY,
 ) -> tuple[dict[str, RewardMap], dict[str, RewardMap]]:
-    """The library maps (with the variants' when they exist), and every map a control
-    runs on (the defenses' and the synthetic ones)."""
-    maps = {**load_maps(root), **variant_maps(variants_root)}
+    """The library maps (``library``, which must hold the three defenses, with the
+    variants' when they exist), and every map a control runs on (the defenses' and the
+    synthetic ones)."""
+    if not set(DEFENSES) <= set(library) <= set(LIBRARY):
+        raise ValueError(
+            f"library {tuple(library)} must hold {DEFENSES} and no more than {LIBRARY}"
+        )
+    maps = {**load_maps(root, library), **variant_maps(variants_root)}
     for n, m in maps.items():
         if set(m.plans) != set(maps["time"].plans):
             raise ValueError(f"the map of {n} has plans {', '.join(m.plans)}, not the study's")
@@ -272,8 +279,8 @@ def _maps_and_truths(
 
 def _job(args: tuple) -> str:
     """One (map, learner) of the controls into its cache file (a worker process)."""
-    root, variants_root, key, name, runs, kicks, cache = args
-    maps, truths = _maps_and_truths(root, variants_root)
+    root, variants_root, library, key, name, runs, kicks, cache = args
+    maps, truths = _maps_and_truths(root, variants_root, library)
     truth = truths[key]
     factory = learners(truth, key if key in DEFENSES else None, maps)[name]
     regret_runs(factory, truth, runs, kicks, cache=Path(cache))
@@ -284,13 +291,15 @@ def run_controls(
     root: str | Path = "runs/paper", out: str | Path = "runs/diagnostics",
     runs: int = RUNS, kicks: int = KICKS, replicates: int = NOISE_FLOOR_REPLICATES,
     workers: int = 1, variants_root: str | Path | None = VARIANTS_ROOT,
+    library: Sequence[str] = LIBRARY,
 ) -> dict:  # fmt: skip
     """Every control; writes ``out/controls.json`` and returns it. Each (map, learner) is
     cached as it finishes (``out/controls-cache``), ``workers`` processes at a time.
-    ``variants_root`` holds the variants' truth maps (None: leave them out)."""
+    ``variants_root`` holds the variants' truth maps (None: leave them out); ``library``
+    the known opponents' maps under ``root`` (the three defenses, and "none")."""
     from concurrent.futures import ProcessPoolExecutor
 
-    maps, truths = _maps_and_truths(root, variants_root)
+    maps, truths = _maps_and_truths(root, variants_root, library)
     variants = [v for v in VARIANTS if v in maps]
     cache = Path(out) / "controls-cache"
     vroot = None if variants_root is None else str(variants_root)
@@ -299,7 +308,7 @@ def run_controls(
         for name in learners(truth, key if key in DEFENSES else None, maps):
             f = cache / f"{key}_{name}.npy"
             if not f.exists() or np.load(f).shape[0] < runs or np.load(f).shape[1] < kicks:
-                jobs.append((str(root), vroot, key, name, runs, kicks, str(f)))
+                jobs.append((str(root), vroot, tuple(library), key, name, runs, kicks, str(f)))
     # the slow learners (GP refits) first, so the pool ends evenly
     jobs.sort(key=lambda j: not (j[3].startswith("library") or j[3] == "gp-ucb"))
     if jobs:
@@ -311,7 +320,7 @@ def run_controls(
             "runs": runs, "kicks": kicks, "seed": SEED, "spots": "grid (the map's 32 points)",
             "source": "surrogate (Bernoulli draws from the map)",
             "first": "kick 1", "late": "kicks 16-25", "bootstrap": BOOTSTRAP,
-            "library": list(LIBRARY), "bayes_library": list(DEFENSES),
+            "library": [d for d in LIBRARY if d in library], "bayes_library": list(DEFENSES),
             "library_variants": variants,
             "variants_root": None if not variants else str(variants_root),
             "synthetic_mean": SYNTHETIC_MEAN, "synthetic_width": SYNTHETIC_WIDTH,
