@@ -147,11 +147,17 @@ def main():
         if not f.exists():
             continue
         cal, base = read_kicks(f), read_kicks(BASE / f"truth-{d}" / "kicks.csv")
-        out[d] = {"heuristic": summary(base), "calibrated": summary(cal), "paired": paired(base, cal)}
+        out[d] = {
+            "heuristic": summary(base),
+            "calibrated": summary(cal),
+            "paired": paired(base, cal),
+        }
     out["learners"] = learners()
     (HERE / "compare.json").write_text(json.dumps(out, indent=1) + "\n")
-    print("| defense | kicker | goal rate | failed: pass / reception / shot / goalie | "
-          "best-plan mean | lead (median) | best-fixed regret | regions | rough: same / nb |")
+    print(
+        "| defense | kicker | goal rate | failed: pass / reception / shot / goalie | "
+        "best-plan mean | lead (median) | best-fixed regret | regions | rough: same / nb |"
+    )
     print("|---|---|---|---|---|---|---|---|---|")
     for d in DEFENSES:
         if d not in out:
