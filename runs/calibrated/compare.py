@@ -144,8 +144,8 @@ def main():
     out = {}
     for d in DEFENSES:
         f = HERE / f"truth-{d}" / "kicks.csv"
-        if not f.exists():
-            continue
+        if not (HERE / f"truth-{d}" / "map.csv").exists():
+            continue  # not finished
         cal, base = read_kicks(f), read_kicks(BASE / f"truth-{d}" / "kicks.csv")
         out[d] = {
             "heuristic": summary(base),
