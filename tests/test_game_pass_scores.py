@@ -1,6 +1,7 @@
 """Pass scores: the registry, the built-in models, and how the episode uses them."""
 
 import json
+import math
 
 import numpy as np
 import pytest
@@ -164,3 +165,15 @@ def test_episode_with_a_score_is_seeded_and_labelled():
     assert a == b  # the same seed, the same episode
     # the score's own stream leaves the episode's draws alone
     assert a["defense_latency_frames"] == plain["defense_latency_frames"]
+
+
+def test_receive_turn():
+    """From facing the ball to facing the goal centre (4.5, 0)."""
+    from fkmujoco.game.receiver_choice import receive_turn
+
+    px, py = np.array([1.0, 3.0, 3.0, 3.0]), np.array([0.0, 0.0, 1.5, -1.5])
+    turn = receive_turn(px, py, 2.0, 0.0)
+    # behind the ball: none; ahead of it: about; at (3, +-1.5): the ball 56.3 deg off the
+    # -x axis one way, the goal 45 deg off the +x axis the other way
+    side = 0.75 * math.pi - math.atan2(1.5, 1.0)
+    np.testing.assert_allclose(turn, [0.0, math.pi, side, side], atol=1e-12)

@@ -215,7 +215,7 @@ def row_terms(rows: Sequence[dict]) -> tuple[dict[str, np.ndarray], np.ndarray]:
 
     An empty lane is a pass no defender can reach (+inf, logged as empty: it enters the
     model clipped); a row with an empty slack made no reachable pass and is dropped."""
-    from fkmujoco.constants import FIELD_2015
+    from fkmujoco.game.receiver_choice import receive_turn
 
     keep = [r for r in rows if r["pass_slack"] not in ("", None)]
 
@@ -223,11 +223,7 @@ def row_terms(rows: Sequence[dict]) -> tuple[dict[str, np.ndarray], np.ndarray]:
         return np.array([empty if r[name] in ("", None) else float(r[name]) for r in keep])
 
     px, py, bx, by = col("pass_x"), col("pass_y"), col("x"), col("y")
-    gx = FIELD_2015.half_length
-    turn = np.abs(
-        (np.arctan2(by - py, bx - px) - np.arctan2(-py, gx - px) + math.pi) % (2 * math.pi)
-        - math.pi
-    )
+    turn = receive_turn(px, py, bx, by)
     terms = {
         "lane": col("pass_lane", math.inf), "slack": col("pass_slack"),
         "open_angle": col("pass_open_angle"), "shot_distance": col("pass_shot_distance"),

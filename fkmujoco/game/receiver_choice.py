@@ -222,6 +222,16 @@ def _paths(
     return dist, ux, uy, speed, t_arr, finite, bool(finite.any()), shot, np.exp(-shot / SHOT_SCALE)
 
 
+def receive_turn(px, py, bx: float, by: float, field: FieldGeometry = FIELD_2015) -> np.ndarray:
+    """rad in [0, pi]: how far a receiver at each point (``px``, ``py``), facing the ball
+    at (``bx``, ``by``) to trap it, must turn to face the goal centre and shoot."""
+    return np.abs(
+        (np.arctan2(by - py, bx - px) - np.arctan2(-py, field.half_length - px) + math.pi)
+        % (2 * math.pi)
+        - math.pi
+    )
+
+
 def _score(
     px: np.ndarray,
     py: np.ndarray,
@@ -266,14 +276,10 @@ def _score(
             * shot_quality
         )
     else:
-        gx = field.half_length
-        turn = np.abs(
-            (np.arctan2(by - py, bx - px) - np.arctan2(-py, gx - px) + math.pi) % (2 * math.pi)
-            - math.pi
-        )
         terms = {
             "lane": lane, "slack": slack, "open_angle": angle, "shot_distance": shot,
-            "shot_quality": shot_quality, "pass_distance": dist, "turn": turn,
+            "shot_quality": shot_quality, "pass_distance": dist,
+            "turn": receive_turn(px, py, bx, by, field),
             "point_x": px, "point_y": py, "ball_x": np.full(n, bx), "ball_y": np.full(n, by),
         }  # fmt: skip
         score = pass_score.score(terms)
