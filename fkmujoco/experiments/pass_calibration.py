@@ -6,7 +6,7 @@ between receivers of near-equal score their goal rates differ by 0.12-0.43. The
 paper's text leaves the score open ("passes to the best potential target robot"), so
 a score that predicts the goal is the faithful choice. It is measured, not tuned:
 
-* **The sample** (written down before its first kick, ``DESIGN``): the kicker plays a
+* **The sample** (written down before its first kick, :func:`design`): the kicker plays a
   pass drawn uniformly from *all* legal candidate points of *all* its receivers
   (pass score ``uniform``), so every candidate the kicker compares has a chance to be
   played and the terms' effect on the goal is not confounded by the kicker's own
@@ -58,14 +58,14 @@ PLAN_FILES = (None, "runs/plans-principled/plans.toml")
 """The draft six (the package's) and the principled six (issue 16, item 3)."""
 DEFENSES = ("time", "angle", "combined")
 KICKS_PER_CELL = 100
-"""Kicks per (plan, defense): 3600 in all, about 15 minutes on two cores; enough for a
-5-parameter logistic model (some 1500 goals) with room for the cross-validation."""
+"""Kicks per (plan, defense): 3600 in all, about 20 minutes on two cores; with a goal
+rate near 0.3 some 1000 goals for a model of a few dozen weights and its
+cross-validation."""
 SEED = 20261217
 X_RANGE = (0.5, 4.0)
 Y_RANGE = (0.5, 2.5)
 """m: the forward-left quadrant of the truth maps and the learning runs."""
 FOLDS = 5
-BOOTSTRAP = 200
 
 LOGGED = ("lane", "slack", "open_angle", "shot_distance")
 """The committed pass's terms the table keeps (``info["pass_*"]``)."""
@@ -204,8 +204,8 @@ N_KNOTS = 5
 DEGREE = 3
 C_GRID = (0.1, 1.0, 10.0)
 """The inverse L2 penalty, chosen by cross-validated log loss on the sample."""
-LINEAR_FOUR = ("lane", "slack", "open_angle", "shot_distance")
-"""The model the design first named (a linear logistic on the four terms), reported."""
+LINEAR_FOUR = LOGGED
+"""The model the design first named, a linear logistic on the four logged terms: reported."""
 
 
 def row_terms(rows: Sequence[dict]) -> tuple[dict[str, np.ndarray], np.ndarray]:
