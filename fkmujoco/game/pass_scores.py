@@ -31,7 +31,7 @@ A user registers their own like a defense::
 from __future__ import annotations
 
 import re
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
@@ -83,10 +83,22 @@ def _heuristic() -> PassScore:
     return HeuristicPassScore()
 
 
+_LOADED: dict[tuple[str, int], PassScore] = {}
+
+
 def _calibrated() -> PassScore:
+    """The packaged model, read once per version of its file (every episode asks for it;
+    the model is immutable, so one object serves them all)."""
     from fkmujoco.game.pass_score_models import SplineLogisticPassScore
 
-    return SplineLogisticPassScore.from_json(CALIBRATED_PATH)
+    try:
+        key = (str(CALIBRATED_PATH), CALIBRATED_PATH.stat().st_mtime_ns)
+    except FileNotFoundError:
+        return SplineLogisticPassScore.from_json(CALIBRATED_PATH)  # its one-line error
+    if key not in _LOADED:
+        _LOADED.clear()
+        _LOADED[key] = SplineLogisticPassScore.from_json(CALIBRATED_PATH)
+    return _LOADED[key]
 
 
 def _uniform() -> PassScore:
@@ -149,5 +161,6 @@ def _checked(score: Any, name: object) -> PassScore:
     return score
 
 
-def describe_pass_scores(names: Sequence[str] | None = None) -> str:
-    return ", ".join(names or _FACTORIES)
+def describe_pass_scores() -> str:
+    """The registered names, for a help text."""
+    return ", ".join(_FACTORIES)

@@ -61,7 +61,7 @@ def roughness(rows):
 
 
 def contrast(rows):
-    _, plans, m = matrix(rows)
+    spots, plans, m = matrix(rows)
     srt = np.sort(m, 1)
     best = m.argmax(1)
     fixed = m.mean(0).argmax()
@@ -71,13 +71,12 @@ def contrast(rows):
         "best_plan_mean": round(float(srt[:, -1].mean()), 3),
         "lead_median": round(float(np.median(srt[:, -1] - srt[:, -2])), 3),
         "best_fixed_regret": round(float((srt[:, -1] - m[:, fixed]).mean()), 3),
-        "regions": int(regions(m)),
+        "regions": int(regions(spots, m)),
     }
 
 
-def regions(m):
+def regions(spots, m):
     """Separate best-plan regions on the 0.5 m grid (4-neighbour connected components)."""
-    spots, _, _ = matrix_spots_cache["spots"], None, None
     best = m.argmax(1)
     key = {tuple(np.round(s, 3)): i for i, s in enumerate(spots)}
     seen, count = set(), 0
@@ -99,13 +98,9 @@ def regions(m):
     return count
 
 
-matrix_spots_cache: dict = {}
-
-
 def summary(rows):
     n = len(rows)
     ph = Counter(r["phase"] for r in rows)
-    matrix_spots_cache["spots"] = matrix(rows)[0]
     return {
         "kicks": n,
         "goal_rate": round(sum(r["reward"] for r in rows) / n, 4),
