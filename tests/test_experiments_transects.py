@@ -201,3 +201,47 @@ def test_module_main_refuses_bad_input_in_one_line(tmp_path):
             main(argv)
         msg = str(e.value)
         assert word in msg and "\n" not in msg
+
+
+def test_a_transect_with_another_kicker_plays_its_episodes_and_keeps_to_it(tmp_path):
+    from fkmujoco.experiments.transects import transect_pass_score, transect_seed
+    from fkmujoco.game.episode import run_episode
+
+    line = Line("t", "x", 1.0, 2.0, 2.0, 0.2)
+    table = run_transects(
+        tmp_path, 1, lines=(line,), plans=("fk1",), defenses=("time",), pass_score="calibrated"
+    )
+    (row,) = read_transect_kicks(table)
+    assert transect_pass_score(tmp_path) == "calibrated"
+    res = run_episode("fk1", "time", (2.0, 1.0), transect_seed(0, 0), pass_score="calibrated")
+    assert res.info["pass_scorer"] == "calibrated"
+    assert row["reward"] == res.info["reward"] and row["outcome"] == res.info["outcome"]
+    assert row["receiver"] == ("" if res.info["receiver"] is None else str(res.info["receiver"]))
+    assert row["pass_score"] == str(round(res.info["pass_score"], 5))
+    with pytest.raises(UserError, match="'calibrated', not 'heuristic'"):
+        run_transects(tmp_path, 1, lines=(line,), plans=("fk1",), defenses=("time",))
+    assert transect_pass_score(tmp_path / "elsewhere") == "heuristic"
+
+
+def test_static_decisions_take_the_kickers_score():
+    rows = static_lines(
+        (Line("s", "x", 1.0, 2.0, 2.5, 0.5),), ("fk1",), ("time",), 0.5, "calibrated"
+    )
+    assert [r["receiver_targets"] for r in rows] and all(
+        isinstance(r["receiver_targets"], int) for r in rows
+    )
+    with pytest.raises(UserError, match="unknown pass score 'nope'"):
+        static_lines((Line("s", "x", 1.0, 2.0, 2.0, 0.5),), ("fk1",), ("time",), 0.5, "nope")
+
+
+def test_module_main_refuses_an_unknown_pass_score_in_one_line(tmp_path):
+    from fkmujoco.experiments.transects import main
+
+    for argv in (
+        [str(tmp_path), "1", "--pass-score", "nope"],
+        [str(tmp_path), "1", "--pass-score"],
+    ):
+        with pytest.raises(SystemExit) as e:
+            main(argv)
+        msg = str(e.value)
+        assert ("nope" in msg or "usage" in msg) and "\n" not in msg

@@ -39,6 +39,7 @@ import numpy as np
 
 from fkmujoco.errors import UserError
 from fkmujoco.game.episode import PASS_TERMS
+from fkmujoco.game.pass_scores import HEURISTIC, as_pass_score, pass_score_name
 from fkmujoco.geometry import is_legal_free_kick_spot
 
 SETTLE_FRAME_TIME = 0.5
@@ -171,11 +172,15 @@ def replay_defense(trace, defense: str) -> dict:
     return out
 
 
-def settled_decision(defense: str, plan, ball: Sequence[float], at: str = "setup") -> dict:
+def settled_decision(
+    defense: str, plan, ball: Sequence[float], at: str = "setup", pass_score: str = HEURISTIC
+) -> dict:
     """The defense's decision against the plan's receivers standing at their setup points
     (``at="setup"``) or at their targets (``"targets"``), the kicker behind the ball; the
     defenders settled on their own targets as the episode's start settles them (two
-    passes, no jitter). For ``"targets"`` also the receiver the kicker would pick then."""
+    passes, no jitter). For ``"targets"`` also the receiver the kicker would pick then,
+    rating its passes with ``pass_score`` (a registered name; one that draws, such as
+    ``uniform``, is started with seed 0)."""
     from fkmujoco.constants import N_ROBOTS
     from fkmujoco.game.attack import RECEIVERS, FreeKickAttack
     from fkmujoco.game.defenses import make_defense
@@ -208,7 +213,10 @@ def settled_decision(defense: str, plan, ball: Sequence[float], at: str = "setup
     out = {"blockers": blockers, "marks": _join(marks), "threats": _join(order)}
     if at == "targets":
         snap = Snapshot(0.0, np.r_[yellow, blue], zeros, ball3, np.zeros(3))
-        choice = choose_receiver(snap, RECEIVERS, concrete.targets)
+        scorer = as_pass_score(pass_score)
+        if scorer is not None:
+            scorer = scorer.start_episode(np.random.default_rng(0))
+        choice = choose_receiver(snap, RECEIVERS, concrete.targets, pass_score=scorer)
         out["receiver"] = "" if choice is None else int(choice.robot)
     return out
 
@@ -282,9 +290,14 @@ def flight_marking(defense: str, plan, ball: Sequence[float], fraction: float = 
 
 
 def static_lines(
-    lines: Sequence[Line], plans: Sequence[str], defenses: Sequence[str], step: float
+    lines: Sequence[Line],
+    plans: Sequence[str],
+    defenses: Sequence[str],
+    step: float,
+    pass_score: str = HEURISTIC,
 ) -> list[dict]:
-    """Settled decisions (setup and targets) along every line at ``step``: no physics."""
+    """Settled decisions (setup and targets) along every line at ``step``: no physics.
+    The receiver at the targets is the one ``pass_score`` picks."""
     from fkmujoco.game.plans import default_plans, get_plan
 
     plan_set = default_plans()
@@ -295,7 +308,7 @@ def static_lines(
                 for pid in plans:
                     plan = get_plan(plan_set, pid)
                     s = settled_decision(d, plan, p, "setup")
-                    t = settled_decision(d, plan, p, "targets")
+                    t = settled_decision(d, plan, p, "targets", pass_score)
                     rows.append(
                         {
                             "line": line.name, "x": float(p[0]), "y": float(p[1]),
@@ -313,13 +326,13 @@ def static_lines(
 _WORKER: dict = {}
 
 
-def _init_worker() -> None:
+def _init_worker(pass_score: str = HEURISTIC) -> None:
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     from fkmujoco.game.plans import default_plans
     from fkmujoco.physics.simulator import Simulator
 
-    _WORKER.update(sim=Simulator(), plans=default_plans())
+    _WORKER.update(sim=Simulator(), plans=default_plans(), pass_score=pass_score)
 
 
 def play_transect_kick(task: tuple[str, str, str, float, float, int, int]) -> dict:
@@ -330,7 +343,14 @@ def play_transect_kick(task: tuple[str, str, str, float, float, int, int]) -> di
         _init_worker()
     defense, plan, line, x, y, rep, seed = task
     res = run_episode(
-        plan, defense, (x, y), seed, plans=_WORKER["plans"], sim=_WORKER["sim"], record=True
+        plan,
+        defense,
+        (x, y),
+        seed,
+        plans=_WORKER["plans"],
+        sim=_WORKER["sim"],
+        record=True,
+        pass_score=_WORKER["pass_score"],
     )
     info = res.info
     log = replay_defense(res.trace, defense)
@@ -398,14 +418,20 @@ def run_transects(
     defenses: Sequence[str] = DEFAULT_DEFENSES,
     seed: int = 0,
     workers: int = 1,
+    pass_score: str = HEURISTIC,
 ) -> Path:
-    """Play every missing transect kick into ``out_dir/kicks.csv`` (resumable)."""
+    """Play every missing transect kick into ``out_dir/kicks.csv`` (resumable), the kicker
+    rating its passes with ``pass_score`` (a registered name). A score other than the
+    default is recorded in ``out_dir/transect.json``, and a run that would resume a
+    table with another score is refused: one table, one kicker."""
     if reps < 1:
         raise UserError(f"reps {reps} must be >= 1")
     if workers < 1:
         raise UserError(f"workers {workers} must be >= 1")
+    pass_score = pass_score_name(pass_score)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    _check_kicker(out, pass_score)
     table = out / "kicks.csv"
     done = read_transect_kicks(table)
     have = {_key(r) for r in done}
@@ -421,7 +447,7 @@ def run_transects(
     ]  # fmt: skip
     fh = open(table, "a", newline="")
     writer = csv.DictWriter(fh, TRANSECT_FIELDS)
-    pool = ProcessPoolExecutor(workers, initializer=_init_worker)
+    pool = ProcessPoolExecutor(workers, initializer=_init_worker, initargs=(pass_score,))
     pending: set = set()
     it = iter(tasks)
     finished_n = 0
@@ -448,10 +474,37 @@ def run_transects(
     return table
 
 
+def transect_pass_score(out_dir: str | Path) -> str:
+    """The pass score a transect table was played with (``transect.json``; none: the
+    default)."""
+    import json
+
+    f = Path(out_dir) / "transect.json"
+    if not f.exists():
+        return HEURISTIC
+    try:
+        return str(json.loads(f.read_text())["pass_score"])
+    except (ValueError, KeyError, TypeError):
+        raise UserError(f"{f}: not a transect settings file (no pass_score)") from None
+
+
+def _check_kicker(out: Path, pass_score: str) -> None:
+    import json
+
+    have = transect_pass_score(out)
+    if (out / "kicks.csv").exists() and have != pass_score:
+        raise UserError(
+            f"{out}: its kicks were played with pass score {have!r}, not {pass_score!r}"
+        )
+    if pass_score != HEURISTIC:
+        (out / "transect.json").write_text(json.dumps({"pass_score": pass_score}) + "\n")
+
+
 def main(argv: Sequence[str] | None = None) -> None:
-    """``python -m fkmujoco.experiments.transects OUT REPS [WORKERS] [--fine]``: the
-    default transects, or with ``--fine`` the fine one (FINE_*; its design's REPS is
-    FINE_REPS), with its settled decisions every 0.05 m in ``OUT/static.csv``.
+    """``python -m fkmujoco.experiments.transects OUT REPS [WORKERS] [--fine]
+    [--pass-score NAME]``: the default transects, or with ``--fine`` the fine one (FINE_*;
+    its design's REPS is FINE_REPS), with its settled decisions every 0.05 m in
+    ``OUT/static.csv``; the kicker rates its passes with NAME (default: heuristic).
     ``python -m fkmujoco.experiments.transects OUT --report FIGDIR``: the summary and
     figures of OUT's kicks (:func:`report_transects`)."""
     try:
@@ -464,27 +517,36 @@ def _main(args: list[str]) -> None:
     if len(args) == 3 and args[1] == "--report":
         print(report_transects(args[0], args[2]))
         return
+    usage = (
+        "usage: python -m fkmujoco.experiments.transects OUT REPS [WORKERS] [--fine]"
+        " [--pass-score NAME]"
+    )
     fine = "--fine" in args
     args = [a for a in args if a != "--fine"]
+    score = HEURISTIC
+    if "--pass-score" in args:
+        i = args.index("--pass-score")
+        if i + 1 >= len(args):
+            raise SystemExit(usage)
+        score = pass_score_name(args[i + 1])
+        del args[i : i + 2]
     if len(args) not in (2, 3):
-        raise SystemExit(
-            "usage: python -m fkmujoco.experiments.transects OUT REPS [WORKERS] [--fine]"
-        )
+        raise SystemExit(usage)
     try:
         reps, workers = int(args[1]), int(args[2]) if len(args) == 3 else 1
     except ValueError:
         raise UserError(f"REPS and WORKERS must be integers, not {' '.join(args[1:])!r}") from None
     if not fine:
-        run_transects(args[0], reps, workers=workers)
+        run_transects(args[0], reps, workers=workers, pass_score=score)
         return
     out = Path(args[0])
     out.mkdir(parents=True, exist_ok=True)
-    static = static_lines(FINE_LINES, FINE_PLANS, FINE_DEFENSES, 0.05)
+    static = static_lines(FINE_LINES, FINE_PLANS, FINE_DEFENSES, 0.05, score)
     with open(out / "static.csv", "w", newline="") as fh:
         w = csv.DictWriter(fh, list(static[0]))
         w.writeheader()
         w.writerows(static)
-    run_transects(out, reps, FINE_LINES, FINE_PLANS, FINE_DEFENSES, FINE_SEED, workers)
+    run_transects(out, reps, FINE_LINES, FINE_PLANS, FINE_DEFENSES, FINE_SEED, workers, score)
 
 
 # ------------------------------------------------------------------ analysis
@@ -832,6 +894,7 @@ def report_transects(out_dir: str | Path, fig_dir: str | Path) -> Path:
     summary = summarize_transects(rows, static)
     summary["receiver_split"] = receiver_split(rows)
     summary["pass_calibration"] = pass_calibration(rows)
+    summary["pass_score"] = transect_pass_score(out)
     (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
     Path(fig_dir).mkdir(parents=True, exist_ok=True)
     plot_transects(rows, static, fig_dir)
