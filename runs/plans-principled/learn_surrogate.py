@@ -23,9 +23,11 @@ NAMES = ("gp-ucb", "random", "best-fixed")
 
 
 def window(reg: np.ndarray) -> dict:
-    """The issue's criterion: regret at kicks 1-3 and 16-20, and their ratio."""
+    """The issue's criterion: regret at kicks 1-3 and 16-20, and their ratio (under its own
+    key: ``ratio`` is the controls' 16-25 / 1, the one ``ratio_ci95`` belongs to)."""
     f, late = float(reg[:, 0:3].mean()), float(reg[:, 15:20].mean())
-    return {"kicks1_3": round(f, 4), "kicks16_20": round(late, 4), "ratio": round(late / f, 3)}
+    return {"kicks1_3": round(f, 4), "kicks16_20": round(late, 4),
+            "ratio16_20_over_1_3": round(late / f, 3)}  # fmt: skip
 
 
 def main() -> None:
