@@ -10,10 +10,18 @@ often the same seeded kick ends the same in both games. With a ``controls.json``
 
     .venv/bin/python runs/calibrated/compare.py      (from the repository root)
 
-Writes runs/calibrated/compare.json and prints Markdown tables.
+Writes runs/calibrated/compare.json and prints Markdown tables. The same measures of
+another pair of studies (added 2026-12-17 07:15 UTC, before the principled set's
+calibrated maps existed; the draft set's output is unchanged):
+
+    .venv/bin/python runs/calibrated/compare.py CALIBRATED_ROOT HEURISTIC_ROOT
+
+e.g. ``runs/calibrated/plans-principled runs/plans-principled``; it writes
+``CALIBRATED_ROOT/compare.json``, and uses the defenses whose maps both roots have.
 """
 
 import json
+import sys
 from collections import Counter
 from pathlib import Path
 
@@ -121,9 +129,9 @@ def paired(a, b):
             "same_receiver": round(float(recv), 3)}  # fmt: skip
 
 
-def learners():
+def learners(here=HERE, base=BASE):
     out = {}
-    for name, root in (("heuristic", BASE), ("calibrated", HERE)):
+    for name, root in (("heuristic", base), ("calibrated", here)):
         f = root / "controls" / "controls.json"
         if f.exists():
             c = json.loads(f.read_text())
@@ -135,20 +143,22 @@ def learners():
     return out
 
 
-def main():
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    here, base_root = (Path(argv[0]), Path(argv[1])) if len(argv) == 2 else (HERE, BASE)
     out = {}
     for d in DEFENSES:
-        f = HERE / f"truth-{d}" / "kicks.csv"
-        if not (HERE / f"truth-{d}" / "map.csv").exists():
+        f = here / f"truth-{d}" / "kicks.csv"
+        if not all((r / f"truth-{d}" / "map.csv").exists() for r in (here, base_root)):
             continue  # not finished
-        cal, base = read_kicks(f), read_kicks(BASE / f"truth-{d}" / "kicks.csv")
+        cal, base = read_kicks(f), read_kicks(base_root / f"truth-{d}" / "kicks.csv")
         out[d] = {
             "heuristic": summary(base),
             "calibrated": summary(cal),
             "paired": paired(base, cal),
         }
-    out["learners"] = learners()
-    (HERE / "compare.json").write_text(json.dumps(out, indent=1) + "\n")
+    out["learners"] = learners(here, base_root)
+    (here / "compare.json").write_text(json.dumps(out, indent=1) + "\n")
     print(
         "| defense | kicker | goal rate | failed: pass / reception / shot / goalie | "
         "best-plan mean | lead (median) | best-fixed regret | regions | rough: same / nb |"

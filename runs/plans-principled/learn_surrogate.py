@@ -5,13 +5,16 @@ best-fixed, and the draft set's numbers from runs/paper/controls/controls.json.
 Written 2026-12-17 before it was run; nothing in it is a parameter of the learner (the
 controls' runs, kicks, seed and windows). Run from the repository root:
 
-    .venv/bin/python runs/plans-principled/learn_surrogate.py
+    .venv/bin/python runs/plans-principled/learn_surrogate.py [ROOT]
 
 Writes runs/plans-principled/learning.json (the cached regret arrays in
-runs/plans-principled/controls-cache/) and prints a Markdown table.
+runs/plans-principled/controls-cache/) and prints a Markdown table. With ROOT (added
+2026-12-17 07:15 UTC, before runs/calibrated/plans-principled's maps existed), the same
+for the truth maps in ROOT, written to ROOT/learning.json and ROOT/controls-cache/.
 """
 
 import json
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -31,7 +34,8 @@ def window(reg: np.ndarray) -> dict:
 
 
 def main() -> None:
-    maps = load_maps(HERE, DEFENSES)
+    root = Path(sys.argv[1]) if len(sys.argv) > 1 else HERE
+    maps = load_maps(root, DEFENSES)
     draft = json.loads((HERE.parent / "paper" / "controls" / "controls.json").read_text())
     out: dict = {}
     print("| defense | learner | principled: 1-3 -> 16-20 | 16-25 / 1 [95 %] | draft: 16-25 / 1 |")
@@ -41,7 +45,7 @@ def main() -> None:
         out[d] = {}
         for name in NAMES:
             reg = regret_runs(
-                made[name], maps[d], cache=HERE / "controls-cache" / f"{d}_{name}.npy"
+                made[name], maps[d], cache=root / "controls-cache" / f"{d}_{name}.npy"
             )
             r = ratio_ci(reg)
             out[d][name] = {**r, **window(reg)}
@@ -52,7 +56,7 @@ def main() -> None:
                 f"{r['ratio']:.2f} [{r['ratio_ci95'][0]:.2f}, {r['ratio_ci95'][1]:.2f}] | "
                 f"{dr['ratio']:.2f} [{dr['ratio_ci95'][0]:.2f}, {dr['ratio_ci95'][1]:.2f}] |"
             )
-    (HERE / "learning.json").write_text(json.dumps(out, indent=1) + "\n")
+    (root / "learning.json").write_text(json.dumps(out, indent=1) + "\n")
 
 
 if __name__ == "__main__":
