@@ -245,3 +245,48 @@ def test_module_main_refuses_an_unknown_pass_score_in_one_line(tmp_path):
             main(argv)
         msg = str(e.value)
         assert ("nope" in msg or "usage" in msg) and "\n" not in msg
+
+
+def _table(path, reward_of, receiver_of, reps=6):
+    import csv
+
+    from fkmujoco.experiments.transects import TRANSECT_FIELDS
+
+    path.mkdir(parents=True, exist_ok=True)
+    with open(path / "kicks.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, TRANSECT_FIELDS)
+        w.writeheader()
+        for rep in range(reps):
+            for x in (1.0, 1.25, 1.5):
+                row = dict.fromkeys(TRANSECT_FIELDS, "1")
+                row.update(defense="time", plan="fk1", line="y=1.0", x=x, y=1.0, rep=rep)
+                row.update(reward=reward_of(x, rep), outcome="goal", phase="none",
+                           receiver=receiver_of(x, rep))  # fmt: skip
+                w.writerow(row)
+
+
+def test_two_kickers_transects_are_compared_kick_for_kick(tmp_path):
+    import json
+
+    from fkmujoco.experiments.transects import compare_transects, report_transects
+
+    # base: a dip at 1.25 in every repetition; rows: flat, and a goal where base missed
+    _table(tmp_path / "base", lambda x, r: int(x != 1.25), lambda x, r: 3)
+    _table(tmp_path / "new", lambda x, r: 1, lambda x, r: 2 if x == 1.25 else 3)
+    (tmp_path / "new" / "transect.json").write_text('{"pass_score": "calibrated"}\n')
+    new, base = (read_transect_kicks(tmp_path / n / "kicks.csv") for n in ("new", "base"))
+    c = compare_transects(new, base)["time/fk1/y=1.0"]
+    assert [p["paired_diff"] for p in c["points"]] == [0.0, 1.0, 0.0]
+    assert [p["same_receiver"] for p in c["points"]] == [1.0, 0.0, 1.0]
+    assert [p["same_reward"] for p in c["points"]] == [1.0, 0.0, 1.0]
+    assert c["base"]["mean_abs_step"] == 1.0 and c["rows"]["mean_abs_step"] == 0.0
+    # a constant paired step has no spread: it exceeds its (zero) interval
+    assert c["base"]["steps_beyond_ci"] == 2 and c["rows"]["steps_beyond_ci"] == 0
+    s = json.loads(
+        report_transects(tmp_path / "new", tmp_path / "img", tmp_path / "base").read_text()
+    )
+    assert s["pass_score"] == "calibrated" and s["against"]["pass_score"] == "heuristic"
+    assert (tmp_path / "img" / "transect-calibrated-vs-heuristic.png").exists()
+    assert (tmp_path / "img" / "transect_y1.0-calibrated.png").exists()
+    with pytest.raises(UserError, match="no transect kicks to compare"):
+        report_transects(tmp_path / "new", tmp_path / "img", tmp_path / "nothing")

@@ -505,8 +505,9 @@ def main(argv: Sequence[str] | None = None) -> None:
     [--pass-score NAME]``: the default transects, or with ``--fine`` the fine one (FINE_*;
     its design's REPS is FINE_REPS), with its settled decisions every 0.05 m in
     ``OUT/static.csv``; the kicker rates its passes with NAME (default: heuristic).
-    ``python -m fkmujoco.experiments.transects OUT --report FIGDIR``: the summary and
-    figures of OUT's kicks (:func:`report_transects`)."""
+    ``python -m fkmujoco.experiments.transects OUT --report FIGDIR [--against OTHER]``:
+    the summary and figures of OUT's kicks, and their comparison with OTHER's
+    (:func:`report_transects`)."""
     try:
         _main(list(sys.argv[1:] if argv is None else argv))
     except UserError as e:  # one line, no traceback
@@ -514,8 +515,13 @@ def main(argv: Sequence[str] | None = None) -> None:
 
 
 def _main(args: list[str]) -> None:
-    if len(args) == 3 and args[1] == "--report":
-        print(report_transects(args[0], args[2]))
+    if len(args) in (3, 5) and args[1] == "--report":
+        if len(args) == 5 and args[3] != "--against":
+            raise SystemExit(
+                "usage: python -m fkmujoco.experiments.transects OUT --report FIGDIR"
+                " [--against OTHER_OUT]"
+            )
+        print(report_transects(args[0], args[2], args[4] if len(args) == 5 else None))
         return
     usage = (
         "usage: python -m fkmujoco.experiments.transects OUT REPS [WORKERS] [--fine]"
@@ -712,10 +718,13 @@ def blocker_boundary(rows: Sequence[dict], static: Sequence[dict]) -> dict:
     return out
 
 
-def plot_transects(rows: Sequence[dict], static: Sequence[dict], out_dir: str | Path) -> list[Path]:
-    """One PNG per line: goal rate (95 % bars) along it, a panel per defense and plan, the
-    static switches of the defense's decisions as vertical lines (blockers bold, marks
-    thin) and the modal receiver of the simulated kicks as the marker's number."""
+def plot_transects(
+    rows: Sequence[dict], static: Sequence[dict], out_dir: str | Path, suffix: str = ""
+) -> list[Path]:
+    """One PNG per line, ``transect_<line><suffix>.png``: goal rate (95 % bars) along it, a
+    panel per defense and plan, the static switches of the defense's decisions as
+    vertical lines (blockers bold, marks thin) and the modal receiver of the simulated
+    kicks as the marker's number."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -770,7 +779,7 @@ def plot_transects(rows: Sequence[dict], static: Sequence[dict], out_dir: str | 
             fontsize=9,
         )
         fig.tight_layout()
-        path = Path(out_dir) / f"transect_{line.replace('=', '')}.png"
+        path = Path(out_dir) / f"transect_{line.replace('=', '')}{suffix}.png"
         fig.savefig(path, dpi=100)
         plt.close(fig)
         paths.append(path)
@@ -877,10 +886,92 @@ def receiver_split(rows: Sequence[dict]) -> dict:
     return out
 
 
-def report_transects(out_dir: str | Path, fig_dir: str | Path) -> Path:
+def compare_transects(rows: Sequence[dict], base: Sequence[dict]) -> dict:
+    """Two transect tables of the same lines and seeds (two kickers, say) kick for kick,
+    per (defense, plan, line): at every point the paired difference ``rows - base`` of
+    the reward (same repetition, so the same seed) with its 95 % half-width and the share
+    of pairs that end with the same reward and go to the same receiver; and for each
+    table how rough the series is: how many steps between neighbouring points exceed
+    their own paired 95 % interval, and the mean absolute step."""
+    mine, theirs = summarize_transects(rows)["series"], summarize_transects(base)["series"]
+    ga, gb = _groups(rows), _groups(base)
+    out: dict = {}
+    for key in sorted(set(ga) & set(gb)):
+        pts = []
+        for x in sorted(set(ga[key]) & set(gb[key])):
+            a, b = ga[key][x], gb[key][x]
+            common = sorted(set(a) & set(b))
+            m, h = _mean_ci([a[k]["reward"] - b[k]["reward"] for k in common])
+            pts.append({
+                "at": x, "n": len(common), "paired_diff": round(m, 4), "ci95": round(h, 4),
+                "same_reward": round(float(np.mean([a[k]["reward"] == b[k]["reward"]
+                                                    for k in common])), 3),
+                "same_receiver": round(float(np.mean([str(a[k]["receiver"]) == str(b[k]["receiver"])
+                                                      for k in common])), 3),
+            })  # fmt: skip
+        name = "/".join(key)
+        out[name] = {"points": pts}
+        for label, series in (("rows", mine), ("base", theirs)):
+            steps = series[name]["steps"]
+            out[name][label] = {
+                "steps": len(steps),
+                "steps_beyond_ci": sum(abs(t["paired_diff"]) > t["ci95"] for t in steps),
+                "mean_abs_step": round(float(np.mean([abs(t["paired_diff"]) for t in steps])), 4)
+                if steps else None,
+            }  # fmt: skip
+    return out
+
+
+def plot_transect_pair(
+    rows: Sequence[dict], base: Sequence[dict], labels: tuple[str, str], path: str | Path
+) -> Path:
+    """One PNG: the goal rate along each line of both tables (95 % bars), a panel per
+    (defense, plan, line) they share, with the modal receiver of each as the number at
+    its marker."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    series = [summarize_transects(t)["series"] for t in (rows, base)]
+    keys = sorted(set(series[0]) & set(series[1]))
+    if not keys:
+        raise UserError("the two transect tables share no line, plan and defense")
+    fig, axes = plt.subplots(len(keys), 1, figsize=(8.0, 1.2 + 3.0 * len(keys)), squeeze=False)
+    for ax, key in zip(axes[:, 0], keys, strict=True):
+        for i, (s, label) in enumerate(zip(series, labels, strict=True)):
+            pts = s[key]["points"]
+            xs = [pt["at"] + (0.01 if i else -0.01) for pt in pts]
+            ys = [pt["goal_rate"] for pt in pts]
+            ax.errorbar(xs, ys, yerr=[pt["ci95"] for pt in pts], fmt="o-" if i == 0 else "s--",
+                        ms=4, capsize=2, lw=1, color=f"C{i}", label=label)  # fmt: skip
+            for x, y, pt in zip(xs, ys, pts, strict=True):
+                ax.annotate(str(pt["modal"]["receiver"]["value"]), (x, y), color=f"C{i}",
+                            textcoords="offset points", xytext=(0, 6 if i == 0 else -11),
+                            fontsize=6, ha="center")  # fmt: skip
+        d, p, line = key.split("/")
+        ax.set_title(f"{d}, {p}, {line}: same seeds in both", fontsize=9)
+        ax.set_xlabel(f"{_axis(line)} (m)")
+        ax.set_ylabel("goal rate")
+        ax.set_ylim(-0.05, 1.05)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, loc="lower right")
+    fig.suptitle("Transects of two kickers (numbers: modal receiver)", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return Path(path)
+
+
+def report_transects(
+    out_dir: str | Path, fig_dir: str | Path, against: str | Path | None = None
+) -> Path:
     """``out_dir/summary.json`` (:func:`summarize_transects`, :func:`receiver_split` and
     :func:`pass_calibration` of ``out_dir/kicks.csv`` and ``static.csv``) and the
-    figures into ``fig_dir``."""
+    figures into ``fig_dir``. With ``against`` (another transect folder of the same
+    lines and seeds), also :func:`compare_transects` of the two under ``against`` and
+    their figure, ``transect-<score>-vs-<its score>.png``. A table played with another
+    pass score than the default names its figures ``transect_<line>-<score>.png``."""
     import json
 
     out = Path(out_dir)
@@ -891,13 +982,24 @@ def report_transects(out_dir: str | Path, fig_dir: str | Path) -> Path:
     if (out / "static.csv").exists():
         with open(out / "static.csv", newline="") as fh:
             static = list(csv.DictReader(fh))
+    score = transect_pass_score(out)
     summary = summarize_transects(rows, static)
     summary["receiver_split"] = receiver_split(rows)
     summary["pass_calibration"] = pass_calibration(rows)
-    summary["pass_score"] = transect_pass_score(out)
-    (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
+    summary["pass_score"] = score
     Path(fig_dir).mkdir(parents=True, exist_ok=True)
-    plot_transects(rows, static, fig_dir)
+    if against is not None:
+        base = read_transect_kicks(Path(against) / "kicks.csv")
+        if not base:
+            raise UserError(f"{Path(against) / 'kicks.csv'}: no transect kicks to compare with")
+        their = transect_pass_score(against)
+        summary["against"] = {"root": str(against), "pass_score": their,
+                              "series": compare_transects(rows, base)}  # fmt: skip
+        plot_transect_pair(
+            rows, base, (score, their), Path(fig_dir) / f"transect-{score}-vs-{their}.png"
+        )
+    (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
+    plot_transects(rows, static, fig_dir, "" if score == HEURISTIC else f"-{score}")
     return out / "summary.json"
 
 
