@@ -290,3 +290,26 @@ def test_two_kickers_transects_are_compared_kick_for_kick(tmp_path):
     assert (tmp_path / "img" / "transect_y1.0-calibrated.png").exists()
     with pytest.raises(UserError, match="no transect kicks to compare"):
         report_transects(tmp_path / "new", tmp_path / "img", tmp_path / "nothing")
+
+
+def test_a_fine_cell_is_named_plan_slash_defense_and_its_static_rows_join_the_others(tmp_path):
+    from fkmujoco.experiments.transects import fine_cell, main, write_static
+
+    assert fine_cell("fk4/Angle") == ("fk4", "angle")
+    for bad, word in (("fk4", "PLAN/DEFENSE"), ("fk9/angle", "'fk9'"), ("fk4/zone", "'zone'")):
+        with pytest.raises(UserError, match=word):
+            fine_cell(bad)
+        with pytest.raises(SystemExit) as e:
+            main([str(tmp_path), "1", "--fine", "--cell", bad])
+        assert "\n" not in str(e.value)
+    with pytest.raises(SystemExit, match="usage"):
+        main([str(tmp_path), "1", "--cell", "fk4/angle"])  # a cell is of the fine transect
+    line = (Line("s", "x", 1.0, 2.0, 2.5, 0.5),)
+    write_static(tmp_path / "static.csv", static_lines(line, ("fk1",), ("time",), 0.5))
+    write_static(tmp_path / "static.csv", static_lines(line, ("fk4",), ("angle",), 0.5))
+    write_static(tmp_path / "static.csv", static_lines(line, ("fk4",), ("angle",), 0.5))
+    import csv
+
+    with open(tmp_path / "static.csv", newline="") as fh:
+        cells = [(r["plan"], r["defense"]) for r in csv.DictReader(fh)]
+    assert cells == [("fk1", "time")] * 2 + [("fk4", "angle")] * 2

@@ -524,19 +524,23 @@ def _main(args: list[str]) -> None:
         print(report_transects(args[0], args[2], args[4] if len(args) == 5 else None))
         return
     usage = (
-        "usage: python -m fkmujoco.experiments.transects OUT REPS [WORKERS] [--fine]"
-        " [--pass-score NAME]"
+        "usage: python -m fkmujoco.experiments.transects OUT REPS [WORKERS] [--fine"
+        " [--cell PLAN/DEFENSE]] [--pass-score NAME]"
     )
     fine = "--fine" in args
     args = [a for a in args if a != "--fine"]
-    score = HEURISTIC
-    if "--pass-score" in args:
-        i = args.index("--pass-score")
-        if i + 1 >= len(args):
-            raise SystemExit(usage)
-        score = pass_score_name(args[i + 1])
-        del args[i : i + 2]
-    if len(args) not in (2, 3):
+    score, cell = HEURISTIC, None
+    for opt in ("--pass-score", "--cell"):
+        if opt in args:
+            i = args.index(opt)
+            if i + 1 >= len(args):
+                raise SystemExit(usage)
+            if opt == "--pass-score":
+                score = pass_score_name(args[i + 1])
+            else:
+                cell = fine_cell(args[i + 1])
+            del args[i : i + 2]
+    if len(args) not in (2, 3) or (cell is not None and not fine):
         raise SystemExit(usage)
     try:
         reps, workers = int(args[1]), int(args[2]) if len(args) == 3 else 1
@@ -545,14 +549,42 @@ def _main(args: list[str]) -> None:
     if not fine:
         run_transects(args[0], reps, workers=workers, pass_score=score)
         return
+    plans, defenses = ((cell[0],), (cell[1],)) if cell else (FINE_PLANS, FINE_DEFENSES)
     out = Path(args[0])
     out.mkdir(parents=True, exist_ok=True)
-    static = static_lines(FINE_LINES, FINE_PLANS, FINE_DEFENSES, 0.05, score)
-    with open(out / "static.csv", "w", newline="") as fh:
-        w = csv.DictWriter(fh, list(static[0]))
+    _check_kicker(out, score)
+    write_static(out / "static.csv", static_lines(FINE_LINES, plans, defenses, 0.05, score))
+    run_transects(out, reps, FINE_LINES, plans, defenses, FINE_SEED, workers, score)
+
+
+def fine_cell(text: str) -> tuple[str, str]:
+    """``PLAN/DEFENSE`` (a plan of the draft set, a registered defense) for another cell of
+    the fine transect, or a UserError naming it."""
+    from fkmujoco.game.defenses.registry import defense_name
+    from fkmujoco.game.plans import default_plans, get_plan
+
+    plan, sep, defense = str(text).partition("/")
+    if not sep:
+        raise UserError(f"fine transect cell {text!r} must be PLAN/DEFENSE, e.g. fk4/angle")
+    return get_plan(default_plans(), plan.strip()).id, defense_name(defense.strip())
+
+
+def write_static(path: Path, rows: Sequence[dict]) -> None:
+    """Write settled-decision rows into ``path``, keeping the rows already there of the
+    other (line, defense, plan) cells, so that cells run one after another share one
+    ``static.csv``."""
+    cells = {(r["line"], r["defense"], r["plan"]) for r in rows}
+    kept: list[dict] = []
+    if path.exists():
+        with open(path, newline="") as fh:
+            kept = [
+                r for r in csv.DictReader(fh) if (r["line"], r["defense"], r["plan"]) not in cells
+            ]
+    with open(path, "w", newline="") as fh:
+        w = csv.DictWriter(fh, list(rows[0]))
         w.writeheader()
-        w.writerows(static)
-    run_transects(out, reps, FINE_LINES, FINE_PLANS, FINE_DEFENSES, FINE_SEED, workers, score)
+        w.writerows(kept)
+        w.writerows(rows)
 
 
 # ------------------------------------------------------------------ analysis
