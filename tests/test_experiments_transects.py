@@ -313,3 +313,25 @@ def test_a_fine_cell_is_named_plan_slash_defense_and_its_static_rows_join_the_ot
     with open(tmp_path / "static.csv", newline="") as fh:
         cells = [(r["plan"], r["defense"]) for r in csv.DictReader(fh)]
     assert cells == [("fk1", "time")] * 2 + [("fk4", "angle")] * 2
+
+
+def test_cells_that_do_not_fill_a_grid_are_plotted_one_panel_each(tmp_path):
+    import csv
+
+    import matplotlib.image
+
+    from fkmujoco.experiments.transects import TRANSECT_FIELDS, plot_transects
+
+    with open(tmp_path / "kicks.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, TRANSECT_FIELDS)
+        w.writeheader()
+        for d, p in (("time", "fk1"), ("angle", "fk4")):  # the diagonal of a 2 x 2 grid
+            for rep in range(3):
+                for x in (1.0, 1.25):
+                    row = dict.fromkeys(TRANSECT_FIELDS, "1")
+                    row.update(defense=d, plan=p, line="y=1.0", x=x, y=1.0, rep=rep, reward=rep % 2,
+                               outcome="goal", phase="none", receiver=3)  # fmt: skip
+                    w.writerow(row)
+    (path,) = plot_transects(read_transect_kicks(tmp_path / "kicks.csv"), (), tmp_path)
+    h, w_px = matplotlib.image.imread(path).shape[:2]
+    assert (h, w_px) == (660, 900)  # two panels in one column, not a 2 x 2 grid (1100 wide)

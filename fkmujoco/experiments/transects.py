@@ -754,8 +754,9 @@ def plot_transects(
     rows: Sequence[dict], static: Sequence[dict], out_dir: str | Path, suffix: str = ""
 ) -> list[Path]:
     """One PNG per line, ``transect_<line><suffix>.png``: goal rate (95 % bars) along it, a
-    panel per defense and plan, the static switches of the defense's decisions as
-    vertical lines (blockers bold, marks thin) and the modal receiver of the simulated
+    panel per defense and plan (a grid of defenses by plans when the line has every pair,
+    else one column of the pairs it has), the static switches of the defense's decisions
+    as vertical lines (blockers bold, marks thin) and the modal receiver of the simulated
     kicks as the marker's number."""
     import matplotlib
 
@@ -768,41 +769,44 @@ def plot_transects(
     plans = sorted({k.split("/")[1] for k in summary})
     paths = []
     for line in lines:
+        pairs = [(d, p) for d in defenses for p in plans if f"{d}/{p}/{line}" in summary]
+        if len(pairs) == len(defenses) * len(plans):
+            shape = (len(defenses), len(plans))
+            where = {(d, p): (i, j) for i, d in enumerate(defenses) for j, p in enumerate(plans)}
+        else:
+            shape = (len(pairs), 1)
+            where = {dp: (i, 0) for i, dp in enumerate(pairs)}
         fig, axes = plt.subplots(
-            len(defenses), len(plans),
-            figsize=(max(9.0, 5.5 * len(plans)), 1.0 + 2.8 * len(defenses)),
+            *shape, figsize=(max(9.0, 5.5 * shape[1]), 1.0 + 2.8 * shape[0]),
             sharex=True, sharey=True, squeeze=False,
         )  # fmt: skip
-        for i, d in enumerate(defenses):
-            for j, p in enumerate(plans):
-                ax = axes[i, j]
-                s = summary.get(f"{d}/{p}/{line}")
-                if s is None:
-                    continue
-                xs = [pt["at"] for pt in s["points"]]
-                ys = [pt["goal_rate"] for pt in s["points"]]
-                es = [pt["ci95"] for pt in s["points"]]
-                ax.errorbar(xs, ys, yerr=es, fmt="o-", ms=4, capsize=2, lw=1)
-                for pt in s["points"]:
-                    ax.annotate(
-                        str(pt["modal"]["receiver"]["value"]), (pt["at"], pt["goal_rate"]),
-                        textcoords="offset points", xytext=(0, 6), fontsize=6, ha="center",
-                    )  # fmt: skip
-                for sw in s["static_switches"]:
-                    if sw["decision"] == "blockers_setup":
-                        ax.axvline(sw["at"] - 0.025, color="C3", lw=2, alpha=0.7)
-                    elif sw["decision"] == "marks_setup":
-                        ax.axvline(sw["at"] - 0.025, color="C2", lw=0.8, alpha=0.6)
-                    elif sw["decision"] == "marks_targets":
-                        ax.axvline(sw["at"] - 0.025, color="C1", lw=0.8, ls=":", alpha=0.8)
-                    elif sw["decision"] == "receiver_targets":
-                        ax.axvline(sw["at"] - 0.025, color="C7", lw=0.8, ls="--", alpha=0.8)
-                n = min(pt["n"] for pt in s["points"])
-                ax.set_title(f"{d}, {p} (n >= {n} a point)", fontsize=9)
-                ax.set_ylim(-0.05, 1.05)
-                ax.grid(alpha=0.3)
+        for (d, p), (i, j) in where.items():
+            ax = axes[i, j]
+            s = summary[f"{d}/{p}/{line}"]
+            xs = [pt["at"] for pt in s["points"]]
+            ys = [pt["goal_rate"] for pt in s["points"]]
+            es = [pt["ci95"] for pt in s["points"]]
+            ax.errorbar(xs, ys, yerr=es, fmt="o-", ms=4, capsize=2, lw=1)
+            for pt in s["points"]:
+                ax.annotate(
+                    str(pt["modal"]["receiver"]["value"]), (pt["at"], pt["goal_rate"]),
+                    textcoords="offset points", xytext=(0, 6), fontsize=6, ha="center",
+                )  # fmt: skip
+            for sw in s["static_switches"]:
+                if sw["decision"] == "blockers_setup":
+                    ax.axvline(sw["at"] - 0.025, color="C3", lw=2, alpha=0.7)
+                elif sw["decision"] == "marks_setup":
+                    ax.axvline(sw["at"] - 0.025, color="C2", lw=0.8, alpha=0.6)
+                elif sw["decision"] == "marks_targets":
+                    ax.axvline(sw["at"] - 0.025, color="C1", lw=0.8, ls=":", alpha=0.8)
+                elif sw["decision"] == "receiver_targets":
+                    ax.axvline(sw["at"] - 0.025, color="C7", lw=0.8, ls="--", alpha=0.8)
+            n = min(pt["n"] for pt in s["points"])
+            ax.set_title(f"{d}, {p} (n >= {n} a point)", fontsize=9)
+            ax.set_ylim(-0.05, 1.05)
+            ax.grid(alpha=0.3)
             axes[i, 0].set_ylabel("goal rate")
-        for j in range(len(plans)):
+        for j in range(shape[1]):
             axes[-1, j].set_xlabel(f"{_axis(line)} (m) along {line}")
         fig.suptitle(
             f"Transect {line}: same seeds at every point; red = second blocker switches,\n"
