@@ -335,3 +335,29 @@ def test_cells_that_do_not_fill_a_grid_are_plotted_one_panel_each(tmp_path):
     (path,) = plot_transects(read_transect_kicks(tmp_path / "kicks.csv"), (), tmp_path)
     h, w_px = matplotlib.image.imread(path).shape[:2]
     assert (h, w_px) == (660, 900)  # two panels in one column, not a 2 x 2 grid (1100 wide)
+
+
+def test_a_cells_summary_does_not_change_when_another_cell_joins():
+    from fkmujoco.experiments.transects import cell_summaries
+
+    def cell(defense, plan, goal_at):
+        rows = []
+        for rep in range(40):
+            for x in (1.0, 1.25):
+                rows.append({"defense": defense, "plan": plan, "line": "y=1.0", "x": x,
+                             "y": 1.0, "rep": rep, "reward": int(x > goal_at),
+                             "pass_score": 0.3 + 0.01 * (rep % 7), "phase": "none",
+                             "receiver": 3, "blockers_kick": 1, "marks_kick": "1;2",
+                             "roles_match": "1", "pass_lane": 0.2, "pass_slack": 0.1,
+                             "pass_open_angle": 0.3, "pass_shot_distance": 2.0,
+                             "pass_runner_up": 0.25})  # fmt: skip
+        return rows
+
+    static = [{"line": "y=1.0", "x": x, "y": 1.0, "defense": "time", "plan": "fk1",
+               "blockers_setup": b} for x, b in ((1.0, "1"), (1.25, "2"))]  # fmt: skip
+    alone = cell_summaries(cell("time", "fk1", 1.1), static)
+    both = cell_summaries(cell("time", "fk1", 1.1) + cell("angle", "fk4", 2.0), static)
+    assert both["time/fk1"] == alone["time/fk1"] and set(both) == {"time/fk1", "angle/fk4"}
+    # the blocker step is measured on its own cell: two blockers score, one does not
+    assert alone["time/fk1"]["blocker_boundary"]["pooled"]["two_minus_one_blocker"] == 1.0
+    assert both["angle/fk4"]["blocker_boundary"] == {}

@@ -57,6 +57,7 @@ class LocalBackend:
     def __init__(self, workers: int, context: str | None = None) -> None:
         self._pool: ProcessPoolExecutor | None = None
         self._key: tuple | None = None
+        self._idle = True  # no task of a run is pending
         if isinstance(workers, bool) or not isinstance(workers, int):
             raise UserError(f"--workers {workers!r} is not a whole number")
         if not 1 <= workers <= MAX_WORKERS:
@@ -74,6 +75,7 @@ class LocalBackend:
         if not tasks:
             return
         pool = self._pool_for(init, init_args)
+        self._idle = False
         pending: set[Future] = set()
         it = iter(tasks)
         limit = IN_FLIGHT_PER_WORKER * self.workers
@@ -92,7 +94,7 @@ class LocalBackend:
                 for fut in finished:
                     yield fut.result()
                 refill()
-            finished_all = True
+            finished_all = self._idle = True
         finally:  # on Ctrl-C, an error or an early close: drop what is queued, do not wait
             if not finished_all:
                 for fut in pending:
@@ -120,7 +122,10 @@ class LocalBackend:
     def close(self) -> None:
         """Stop the workers (they are kept between calls of ``run`` otherwise)."""
         if self._pool is not None:
-            self._pool.shutdown(wait=False, cancel_futures=True)
+            # an idle pool is waited for (cheap): Python 3.11's exit hook would otherwise
+            # race its closing wakeup pipe and print an ignored OSError's traceback; a
+            # busy one (Ctrl-C, an error) is not, so that an interrupt stops at once
+            self._pool.shutdown(wait=self._idle, cancel_futures=True)
             self._pool = self._key = None
 
     def __del__(self) -> None:

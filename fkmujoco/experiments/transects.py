@@ -451,6 +451,7 @@ def run_transects(
     pending: set = set()
     it = iter(tasks)
     finished_n = 0
+    finished_all = False
     try:
         for task in it:
             pending.add(pool.submit(play_transect_kick, task))
@@ -468,9 +469,13 @@ def run_transects(
                 pending.add(pool.submit(play_transect_kick, task))
                 if len(pending) >= 2 * workers:
                     break
+        finished_all = True
     finally:
         fh.close()
-        pool.shutdown(wait=False, cancel_futures=True)
+        # wait for the idle workers after a full run: Python 3.11's exit hook would
+        # otherwise race the pool's closing wakeup pipe (an ignored OSError's
+        # traceback at exit); an interrupted run does not wait for running kicks
+        pool.shutdown(wait=finished_all, cancel_futures=True)
     return table
 
 
@@ -1023,6 +1028,7 @@ def report_transects(
     summary["receiver_split"] = receiver_split(rows)
     summary["pass_calibration"] = pass_calibration(rows)
     summary["pass_score"] = score
+    summary["cells"] = cell_summaries(rows, static)
     Path(fig_dir).mkdir(parents=True, exist_ok=True)
     if against is not None:
         base = read_transect_kicks(Path(against) / "kicks.csv")
@@ -1037,6 +1043,25 @@ def report_transects(
     (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
     plot_transects(rows, static, fig_dir, "" if score == HEURISTIC else f"-{score}")
     return out / "summary.json"
+
+
+def cell_summaries(rows: Sequence[dict], static: Sequence[dict]) -> dict:
+    """The pooled measures (:func:`blocker_boundary`, :func:`discordance`,
+    :func:`pass_calibration`) of each (defense, plan) cell alone, keyed ``defense/plan``:
+    pooling helps the coarse transects' few kicks a point, but a fine transect's cells
+    are each large enough to answer by itself, and a cell's answer should not change
+    when another cell joins the table."""
+    out = {}
+    for d, p in sorted({(r["defense"], r["plan"]) for r in rows}):
+        mine = [r for r in rows if r["defense"] == d and r["plan"] == p]
+        st = [s for s in static if s["defense"] == d and s["plan"] == p]
+        out[f"{d}/{p}"] = {
+            "kicks": len(mine),
+            "blocker_boundary": blocker_boundary(mine, st),
+            "discordance": discordance(mine),
+            "pass_calibration": pass_calibration(mine),
+        }
+    return out
 
 
 CALIBRATION_BINS = 5
