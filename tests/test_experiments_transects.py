@@ -361,3 +361,20 @@ def test_a_cells_summary_does_not_change_when_another_cell_joins():
     # the blocker step is measured on its own cell: two blockers score, one does not
     assert alone["time/fk1"]["blocker_boundary"]["pooled"]["two_minus_one_blocker"] == 1.0
     assert both["angle/fk4"]["blocker_boundary"] == {}
+
+
+def test_the_fine_second_axis_crosses_the_blocker_switch_and_meets_the_first_line():
+    from fkmujoco.experiments.transects import FINE_LINES, FINE_SECOND_AXIS, fine_line, main
+
+    assert fine_line("x=2.0-fine") is FINE_SECOND_AXIS
+    with pytest.raises(UserError, match="'x=9-fine' is not one of y=1.0-fine, x=2.0-fine"):
+        fine_line("x=9-fine")
+    with pytest.raises(SystemExit, match="usage"):
+        main(["out", "1", "--line", "x=2.0-fine"])  # a line of the fine transect needs --fine
+    pts = FINE_SECOND_AXIS.points()
+    assert len(pts) == 9 and np.allclose(np.diff(pts[:, 1]), 0.25)
+    # the two lines share the point (2.0, 1.0), where the same seeds replay the same kicks
+    assert any(np.allclose(p, (2.0, 1.0)) for p in FINE_LINES[0].points())
+    assert any(np.allclose(p, (2.0, 1.0)) for p in pts)
+    rows = static_lines((FINE_SECOND_AXIS,), ("fk1",), ("time",), 0.25)
+    assert {int(r["blockers_setup"]) for r in rows} == {1, 2}

@@ -89,6 +89,13 @@ receiver switches of the coarse run (``static.csv``), at 0.25 m, the issue's
 coarsest step (10 legal points; x = 3.0 is too near the defense area): the budget of
 one session after the variants' maps (about 45 core-minutes) affords one line, one
 plan and one defense at this precision."""
+FINE_SECOND_AXIS = Line("x=2.0-fine", "y", 2.0, 0.5, 2.5, 0.25)
+"""The fine transect's second axis (``--line x=2.0-fine``), chosen 2026-12-17 before any of
+its kicks: along y at x = 2.0, the coarse transects' other line, through the second
+blocker's switch (two blockers up to y = 1.0, one from y = 1.25 on the audited game,
+settled statically) and a switch of the kicker's receiver for both plans against every
+defense, at the same 0.25 m step (9 legal points). It crosses the first line at
+(2.0, 1.0), where the same seeds replay the same kicks."""
 FINE_PLANS = ("fk1",)
 """The best plan at the most spots of the committed map against Time (runs/paper)."""
 FINE_DEFENSES = ("time",)
@@ -530,22 +537,24 @@ def _main(args: list[str]) -> None:
         return
     usage = (
         "usage: python -m fkmujoco.experiments.transects OUT REPS [WORKERS] [--fine"
-        " [--cell PLAN/DEFENSE]] [--pass-score NAME]"
+        " [--cell PLAN/DEFENSE] [--line NAME]] [--pass-score NAME]"
     )
     fine = "--fine" in args
     args = [a for a in args if a != "--fine"]
-    score, cell = HEURISTIC, None
-    for opt in ("--pass-score", "--cell"):
+    score, cell, lines = HEURISTIC, None, None
+    for opt in ("--pass-score", "--cell", "--line"):
         if opt in args:
             i = args.index(opt)
             if i + 1 >= len(args):
                 raise SystemExit(usage)
             if opt == "--pass-score":
                 score = pass_score_name(args[i + 1])
-            else:
+            elif opt == "--cell":
                 cell = fine_cell(args[i + 1])
+            else:
+                lines = (fine_line(args[i + 1]),)
             del args[i : i + 2]
-    if len(args) not in (2, 3) or (cell is not None and not fine):
+    if len(args) not in (2, 3) or ((cell is not None or lines is not None) and not fine):
         raise SystemExit(usage)
     try:
         reps, workers = int(args[1]), int(args[2]) if len(args) == 3 else 1
@@ -555,11 +564,21 @@ def _main(args: list[str]) -> None:
         run_transects(args[0], reps, workers=workers, pass_score=score)
         return
     plans, defenses = ((cell[0],), (cell[1],)) if cell else (FINE_PLANS, FINE_DEFENSES)
+    lines = lines or FINE_LINES
     out = Path(args[0])
     out.mkdir(parents=True, exist_ok=True)
     _check_kicker(out, score)
-    write_static(out / "static.csv", static_lines(FINE_LINES, plans, defenses, 0.05, score))
-    run_transects(out, reps, FINE_LINES, plans, defenses, FINE_SEED, workers, score)
+    write_static(out / "static.csv", static_lines(lines, plans, defenses, 0.05, score))
+    run_transects(out, reps, lines, plans, defenses, FINE_SEED, workers, score)
+
+
+def fine_line(name: str) -> Line:
+    """The fine transect's line called ``name`` (FINE_LINES and FINE_SECOND_AXIS), or a
+    UserError naming it and the choices."""
+    known = {line.name: line for line in (*FINE_LINES, FINE_SECOND_AXIS)}
+    if name not in known:
+        raise UserError(f"fine transect line {name!r} is not one of {', '.join(known)}")
+    return known[name]
 
 
 def fine_cell(text: str) -> tuple[str, str]:
