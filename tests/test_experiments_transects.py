@@ -378,3 +378,24 @@ def test_the_fine_second_axis_crosses_the_blocker_switch_and_meets_the_first_lin
     assert any(np.allclose(p, (2.0, 1.0)) for p in pts)
     rows = static_lines((FINE_SECOND_AXIS,), ("fk1",), ("time",), 0.25)
     assert {int(r["blockers_setup"]) for r in rows} == {1, 2}
+
+
+def test_a_step_made_by_a_switch_sits_in_the_pairs_where_the_decision_changed():
+    from fkmujoco.experiments.transects import summarize_transects
+
+    rows = []
+    for rep in range(40):
+        switched = rep % 2 == 0  # half the seeds switch receiver over the step, and score
+        for x in (1.0, 1.25):
+            rec = 2 if (x > 1.1 and switched) else 3
+            rows.append({"defense": "time", "plan": "fk1", "line": "y=1.0", "x": x, "y": 1.0,
+                         "rep": rep, "reward": int(rec == 2), "receiver": rec,
+                         "blockers_setup": 1, "marks_setup": "1", "blockers_kick": 1,
+                         "marks_kick": "1", "phase": "none"})  # fmt: skip
+    [step] = summarize_transects(rows)["series"]["time/fk1/y=1.0"]["steps"]
+    assert step["paired_diff"] == 0.5
+    by = step["by_change"]["receiver"]
+    assert by["changed"] == {"mean_diff": 1.0, "ci95": 0.0, "n": 20}
+    assert by["same"]["mean_diff"] == 0.0 and by["same"]["n"] == 20
+    assert step["by_change"]["marks_kick"]["changed"]["n"] == 0  # no pair changed its marks
+    assert step["by_change"]["marks_kick"]["same"]["mean_diff"] == 0.5

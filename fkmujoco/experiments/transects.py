@@ -651,10 +651,30 @@ def _mean_ci(v: Sequence[float]) -> tuple[float, float]:
     return float(a.mean()), float(Z95 * a.std(ddof=1) / math.sqrt(len(a)))
 
 
+def _step_by_change(
+    at_a: dict, at_b: dict, common: Sequence, diff: Sequence[float]
+) -> dict[str, dict[str, dict]]:
+    """The paired step split by whether decision ``k`` changed in the pair: the mean
+    difference (95 % half-width, pairs) of the pairs where it changed and of those where it
+    stayed. A step made by a switching rule sits in the changed pairs (the same-decision
+    pairs near 0); one made by the play's geometry shows in both alike."""
+    out: dict = {}
+    for k in DECISIONS:
+        flags = [str(at_a[c][k]) != str(at_b[c][k]) for c in common]
+        out[k] = {}
+        for label, want in (("changed", True), ("same", False)):
+            v = [d for d, f in zip(diff, flags, strict=True) if f == want]
+            m, h = _mean_ci(v)
+            out[k][label] = {"mean_diff": round(m, 4) if v else None,
+                             "ci95": round(h, 4) if len(v) > 1 else None, "n": len(v)}  # fmt: skip
+    return out
+
+
 def summarize_transects(rows: Sequence[dict], static: Sequence[dict] = ()) -> dict:
     """Per (defense, plan, line): the goal rate at each point with its 95 % half-width, the
     modal decisions, and for each pair of neighbouring points the paired reward
-    difference (same seeds) and the share of paired kicks whose decisions differ, with
+    difference (same seeds), the share of paired kicks whose decisions differ, and the
+    step split by whether each decision changed (:func:`_step_by_change`), with
     the rule that makes each decision. Also the static decision switches along the line,
     and the failed phase per defense."""
     out: dict = {"series": {}, "phases": {}, "half_widths": []}
@@ -689,7 +709,8 @@ def summarize_transects(rows: Sequence[dict], static: Sequence[dict] = ()) -> di
             }
             steps.append(
                 {"from": a, "to": b, "n": len(common), "paired_diff": round(m, 4),
-                 "ci95": round(h, 4), "decision_changed": changed}
+                 "ci95": round(h, 4), "decision_changed": changed,
+                 "by_change": _step_by_change(by_pos[a], by_pos[b], common, diff)}
             )  # fmt: skip
         sw = []
         st = [s for s in static if s["defense"] == d and s["plan"] == p and s["line"] == line]
