@@ -246,12 +246,24 @@ def test_kicker_commits_when_two_passes_score_alike(sim, plan, defense, seed):
 def test_attack_gives_up_when_the_defense_has_won_the_ball(sim):
     """A defender held the ball 0.5 s uncontested, then our shooter stole it back and
     scored (before the attack gave up, stopping early lost that goal): now the attack
-    stops in the full run too, so the early and the full reward agree (seed 82 since the
-    defenses of 2026-12-16; it was 65)."""
-    early = run_episode("fk2", "angle", (1.5, 1.0), 82, sim=sim)
-    full = run_episode("fk2", "angle", (1.5, 1.0), 82, sim=sim, early_stop=False)
-    assert any(e.kind == "attack_over" for e in early.events)
-    assert early.info["reward"] == full.info["reward_full"] == 0
+    stops in the full run too, so the early and the full reward agree.
+
+    Which seeds give up depends on the CPU (a last-digit difference in MuJoCo's SIMD
+    kernels grows into another episode; seed 82 of fk2 did on the Xeon, not on an EPYC),
+    so the test takes the first seeds that do at a spot where about a third of the kicks
+    give up (fk1 against Angle at (1.5, 1.0): 9 of seeds 0-24 on the EPYC); 30 seeds
+    without one would be a change of the game, not of the machine."""
+    found = []
+    for seed in range(30):
+        early = run_episode("fk1", "angle", (1.5, 1.0), seed, sim=sim)
+        if any(e.kind == "attack_over" for e in early.events):
+            full = run_episode("fk1", "angle", (1.5, 1.0), seed, sim=sim, early_stop=False)
+            assert early.info["reward"] == full.info["reward_full"], seed
+            assert any(e.kind == "attack_over" for e in full.events), seed
+            found.append(seed)
+            if len(found) == 2:
+                break
+    assert found, "no kick of fk1 against Angle at (1.5, 1.0) gave up in seeds 0-29"
 
 
 def test_frame_start_writes_the_defense_rows_into_a_cleared_plan():
