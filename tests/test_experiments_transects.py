@@ -399,3 +399,17 @@ def test_a_step_made_by_a_switch_sits_in_the_pairs_where_the_decision_changed():
     assert by["same"]["mean_diff"] == 0.0 and by["same"]["n"] == 20
     assert step["by_change"]["marks_kick"]["changed"]["n"] == 0  # no pair changed its marks
     assert step["by_change"]["marks_kick"]["same"]["mean_diff"] == 0.5
+
+
+def test_a_point_two_lines_share_is_checked_for_the_same_episode():
+    from fkmujoco.experiments.transects import IDENTITY_FIELDS, shared_point_identity
+
+    def kick(line, rep, reward):
+        r = dict.fromkeys(IDENTITY_FIELDS, "0")
+        r.update(defense="time", plan="fk1", line=line, x="2.0", y="1.0", rep=rep, reward=reward)
+        return r
+
+    rows = [kick("y=1.0", 0, 1), kick("x=2.0", 0, 1), kick("y=1.0", 1, 1), kick("x=2.0", 1, 0)]
+    rows.append(kick("y=1.0", 2, 1))  # played on one line only: not compared
+    rows.append({**kick("y=1.0", 0, 1), "x": "1.5"})  # another point of one line
+    assert shared_point_identity(rows) == {"time/fk1/(2, 1)": {"repetitions": 2, "identical": 1}}

@@ -732,6 +732,41 @@ def summarize_transects(rows: Sequence[dict], static: Sequence[dict] = ()) -> di
     return out
 
 
+IDENTITY_FIELDS = (
+    "seed",
+    "reward",
+    "outcome",
+    "phase",
+    "receiver",
+    "kick_time",
+    "pass_x",
+    "pass_y",
+)
+"""What two kicks of the same point and seed must share to count as the same episode."""
+
+
+def shared_point_identity(rows: Sequence[dict]) -> dict:
+    """Where two lines meet, the same (defense, plan, point, repetition) is played once per
+    line with the same seed: per (defense, plan, point) the repetitions played on more
+    than one line and how many of them came out the same episode (``IDENTITY_FIELDS``).
+    On one machine every one must; across CPUs the chaotic kick may not
+    (docs/reproduction.md)."""
+    by: dict[tuple, dict[str, list[dict]]] = {}
+    for r in rows:
+        pt = (r["defense"], r["plan"], round(float(r["x"]), 6), round(float(r["y"]), 6))
+        by.setdefault(pt, {}).setdefault(str(r["rep"]), []).append(r)
+    out = {}
+    for (d, p, x, y), reps in sorted(by.items()):
+        multi = [v for v in reps.values() if len({str(r["line"]) for r in v}) > 1]
+        if not multi:
+            continue
+        same = sum(
+            all(str(r[f]) == str(v[0][f]) for r in v for f in IDENTITY_FIELDS) for v in multi
+        )
+        out[f"{d}/{p}/({x:g}, {y:g})"] = {"repetitions": len(multi), "identical": same}
+    return out
+
+
 def discordance(rows: Sequence[dict]) -> dict:
     """How often two kicks with the same seed at neighbouring points end differently
     (one scores, the other not), split by what changed between them: nothing of the
@@ -1069,6 +1104,7 @@ def report_transects(
     summary["pass_calibration"] = pass_calibration(rows)
     summary["pass_score"] = score
     summary["cells"] = cell_summaries(rows, static)
+    summary["shared_points"] = shared_point_identity(rows)
     Path(fig_dir).mkdir(parents=True, exist_ok=True)
     if against is not None:
         base = read_transect_kicks(Path(against) / "kicks.csv")
