@@ -31,7 +31,6 @@ import os
 import signal
 import sys
 from collections.abc import Sequence
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -452,37 +451,21 @@ def run_transects(
         t for t in transect_tasks(lines, plans, defenses, reps, seed)
         if _key(dict(zip(keys, t[:6], strict=True))) not in have
     ]  # fmt: skip
-    fh = open(table, "a", newline="")
-    writer = csv.DictWriter(fh, TRANSECT_FIELDS)
-    pool = ProcessPoolExecutor(workers, initializer=_init_worker, initargs=(pass_score,))
-    pending: set = set()
-    it = iter(tasks)
-    finished_n = 0
-    finished_all = False
-    try:
-        for task in it:
-            pending.add(pool.submit(play_transect_kick, task))
-            if len(pending) >= 2 * workers:
-                break
-        while pending:
-            finished, pending = wait(pending, return_when=FIRST_COMPLETED)
-            for fut in finished:
-                writer.writerow(fut.result())
-                finished_n += 1
-            fh.flush()
-            if finished_n % 50 < len(finished):
-                print(f"transects: {len(have) + finished_n} kicks", file=sys.stderr, flush=True)
-            for task in it:
-                pending.add(pool.submit(play_transect_kick, task))
-                if len(pending) >= 2 * workers:
-                    break
-        finished_all = True
-    finally:
-        fh.close()
-        # wait for the idle workers after a full run: Python 3.11's exit hook would
-        # otherwise race the pool's closing wakeup pipe (an ignored OSError's
-        # traceback at exit); an interrupted run does not wait for running kicks
-        pool.shutdown(wait=finished_all, cancel_futures=True)
+    from fkmujoco.experiments.runner import LocalBackend
+
+    backend = LocalBackend(workers)
+    with open(table, "a", newline="") as fh:
+        writer = csv.DictWriter(fh, TRANSECT_FIELDS)
+        try:
+            for n, row in enumerate(
+                backend.run(_init_worker, (pass_score,), play_transect_kick, tasks), 1
+            ):
+                writer.writerow(row)
+                fh.flush()
+                if n % 50 == 0:
+                    print(f"transects: {len(have) + n} kicks", file=sys.stderr, flush=True)
+        finally:
+            backend.close()
     return table
 
 
