@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import statistics
 import time
+
+import numpy as np
 
 from fkmujoco.errors import UserError
 
@@ -39,12 +42,17 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def bench_episodes(n: int) -> tuple[dict, object]:
+    """Episode speed, and each episode paired with its own physics: the same episode's
+    actuator controls replayed with bare ``mj_step`` right after it (issue 30's "episode
+    speed / raw physics speed", read per episode so that the host's drift cancels)."""
     from fkmujoco.game.episode import run_episode
+    from fkmujoco.physics.bench import record_controls, replay_raw
     from fkmujoco.physics.simulator import Simulator
 
     sim = Simulator()
     run_episode(*EPISODE_CASES[0], seed=0, sim=sim)  # warm up
-    walls, ratios, sims = [], [], []
+    walls, ratios, sims, shares = [], [], [], []
+    identical = True
     trace = None
     for k in range(n):
         plan, defense, ball = EPISODE_CASES[k % len(EPISODE_CASES)]
@@ -55,6 +63,11 @@ def bench_episodes(n: int) -> tuple[dict, object]:
         walls.append(wall)
         sims.append(res.info["sim_seconds"])
         ratios.append(res.info["sim_seconds"] / wall)
+        again = functools.partial(run_episode, plan, defense, ball, seed=k, sim=sim)
+        _, start, ctrls = record_controls(sim, again)
+        end = sim.data.qpos.copy()
+        shares.append(replay_raw(sim, start, ctrls) / wall)
+        identical = identical and bool(np.array_equal(sim.data.qpos, end))
     return (
         {
             "episodes": n,
@@ -62,6 +75,9 @@ def bench_episodes(n: int) -> tuple[dict, object]:
             "median_sim_seconds": statistics.median(sims),
             "median_sim_over_wall_one_core": statistics.median(ratios),
             "target_sim_over_wall": ">= 40",
+            "median_over_raw_replay": statistics.median(shares),
+            "raw_replay_identical": identical,
+            "target_over_raw_physics": ">= 0.85",
         },
         trace,
     )
@@ -99,11 +115,23 @@ def run(args: argparse.Namespace) -> int:
     if "episode" in parts or "recording" in parts:
         out["episode"], trace = bench_episodes(args.episodes)
         e = out["episode"]
+        if "physics" in out:  # issue 30's ratio: episodes over the scene's raw physics
+            e["over_raw_physics"] = (
+                e["median_sim_over_wall_one_core"] / out["physics"]["raw_physics_rtf_one_core"]
+            )
         if not args.json:
             print(
                 f"free-kick episode:            median {e['median_wall_seconds']:.2f} s wall for "
                 f"{e['median_sim_seconds']:.1f} s sim, {e['median_sim_over_wall_one_core']:.1f}x "
                 f"real time on one core (target >= 40x; {e['episodes']} episodes)"
+            )
+            scene = (
+                f", {e['over_raw_physics']:.2f} of raw physics above" if "physics" in out else ""
+            )
+            print(
+                f"episode / raw physics:        {e['median_over_raw_replay']:.2f} of the same "
+                f"episodes' physics replayed after each{scene} (target >= 0.85)"
+                + ("" if e["raw_replay_identical"] else "; WARNING: a replay diverged")
             )
     if "episode" in parts:
         out["control"] = bench_control()

@@ -11,7 +11,9 @@ from __future__ import annotations
 import os
 import statistics
 import time
+from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
+from typing import TypeVar
 
 import mujoco
 import numpy as np
@@ -19,6 +21,8 @@ import numpy as np
 from fkmujoco.constants import CONTROL_DT, N_ROBOTS, PHYSICS_SUBSTEPS
 from fkmujoco.physics.simulator import Simulator
 from fkmujoco.state import Commands
+
+T = TypeVar("T")
 
 WAYPOINT_SPEED = 2.0
 """m/s: robots cruise between waypoints at a typical game speed."""
@@ -93,6 +97,56 @@ def run_raw(start: np.ndarray, ctrls: np.ndarray) -> float:
         d.ctrl[:] = c
         mujoco.mj_step(m, d, n)
     return (time.perf_counter() - t0) / (len(ctrls) * CONTROL_DT)
+
+
+def record_controls(sim: Simulator, play: Callable[[], T]) -> tuple[T, np.ndarray, np.ndarray]:
+    """Run ``play`` (which starts with ``sim.reset``) and record, through MuJoCo's control
+    callback, the state after the reset and the actuator controls of every physics step.
+
+    Returns (what ``play`` returned, the start state (``mjSTATE_INTEGRATION``), controls
+    (steps, nu)). The callback runs once per ``mj_forward``: first in the reset, then in
+    every step, whether the simulator steps from Python or from compiled code."""
+    m = sim.model
+    kind = mujoco.mjtState.mjSTATE_INTEGRATION
+    start = np.empty(mujoco.mj_stateSize(m, kind))
+    ctrls: list[np.ndarray] = []
+
+    def grab(m_: mujoco.MjModel, d_: mujoco.MjData) -> None:
+        if not ctrls:
+            mujoco.mj_getState(m_, d_, start, kind)
+        ctrls.append(d_.ctrl.copy())
+
+    before = mujoco.get_mjcb_control()
+    mujoco.set_mjcb_control(grab)
+    try:
+        out = play()
+    finally:
+        mujoco.set_mjcb_control(before)
+    return out, start, np.array(ctrls[1:])  # the first is the reset's mj_forward
+
+
+def replay_raw(sim: Simulator, start: np.ndarray, ctrls: np.ndarray) -> float:
+    """Wall seconds of bare ``mj_step`` replaying :func:`record_controls`' steps from its
+    start state: a frame whose substeps share one control is one ``mj_step`` call, as in
+    :func:`run_raw`, and a frame whose control changes within it (a kick pulse) is stepped
+    one by one. Sensors stay on throughout, as in :func:`run_raw`."""
+    m, d, n = sim.model, sim.data, sim.substeps
+    if len(ctrls) % n:
+        raise ValueError(f"{len(ctrls)} recorded steps are not whole frames of {n}")
+    frames = ctrls.reshape(-1, n, m.nu)
+    same = (frames == frames[:, :1]).all(axis=(1, 2))
+    mujoco.mj_setState(m, d, start, mujoco.mjtState.mjSTATE_INTEGRATION)
+    step, ctrl = mujoco.mj_step, d.ctrl
+    t0 = time.perf_counter()
+    for f, one in zip(frames, same, strict=True):
+        if one:
+            ctrl[:] = f[0]
+            step(m, d, n)
+        else:
+            for c in f:
+                ctrl[:] = c
+                step(m, d)
+    return time.perf_counter() - t0
 
 
 def _worker(args: tuple[float, int]) -> float:
