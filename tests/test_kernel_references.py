@@ -72,10 +72,12 @@ REFERENCE_TESTS: dict[tuple[str, str], tuple[str, ...]] = {
     ),
     ("test_physics_simulator.py", "test_compiled_firmware_matches_its_numpy_statement"): (
         "physics.firmware._frame",
+        "physics.firmware.frame_packed",
     ),
     ("test_kernel_references.py", "test_frame_start"): ("physics.simulator._frame_start",),
     ("test_physics_simulator.py", "test_compiled_substeps_match_python_stepping"): (
         "physics.simulator._substeps",
+        "physics.simulator._frame",
     ),
     ("test_skills_shot_interval.py", "test_random_scenes_agree_bit_for_bit"): (
         "skills.ball_handling._shot_interval",

@@ -2,6 +2,7 @@
 
 import math
 
+import mujoco
 import numpy as np
 import pytest
 
@@ -296,3 +297,24 @@ def test_simulated_model_drops_only_what_nothing_reads():
             path.append(np.r_[d.qpos, d.qvel])
         paths.append(np.array(path))
     assert np.array_equal(paths[0], paths[1])
+
+
+def test_option_flags_view_is_the_models_disableflags(sim):
+    """The compiled frame switches the sensors off through a view of the model's
+    ``opt.disableflags``: the view reads what the bindings write and the other way
+    round, finding it leaves the model as it was, and the compiled path is in use."""
+    from fkmujoco.physics.simulator import _MJ_STEP, _option_flags_view
+
+    opt = sim.model.opt
+    before = opt.disableflags
+    view = _option_flags_view(sim.model)
+    assert view is not None and view.shape == (1,) and int(view[0]) == before
+    assert opt.disableflags == before
+    try:
+        opt.disableflags = before | int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
+        assert int(view[0]) == opt.disableflags
+        view[0] = before | int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
+        assert opt.disableflags == before | int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
+    finally:
+        opt.disableflags = before
+    assert sim._frame_fn == _MJ_STEP != 0

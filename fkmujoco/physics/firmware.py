@@ -77,9 +77,20 @@ class WheelFirmware:
             np.stack([self._jt, self._alloc, self._pinv])
         )  # (3, 3, 4): J^T, allocation, pseudo-inverse
         self._lead_c = np.ascontiguousarray(self._lead)
+        # the same constants in one array, for a caller that runs the law from its own
+        # compiled frame (:func:`frame_packed`): one argument to hand over, not four
+        self._packed = np.concatenate(
+            [self._mats.ravel(), self._lead_c.ravel(), self._mass, self._params]
+        )
 
     def reset(self) -> None:
         self._integral[:] = 0.0
+
+    def kernel_arrays(self) -> tuple[np.ndarray, np.ndarray]:
+        """(integral state, packed constants): :func:`frame_packed`'s last two arguments,
+        for a caller that runs this law inside its own compiled frame (the state is
+        updated in place, the same array :meth:`apply` updates)."""
+        return self._integral, self._packed
 
     def apply(
         self,
@@ -90,10 +101,7 @@ class WheelFirmware:
     ) -> None:
         """:meth:`setpoints` in place: rim speeds read from, set-points written to
         MuJoCo's arrays at the (n, 4) actuator ids ``wheel_ctrl`` (one compiled call)."""
-        _frame(
-            body_vel, actuator_velocity, ctrl, wheel_ctrl, self._integral,
-            self._mats, self._lead_c, self._mass, self._params,
-        )  # fmt: skip
+        frame_packed(body_vel, actuator_velocity, ctrl, wheel_ctrl, self._integral, self._packed)
 
     def capped(self, body_vel: np.ndarray) -> np.ndarray:
         """Scale commands beyond the motors' speed down as a whole (keeps direction)."""
@@ -180,3 +188,14 @@ def _frame(body_vel, act_vel, ctrl, wheel_ctrl, integral, mats, lead, mass, para
             led = force[0] * lead[0, k] + force[1] * lead[1, k] + force[2] * lead[2, k]
             led += force[3] * lead[3, k]
             ctrl[wheel_ctrl[i, k]] = ws[k] + force[k] / kv + led
+
+
+@kernel
+def frame_packed(body_vel, act_vel, ctrl, wheel_ctrl, integral, packed):
+    """:func:`_frame` on the constants packed by :class:`WheelFirmware` (J^T, allocation,
+    pseudo-inverse (3, 3, 4), lead (4, 4), mass (3,), params (7,), back to back)."""
+    _frame(
+        body_vel, act_vel, ctrl, wheel_ctrl, integral,
+        packed[0:36].reshape(3, 3, 4), packed[36:52].reshape(4, 4), packed[52:55],
+        packed[55:62],
+    )  # fmt: skip

@@ -29,7 +29,7 @@ from fkmujoco.constants import (
 )
 from fkmujoco.errors import SimulationError, UserError
 from fkmujoco.jit import kernel
-from fkmujoco.physics.firmware import WheelFirmware
+from fkmujoco.physics.firmware import WheelFirmware, frame_packed
 from fkmujoco.physics.kicker import KickerModel
 from fkmujoco.physics.scene import SceneOptions, robot_name, scene_xml
 from fkmujoco.state import Commands, Snapshot
@@ -247,6 +247,88 @@ def _substeps(fn, model, data, n, pulse, kicker_ctrl, ctrl, touch_now, touch):
                 touch[i] = True
 
 
+STEPPED = -1
+"""``_frame``: the frame's substeps ran and MuJoCo flagged no instability."""
+UNSTABLE = -2
+"""``_frame``: the substeps ran and MuJoCo flagged an instability."""
+NOT_STEPPED = -3
+"""``_frame``: the substeps are left to Python (a kick is requested, or no compiled
+stepping); ``NOT_STEPPED - 1`` when a robot may touch the ball within the frame."""
+
+
+@kernel
+def _frame(
+    fn, model, data, n, body_vel, kick, dribble, qpos, qvel, act_vel, ctrl, robots,
+    ball_qpos, ball_qvel, bound, integral, firmware, dribbler_speed, touch_now, touch,
+    flags, no_sensors, warnings, unstable,
+) -> int:  # fmt: skip
+    """A control frame in one compiled call: :func:`_frame_start`'s checks, the wheel
+    firmware, the dribblers and, unless a kick is requested (the kickers fire from
+    Python, in a few frames of an episode) or ``fn`` is 0, the ``n`` substeps and the
+    stability check. What :meth:`Simulator.step` does from Python, step by step and in
+    the same order; tests hold the two to the same states bit for bit.
+
+    ``robots`` (12, 12) holds each robot's addresses: qpos and qvel of (x, y, yaw)
+    (columns 0-5), the wheel, dribbler and kicker actuators (6-9, 10, 11). With every
+    robot out of the ball's reach the substeps run with the sensors off (``flags``: a
+    view of the model's ``opt.disableflags``, ``no_sensors`` the bit, restored after),
+    as ``mj_step(m, d, n)`` from Python runs them. ``warnings`` are MuJoCo's warning
+    counters, ``unstable`` the bit mask of those that mean a diverging simulation.
+    Returns the first robot with a non-finite command (nothing written), or STEPPED,
+    UNSTABLE, NOT_STEPPED (- 1 when a robot may touch the ball)."""
+    bad, kicking, near = _frame_start(
+        body_vel, kick, qpos, qvel, robots[:, 0:3], robots[:, 3:6], ball_qpos, ball_qvel, bound
+    )
+    if bad >= 0:
+        return bad
+    frame_packed(body_vel, act_vel, ctrl, robots[:, 6:10], integral, firmware)
+    for i in range(robots.shape[0]):
+        ctrl[robots[i, 10]] = dribble[i] * dribbler_speed
+    if kicking or fn == 0:
+        return NOT_STEPPED - 1 if near else NOT_STEPPED
+    if near:
+        _substeps(fn, model, data, n, 0, robots[:, 11], ctrl, touch_now, touch)
+    else:
+        old = flags[0]
+        flags[0] = old | no_sensors
+        for _ in range(n):
+            _call_mj_step(fn, model, data)
+        flags[0] = old
+        touch[:] = False
+    for k in range(warnings.shape[0]):
+        if (unstable >> k) & 1 != 0 and warnings[k] > 0:
+            return UNSTABLE
+    return STEPPED
+
+
+def _option_flags_view(model: mujoco.MjModel) -> np.ndarray | None:
+    """``model.opt.disableflags`` as a one-element int32 view of MuJoCo's memory, for
+    compiled code (None if it cannot be found: the simulator then sets it from Python).
+
+    The bindings expose the field as a Python int, not an array; its place is found by
+    writing two marker values through the bindings and looking for the one int32 that
+    follows them in the bytes after ``opt.gravity`` (a view into the same struct,
+    whose integer fields come after its floating-point ones). The model is left as
+    it was."""
+    opt = model.opt
+    base = opt.gravity.ctypes.data
+    window = np.ctypeslib.as_array((ctypes.c_int32 * 256).from_address(base))
+    before = opt.disableflags
+    found = None
+    try:
+        for marker in (0x2A5A0000, 0x15A50000):
+            opt.disableflags = before | marker
+            hits = set(np.flatnonzero(window == (before | marker)).tolist())
+            found = hits if found is None else found & hits
+    finally:
+        opt.disableflags = before
+    if found is None or len(found) != 1:
+        return None
+    k = found.pop()
+    view = window[k : k + 1]
+    return view if int(view[0]) == before else None
+
+
 def _rows_view(a: np.ndarray, addresses: np.ndarray) -> np.ndarray | None:
     """``a[addresses]`` for an (n, k) address table as a strided view of ``a`` when the
     rows are evenly spaced runs of consecutive addresses, else None (MuJoCo's arrays
@@ -298,10 +380,6 @@ class Simulator:
         self._touch_steps = np.zeros((self.substeps, N_ROBOTS))
         self._addresses = (_MJ_STEP, self.model._address, self.data._address)
         self._dribbler_speed = float(self.options.robot.dribbler_speed)
-        # the dribblers' controls as a strided view of ctrl when their ids are evenly
-        # spaced (one robot's actuators after another's): written without fancy indexing
-        drib = _rows_view(self._ctrl, self.idx.dribbler_ctrl[:, None])
-        self._dribbler_view = None if drib is None else drib[:, 0]
         self._kick_recharge = self.options.robot.kick_recharge
         ix = self.idx
         self._ball_pos_slice = slice(ix.ball_qpos, ix.ball_qpos + 3)
@@ -313,6 +391,20 @@ class Simulator:
         self._all_ready = np.ones(N_ROBOTS, dtype=bool)
         self._all_ready.flags.writeable = False  # shared by every snapshot before a kick
         self._ball_vel_slice = slice(ix.ball_qvel, ix.ball_qvel + 3)
+        # what the compiled frame (_frame) takes, gathered once: each robot's addresses
+        # in one table, the firmware's state and constants, the option flags' view
+        self._robot_table = np.ascontiguousarray(
+            np.c_[
+                ix.pose_qpos, ix.pose_qvel, ix.wheel_ctrl, ix.dribbler_ctrl, ix.kicker_ctrl
+            ].astype(np.int64)
+        )
+        self._firmware_arrays = self.firmware.kernel_arrays()
+        flags = _option_flags_view(self.model)
+        # without the flags' view (or mj_step's address) _frame leaves the substeps to
+        # Python (fn = 0), and the placeholder is never read
+        self._frame_fn = _MJ_STEP if flags is not None else 0
+        self._flags = flags if flags is not None else np.zeros(1, dtype=np.int32)
+        self._unstable_mask = int(sum(1 << int(k) for k in _INSTABILITY))
         self.frame = 0
         self.kicks: list[tuple[float, int, float]] = []  # (t, robot, commanded speed)
 
@@ -415,23 +507,38 @@ class Simulator:
 
     # ------------------------------------------------------------------- step
     def step(self, commands: Commands) -> Snapshot:
-        """Apply one frame of commands, run the physics substeps, return the state."""
+        """Apply one frame of commands, run the physics substeps, return the state.
+
+        One compiled call (:func:`_frame`) checks the commands, runs the firmware and
+        the substeps; a frame with a kick requested goes on here, from Python."""
         body_vel = np.asarray(commands.body_vel, dtype=float)
         kick = np.asarray(commands.kick_speed, dtype=float)
         dribble = np.asarray(commands.dribble, dtype=bool)
-        m, d, ix = self.model, self.data, self.idx
-        bad, kicking, near = _frame_start(
-            body_vel, kick, self._qpos, self._qvel, ix.pose_qpos, ix.pose_qvel,
-            ix.ball_qpos, ix.ball_qvel, self._bound,
+        ix = self.idx
+        m_addr, d_addr = self._addresses[1], self._addresses[2]
+        integral, packed = self._firmware_arrays
+        code = _frame(
+            self._frame_fn, m_addr, d_addr, self.substeps, body_vel, kick, dribble,
+            self._qpos, self._qvel, self._act_vel, self._ctrl, self._robot_table,
+            ix.ball_qpos, ix.ball_qvel, self._bound, integral, packed,
+            self._dribbler_speed, self._touch_now, self._touch,
+            self._flags, _NO_SENSORS, self._warning_number, self._unstable_mask,
         )  # fmt: skip
-        if bad >= 0:
-            raise UserError(f"command for robot {bad} is not finite")
-        self.firmware.apply(body_vel, self._act_vel, self._ctrl, ix.wheel_ctrl)
-        if self._dribbler_view is not None:
-            np.multiply(dribble, self._dribbler_speed, out=self._dribbler_view)
-        else:
-            self._ctrl[ix.dribbler_ctrl] = dribble * self._dribbler_speed
-        pulse = self._fire_kickers(kick, dribble) if kicking else 0
+        if code >= 0:
+            raise UserError(f"command for robot {code} is not finite")
+        if code == UNSTABLE:
+            self._check_stable()
+        elif code <= NOT_STEPPED:
+            pulse = self._fire_kickers(kick, dribble) if kick.any() else 0
+            self._step_physics(pulse, code < NOT_STEPPED)
+            self._check_stable()
+        self.frame += 1
+        return self.snapshot()
+
+    def _step_physics(self, pulse: int, near: bool) -> None:
+        """The frame's substeps from Python: one by one, reading the touch sensors, when
+        a robot may touch the ball or a kick pulse runs; else in one call, sensors off."""
+        m, d, ix = self.model, self.data, self.idx
         if (pulse or near) and _MJ_STEP:
             # a robot may touch the ball: read the sensors after every substep
             fn, m_addr, d_addr = self._addresses
@@ -459,9 +566,6 @@ class Simulator:
             finally:
                 opt.disableflags = flags
             self._touch[:] = False
-        self._check_stable()
-        self.frame += 1
-        return self.snapshot()
 
     def _fire_kickers(self, kick: np.ndarray, dribble: np.ndarray) -> int:
         """Start the plate pulse of every charged kicker holding the ball; its length."""
