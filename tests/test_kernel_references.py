@@ -103,6 +103,9 @@ REFERENCE_TESTS: dict[tuple[str, str], tuple[str, ...]] = {
     ("test_skills_motion_kernel.py", "test_kernel_matches_reference"): (
         "skills.motion_kernel.motion_command",
     ),
+    ("test_skills_motion_kernel.py", "test_drive_is_command_plan_view_then_write_commands"): (
+        "skills.motion._drive",
+    ),
 }
 """(test file, test) -> the kernels it holds to a reference."""
 CALLED_BY = {

@@ -100,3 +100,36 @@ def test_kernel_runs_in_worker_processes(method):
 def test_benchmark_reports_both_implementations():
     t = measure_command_time(calls=20)
     assert t["command_ms"] > 0 and t["reference_command_ms"] > 0
+
+
+@pytest.mark.parametrize("field", [FIELD_2015, FIELD_DIV_B], ids=["2015", "div_b"])
+def test_drive_is_command_plan_view_then_write_commands(frames, field):
+    """``drive`` (the episode's one compiled call) writes the same body-frame commands,
+    bit for bit, and leaves the same controller memory as the two calls it replaces;
+    a plan in the kernel's layout goes through it, other options through the calls."""
+    from fkmujoco.skills.motion import MotionPlan, write_commands
+    from fkmujoco.state import Commands
+
+    fast, ref = MotionController(field=field), MotionController(field=field)
+    plan, cmd_fast, cmd_ref = MotionPlan(), Commands(), Commands()
+    for k in range(len(frames["pose"])):
+        if k % FRAMES == 0:
+            fast.reset()
+            ref.reset()
+        s, tgt, kw = _frame(frames, k)
+        plan.target[:] = tgt
+        for name, default in (
+            ("avoid_ball", False), ("ball_clearance", np.nan), ("keep_out_defense", 0),
+            ("max_speed", np.nan), ("arrive_speed", 0.0), ("max_yaw_rate", np.nan),
+        ):  # fmt: skip
+            getattr(plan, name)[:] = kw.get(name, default)
+        fast.drive(s, plan, cmd_fast)
+        write_commands(cmd_ref, s, ref.command_plan_view(s, plan))
+        assert np.array_equal(cmd_fast.body_vel, cmd_ref.body_vel)
+        assert np.array_equal(fast.last_command, ref.last_command)
+    # a plan with an option of another dtype goes through the two calls, the same
+    odd = MotionPlan(avoid_ball=np.zeros(N_ROBOTS, dtype=np.int64))
+    odd.target[:] = tgt
+    fast.drive(s, odd, cmd_fast)
+    write_commands(cmd_ref, s, ref.command_plan_view(s, odd))
+    assert np.array_equal(cmd_fast.body_vel, cmd_ref.body_vel)

@@ -53,7 +53,7 @@ from fkmujoco.game.rules import ATTACK_GIVE_UP_FRAMES, RuleMonitor
 from fkmujoco.geometry import free_kick_spot_problem
 from fkmujoco.jit import kernel
 from fkmujoco.physics.simulator import Simulator
-from fkmujoco.skills.motion import KEEP_OUT_OWN, MotionController, MotionPlan, write_commands
+from fkmujoco.skills.motion import KEEP_OUT_OWN, MotionController, MotionPlan
 from fkmujoco.state import Commands, EpisodeTrace, Event, Snapshot
 
 SETTLE_TIME = 0.5
@@ -320,7 +320,7 @@ def run_episode(
     horizon = RULES.kick_time_limit + RULES.reward_window + SETTLE_TIME
 
     # the plan's arrays are filled in place every frame (the motion controller checks
-    # them once, see MotionController.command_plan_view)
+    # them once, see MotionController.drive)
     noisy = vision_noise != 0
     while True:
         if record:
@@ -340,8 +340,7 @@ def run_episode(
             if labels != last_roles:
                 last_roles = labels
             roles.append(last_roles)
-        vel = motion.command_plan_view(view, mplan)
-        write_commands(cmd, view, vel)
+        motion.drive(view, mplan, cmd)
         snap = sim.step(cmd)
         events += monitor.update(snap, goalie=goalie, attack_active=attack.active)
         if attack.active and monitor.kicked and monitor.blue_hold_frames >= ATTACK_GIVE_UP_FRAMES:

@@ -341,6 +341,15 @@ class MotionController:
             )
         )
         self._kernel_share = np.ascontiguousarray(share[0, :n])
+        # the kernel's constant arrays back to back, for drive()'s one compiled call
+        # (see _drive for the layout): one argument to hand over, not six
+        self._packed = np.concatenate(
+            [
+                self._kernel_limits.ravel(), self._brake, _TEAM_SIDE, self._kernel_share,
+                self._accel_table, self._params,
+            ]
+        )  # fmt: skip
+        self._commands: Commands | None = None  # drive()'s commands, checked once
         self._defaults = {
             "nan": np.full(n, np.nan),
             "avoid_ball": np.zeros(n, dtype=np.bool_),
@@ -382,6 +391,38 @@ class MotionController:
             if b is None:
                 return self.command_view(snapshot, plan.target, **plan.kwargs())
         return self._run_kernel(snapshot, b)
+
+    def drive(self, snapshot: Snapshot, plan: MotionPlan, commands: Commands) -> None:
+        """:meth:`command_plan_view` and :func:`write_commands` into ``commands``, in one
+        compiled call (:func:`_drive`): the episode's per-frame motion.
+
+        The plan's and the commands' arrays are checked when they are new objects (as
+        in :meth:`command_plan_view`); the snapshot's go to the kernel as they are
+        (a simulator's are C-ordered float64: numba compiles once per other layout).
+        Anything the kernel does not take as it is goes through the two calls."""
+        b = self._bound
+        if (
+            b is None
+            or b[0] is not plan.target
+            or b[1] is not plan.avoid_ball
+            or b[2] is not plan.ball_clearance
+            or b[3] is not plan.keep_out_defense
+            or b[4] is not plan.max_speed
+            or b[5] is not plan.arrive_speed
+            or b[6] is not plan.max_yaw_rate
+        ):
+            b = self._bound = self._bind(plan)
+        if self._commands is not commands:
+            bv = commands.body_vel
+            ok = bv.__class__ is np.ndarray and _floats(bv) is bv and bv.shape == (N_ROBOTS, 3)
+            self._commands = commands if ok else None
+        if b is None or self._commands is None:
+            write_commands(commands, snapshot, self.command_plan_view(snapshot, plan))
+            return
+        _drive(
+            snapshot.robot_pose, snapshot.robot_vel, snapshot.ball_pos, snapshot.ball_vel,
+            *b, self._packed, self._last, commands.body_vel, CONTROL_DT / 2,
+        )  # fmt: skip
 
     def _run_kernel(self, snapshot: Snapshot, rows: tuple) -> np.ndarray:
         """The kernel on the snapshot and the (target, six options) arrays, as it takes
@@ -685,6 +726,28 @@ def _rotate_rows(pose: np.ndarray, world_vel: np.ndarray, out: np.ndarray, half_
         out[i, 0] = c * vx + s * vy
         out[i, 1] = -s * vx + c * vy
         out[i, 2] = world_vel[i, 2]
+
+
+@kernel
+def _drive(
+    pose, vel, ball_pos, ball_vel, target, avoid_ball, ball_clearance, keep_out, max_speed,
+    arrive_speed, max_yaw_rate, packed, last, body_vel, half_dt,
+) -> None:  # fmt: skip
+    """:meth:`MotionController.command_plan_view` then :func:`write_commands`: the motion
+    kernel, then the rotation into body-frame commands (:func:`_rotate_rows`).
+
+    ``packed`` holds the kernel's constant arrays back to back: the limits (4, n), the
+    braking acceleration (n,), each robot's team side (n,) and avoidance share (n,),
+    the acceleration table (_N_DIRS,) and the parameters (the rest)."""
+    n = pose.shape[0]
+    o = 4 * n
+    _k.motion_command(
+        pose, vel, ball_pos, ball_vel, target, avoid_ball, ball_clearance, keep_out,
+        max_speed, arrive_speed, max_yaw_rate, packed[0:o].reshape(4, n),
+        packed[o : o + n], packed[o + 3 * n : o + 3 * n + _N_DIRS], packed[o + n : o + 2 * n],
+        packed[o + 2 * n : o + 3 * n], packed[o + 3 * n + _N_DIRS :], last,
+    )  # fmt: skip
+    _rotate_rows(pose, last, body_vel, half_dt)
 
 
 def measure_command_time(calls: int = 1000, seed: int = 1) -> dict:
