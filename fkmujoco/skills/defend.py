@@ -109,22 +109,12 @@ def _push_out(x: float, y: float, side: int, area: tuple, clearance: float) -> t
 
 @kernel
 def _legalize(
-    x: float,
-    y: float,
-    bx: float,
-    by: float,
-    kicked: bool,
-    goalie: bool,
-    side: int,
-    area: tuple,
-    r_min: float,
-    hx: float,
-    hy: float,
-    clearance: float,
+    x: float, y: float, bx: float, by: float, kicked: bool, goalie: bool, side: int, legal: tuple
 ) -> tuple[float, float]:
-    """:func:`legalize` on the field's numbers (``clearance``: DEFENSE_AREA_MARGIN).
+    """:func:`legalize` on the field's numbers, ``legal`` (:func:`_legal_params`).
     Compiled: every marker, blocker and interceptor target of every frame passes through
     it."""
+    area, r_min, hx, hy, clearance = legal
     for _ in range(4):
         x0, y0 = x, y
         if not goalie:
@@ -148,13 +138,16 @@ def _legalize(
 
 
 _LEGAL_PARAMS: list = [None, None, None]
-"""[field, rules, (area, r_min, hx, hy, clearance)] of the last :func:`legalize_xy` call."""
+"""[field, rules, legal] of the last :func:`_legal_params` call."""
 
 
 def _legal_params(field: FieldGeometry, rules: Rules) -> tuple:
-    """The numbers :func:`_legalize` needs after ``side``: (area, r_min, hx, hy,
-    clearance). The module's constants are read here, not inside the kernels, so a
-    value changed at run time reaches them."""
+    """``legal``, the one argument in which every kernel that makes a target legal
+    takes the field and the rules: (the own defense area's numbers
+    (:func:`~fkmujoco.geometry.defense_area_params`), the closest centre distance to the
+    ball before the kick (:func:`min_ball_centre_distance`), the field's half length and
+    half width less FIELD_MARGIN, DEFENSE_AREA_MARGIN). The module's constants are read
+    here, not inside the kernels, so a value changed at run time reaches them."""
     hit = _LEGAL_PARAMS[2]
     if (
         _LEGAL_PARAMS[0] is not field
@@ -189,7 +182,7 @@ def legalize_xy(
     """:func:`legalize` on floats: the same corrections, returned as (x, y)."""
     return _legalize(
         float(x), float(y), float(bx), float(by), bool(kicked), bool(goalie), int(side),
-        *_legal_params(field, rules),
+        _legal_params(field, rules),
     )  # fmt: skip
 
 
@@ -534,15 +527,11 @@ def _separate(
     flat: np.ndarray,
     bx: float,
     by: float,
-    area: tuple,
-    r_min: float,
-    hx: float,
-    hy: float,
-    clearance: float,
+    legal: tuple,
     separation: float,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Targets (N, 3) kept ``separation`` (DEFENDER_SEPARATION) apart, and which of them
-    moved (``area`` to ``clearance``: :func:`_legal_params`).
+    moved (``legal``: :func:`_legal_params`).
 
     ``flat`` holds rows (key, movable, x, y, yaw): visits the targets in increasing (unique)
     key; a movable (non-zero) one too close to one visited before steps back along
@@ -576,20 +565,7 @@ def _separate(
                 ux, uy = 1.0, 0.0
             while r < BLOCKER_MAX_DISTANCE and _crowded_k(x, y, kept, nk, separation):
                 r += BLOCKER_STEP
-                x, y = _legalize(
-                    bx + ux * r,
-                    by + uy * r,
-                    bx,
-                    by,
-                    False,
-                    False,
-                    1,
-                    area,
-                    r_min,
-                    hx,
-                    hy,
-                    clearance,
-                )
+                x, y = _legalize(bx + ux * r, by + uy * r, bx, by, False, False, 1, legal)
             if x != targets[i, 0] or y != targets[i, 1]:
                 out[i, 0], out[i, 1], out[i, 2] = x, y, math.atan2(by - y, bx - x)
                 moved[i] = True
@@ -652,7 +628,7 @@ def marker_target_xy(
     """:func:`marker_target` on floats."""
     return _marker_target(
         float(ox), float(oy), float(bx), float(by), bool(kicked),
-        _marking_standoff(distance, goal_standoff), int(side), *_legal_params(field, rules),
+        _marking_standoff(distance, goal_standoff), int(side), _legal_params(field, rules),
     )  # fmt: skip
 
 
@@ -670,7 +646,7 @@ def marker_targets_xy(
     """:func:`marker_target` for opponents (N, 2) at once, (N, 3): one call per frame."""
     return _marker_targets(
         np.ascontiguousarray(opponents_xy, dtype=float), float(bx), float(by), bool(kicked),
-        _marking_standoff(distance, goal_standoff), int(side), *_legal_params(field, rules),
+        _marking_standoff(distance, goal_standoff), int(side), _legal_params(field, rules),
     )  # fmt: skip
 
 
@@ -698,23 +674,18 @@ def _marker_target(
     kicked: bool,
     standoff: tuple,
     side: int,
-    area: tuple,
-    r_min: float,
-    hx: float,
-    hy: float,
-    clearance: float,
+    legal: tuple,
 ) -> Pose:
-    """The marker's target; ``standoff`` is (distance, fraction, cap), see :func:`_standoff`."""
-    ux, uy = side * area[0] - ox, 0.0 - oy
+    """The marker's target; ``standoff`` is (distance, fraction, cap), see :func:`_standoff`,
+    ``legal`` :func:`_legal_params`."""
+    ux, uy = side * legal[0][0] - ox, 0.0 - oy
     n = math.hypot(ux, uy)
     if n > 1e-9:
         ux, uy = ux / n, uy / n
     else:
         ux, uy = float(side), 0.0
     r = _standoff(n, standoff[0], standoff[1], standoff[2])
-    x, y = _legalize(
-        ox + ux * r, oy + uy * r, bx, by, kicked, False, side, area, r_min, hx, hy, clearance
-    )
+    x, y = _legalize(ox + ux * r, oy + uy * r, bx, by, kicked, False, side, legal)
     dx, dy = bx - x, by - y
     return x, y, (math.atan2(dy, dx) if math.hypot(dx, dy) > 1e-9 else 0.0)
 
@@ -727,16 +698,12 @@ def _marker_targets(
     kicked: bool,
     standoff: tuple,
     side: int,
-    area: tuple,
-    r_min: float,
-    hx: float,
-    hy: float,
-    clearance: float,
+    legal: tuple,
 ) -> np.ndarray:
     out = np.empty((oxy.shape[0], 3))
     for i in range(oxy.shape[0]):
         out[i, 0], out[i, 1], out[i, 2] = _marker_target(
-            oxy[i, 0], oxy[i, 1], bx, by, kicked, standoff, side, area, r_min, hx, hy, clearance
+            oxy[i, 0], oxy[i, 1], bx, by, kicked, standoff, side, legal
         )
     return out
 

@@ -86,8 +86,8 @@ class RoleFrame:
 
 def role_frame_reference(
     xy, prev_robot, prev_role, prev_mark, n_blockers_before, stage_xy, second_gap, second_need,
-    opponents, tp, ts, measure, phi_max, sx, sy, bx, by, kicked, area, r_min, hx, hy,
-    clearance, r, gx, half, hyst, mark_standoff,
+    opponents, tp, ts, measure, phi_max, sx, sy, bx, by, kicked, legal, r, gx, half, hyst,
+    mark_standoff,
 ) -> RoleFrame:  # fmt: skip
     """:func:`~.roles._frame` (same arguments) in plain Python; see the module docstring."""
     pos = [(float(p[0]), float(p[1])) for p in np.asarray(xy)]
@@ -141,10 +141,7 @@ def role_frame_reference(
     ranked = [opp[q] for q in order[:k]]
     # 4. markers: goal-side targets of the k most threatening, and the pairing of least
     # travel (a kept pairing saves hyst; a later one must be better by 1e-9)
-    targets = [
-        _marker_target(*pos[o], bx, by, kicked, mark_standoff, 1, area, r_min, hx, hy, clearance)
-        for o in ranked
-    ]
+    targets = [_marker_target(*pos[o], bx, by, kicked, mark_standoff, 1, legal) for o in ranked]
     best, best_cost = None, np.inf
     for perm in itertools.permutations(range(len(markers)), k):
         cost = 0.0

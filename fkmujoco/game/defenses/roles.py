@@ -90,11 +90,7 @@ def _mark(
     kicked: bool,
     standoff: tuple,
     side: int,
-    area: tuple,
-    r_min: float,
-    hx: float,
-    hy: float,
-    clearance: float,
+    legal: tuple,
 ) -> tuple[np.ndarray, int]:
     """Marker targets of ``opponents`` (N, 3), and the row of ``perms`` (markers for
     opponents 0..k-1) of least travel; a marker keeping its ``incumbent`` opponent
@@ -107,7 +103,7 @@ def _mark(
     for i in range(opponents.shape[0]):
         o = opponents[i]
         tgt[i, 0], tgt[i, 1], tgt[i, 2] = _marker_target(
-            pose[o, 0], pose[o, 1], bx, by, kicked, standoff, side, area, r_min, hx, hy, clearance
+            pose[o, 0], pose[o, 1], bx, by, kicked, standoff, side, legal
         )
     best, best_cost = -1, math.inf
     for p in range(perms.shape[0]):
@@ -170,11 +166,7 @@ def _frame(
     bx: float,
     by: float,
     kicked: bool,
-    area: tuple,
-    r_min: float,
-    hx: float,
-    hy: float,
-    clearance: float,
+    legal: tuple,
     r: float,
     gx: float,
     half: float,
@@ -253,8 +245,7 @@ def _frame(
         ranked[q] = opponents[order[q]]
     perms = _k_permutations(n_m, k)
     tgt, row = _mark(
-        xy, ranked, markers, incumbent, hyst, perms, bx, by, kicked,
-        mark_standoff, 1, area, r_min, hx, hy, clearance,
+        xy, ranked, markers, incumbent, hyst, perms, bx, by, kicked, mark_standoff, 1, legal,
     )  # fmt: skip
     roles = np.full(n_blue, 2, dtype=np.int64)  # those left block too
     roles[0], roles[1] = 0, 1
@@ -415,7 +406,6 @@ class RoleDefense(DefenseBase):
             opp = [i for i in YELLOW if i != self._kicker]
             om = self._opponent_memo = (self._kicker, opp, np.array(opp, dtype=np.int64))
         opponents = om[1]
-        area, r_min, hx, hy, clearance = self._legal
         r_obs, half = self._frame_consts
         # the kernels read columns 0 and 1 of each row: the (12, 3) poses go in as they are
         ints, floats, n_blockers, n_marked = _frame(
@@ -423,8 +413,7 @@ class RoleDefense(DefenseBase):
             self._n_blockers, memo[1], stages[1][1], second_need,
             om[2], self._pass_phases, self._shot_phases,
             self._measure_code, self.phi_max, sx, sy,
-            bx, by, bool(kicked), area, r_min, hx, hy, clearance,
-            r_obs, gcx, half, *self._marking,
+            bx, by, bool(kicked), self._legal, r_obs, gcx, half, *self._marking,
         )  # fmt: skip
         n_opp = len(opponents)
         nb = len(BLUE)

@@ -50,15 +50,14 @@ def separate_defenders(
     order, movable, base = _SEPARATION_ROWS
     _separate_rows(
         decision.robots, decision.role_codes, decision.target_rows, order, movable, base,
-        float(ball_xy[0]), float(ball_xy[1]), *defend._legal_params(field, RULES),
+        float(ball_xy[0]), float(ball_xy[1]), defend._legal_params(field, RULES),
         defend.DEFENDER_SEPARATION,
     )  # fmt: skip
 
 
 @kernel
 def _separate_rows(
-    robots, codes, rows, order, movable, base, bx, by, area, r_min, hx, hy, clearance,
-    separation,
+    robots, codes, rows, order, movable, base, bx, by, legal, separation,
 ) -> None:  # fmt: skip
     """:func:`fkmujoco.skills.defend._separate` on a decision's rows, written back in
     place: visited by (``order`` of the role code, robot), movable where ``movable``
@@ -71,7 +70,7 @@ def _separate_rows(
         flat[5 * k + 1] = 1.0 if movable[c] else 0.0
         for a in range(3):
             flat[5 * k + 2 + a] = rows[k, a]
-    out, moved = defend._separate(flat, bx, by, area, r_min, hx, hy, clearance, separation)
+    out, moved = defend._separate(flat, bx, by, legal, separation)
     for k in range(n):
         if moved[k]:
             for a in range(3):
