@@ -3,7 +3,9 @@
 Inputs are the ones the defenses really pass: every call of ``roles._frame`` made by
 the Time, Angle and Combined defenses over random walks of the robots and the ball
 (so that last frame's roles, marks and blockers feed the hysteresis) is replayed
-through :func:`fkmujoco.game.defenses.reference.role_frame_reference`.
+through :func:`fkmujoco.game.defenses.reference.role_frame_reference`; and the whole
+compiled frame (``roles._decide``, what ``decide`` runs) against ``decide_reference``,
+the same decision in Python.
 """
 
 from __future__ import annotations
@@ -52,7 +54,7 @@ def test_frame_kernel_matches_its_reference(name, monkeypatch):
     for _ in range(6):
         d = make_defense(name)
         for snap, kicked in _walk(rng, 40):
-            d.decide(snap, kicked)
+            d.decide_reference(snap, kicked)  # calls _frame from Python
     assert len(calls) == 240
     kept_roles = two_blockers = 0
     for args, (ints, floats, n_blockers, k) in calls:
@@ -76,3 +78,36 @@ def test_rank_kernel_matches_its_reference():
             assert got == rank_reference(
                 times.tolist(), angles.tolist(), inc.tolist(), measure, 0.17
             )
+
+
+def _moving_walk(rng: np.random.Generator, frames: int):
+    """:func:`_walk` with moving robots and, after the kick, a moving ball: passes,
+    and shots at the goal (the goalie's shot line and the interceptor's intercept)."""
+    for k, (snap, kicked) in enumerate(_walk(rng, frames)):
+        snap.robot_vel[:, :2] = rng.normal(0.0, 1.0, (N_ROBOTS, 2))
+        if kicked and k % 3:
+            aim = np.array([4.5, rng.uniform(-0.6, 0.6)]) if k % 3 == 1 else rng.normal(0, 2, 2)
+            d = aim - snap.ball_pos[:2]
+            snap.ball_vel[:2] = d / np.hypot(*d) * rng.uniform(0.5, 7.0)
+        yield snap, kicked
+
+
+@pytest.mark.parametrize("name", ["time", "angle", "combined", "time-shotblock"])
+def test_decide_kernel_matches_decide_reference(name):
+    """Two defenses of the same kind fed the same frames, one deciding in one compiled
+    call, the other in Python: the same decisions, bit for bit, frame after frame."""
+    rng = np.random.default_rng({"time": 11, "angle": 12, "combined": 13}.get(name, 14))
+    shots = 0
+    for _ in range(6):
+        fast, ref = make_defense(name), make_defense(name)
+        for snap, kicked in _moving_walk(rng, 40):
+            a = fast.decide(snap, kicked)
+            b = ref.decide_reference(snap, kicked)
+            for field in ("robots", "role_codes", "target_rows", "touch", "ranks", "marks"):
+                assert np.array_equal(getattr(a, field), getattr(b, field)), field
+            assert a.kicker == b.kicker
+            assert (a.threats, a.threat_time, a.threat_angle) == (
+                b.threats, b.threat_time, b.threat_angle,
+            )  # fmt: skip
+            shots += kicked and snap.ball_vel[0] > 0.5
+    assert shots > 30

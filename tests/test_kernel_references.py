@@ -39,6 +39,19 @@ REFERENCE_TESTS: dict[tuple[str, str], tuple[str, ...]] = {
         "game.defenses.separation._separate_rows",
         "skills.defend._separate",
     ),
+    ("test_game_defense_reference.py", "test_decide_kernel_matches_decide_reference"): (
+        "game.defenses.roles._decide",
+    ),
+    ("test_skills_defend_kernel.py", "test_py_hypot_is_pythons_hypot"): ("geometry.py_hypot",),
+    ("test_skills_defend_kernel.py", "test_targets_match_the_python_bit_for_bit"): (
+        "skills.defend_kernel.face_xy",
+        "skills.defend_kernel.shot_crossing",
+        "skills.defend_kernel.goalie_target",
+        "skills.defend_kernel.interceptor_wait",
+        "skills.defend_kernel.interceptor_target",
+        "skills.intercept.intercept_rolling",
+        "skills.intercept._reach_time_py",
+    ),
     ("test_game_defense_reference.py", "test_rank_kernel_matches_its_reference"): (
         "game.defenses.threats._rank",
     ),

@@ -23,7 +23,12 @@ from fkmujoco.constants import BALL, FIELD_2015, ROBOT, RULES, FieldGeometry, Ru
 from fkmujoco.geometry import _defense_area_distance, defense_area_params, open_goal_intervals
 from fkmujoco.jit import kernel
 from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL, BallModel
-from fkmujoco.skills.intercept import ROBOT_MAX_ACCEL, ROBOT_MAX_SPEED, intercept
+from fkmujoco.skills.intercept import (
+    ROBOT_MAX_ACCEL,
+    ROBOT_MAX_SPEED,
+    intercept,
+    intercept_limits,
+)
 from fkmujoco.skills.motion import AVOID_MARGIN, SAFETY_RADIUS
 
 BALL_DISTANCE_MARGIN = 0.05
@@ -166,6 +171,33 @@ def _legal_params(field: FieldGeometry, rules: Rules) -> tuple:
             ),
         ]
     return _LEGAL_PARAMS[2]
+
+
+def defender_params(
+    field: FieldGeometry = FIELD_2015, rules: Rules = RULES, model: BallModel = DEFAULT_BALL_MODEL
+) -> tuple[tuple, tuple, tuple, tuple]:
+    """(goalie, model, limits, legal): the numbers the compiled goalie and interceptor
+    targets (:mod:`fkmujoco.skills.defend_kernel`) take, side +1, read here so that a
+    value changed at run time reaches them. ``goalie``: goal x, the field's half extents
+    less FIELD_MARGIN, GOALIE_RADIUS, GOALIE_MIN_DEPTH, SHOT_MIN_SPEED and the half width
+    within which a ball crossing the goal line is a shot; ``model``: the ball model's
+    slide and roll decelerations; ``limits``: :func:`intercept_limits` at
+    :func:`interceptor_target`'s defaults; ``legal``: :func:`_legal_params`."""
+    goalie = (
+        float(field.half_length),
+        field.half_length - FIELD_MARGIN,
+        field.half_width - FIELD_MARGIN,
+        float(GOALIE_RADIUS),
+        float(GOALIE_MIN_DEPTH),
+        float(SHOT_MIN_SPEED),
+        field.goal_width / 2 + SHOT_GOAL_MARGIN,
+    )
+    return (
+        goalie,
+        (float(model.slide_decel), float(model.roll_decel)),
+        intercept_limits(ROBOT_MAX_SPEED, ROBOT_MAX_ACCEL, field=field),
+        _legal_params(field, rules),
+    )
 
 
 def legalize_xy(

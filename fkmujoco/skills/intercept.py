@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fkmujoco.constants import BALL, CONTROL_DT, FIELD_2015, ROBOT, FieldGeometry
+from fkmujoco.geometry import py_hypot
 from fkmujoco.jit import kernel
 from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL, STOPPED_SPEED, BallModel
 
@@ -127,6 +128,42 @@ def _reach_time_xy(
     """:func:`time_to_reach` for one target, in floats."""
     dx, dy = qx - rx, qy - ry
     dist = math.hypot(dx, dy)
+    if dist <= reach:
+        return 0.0
+    if dist > 1e-9:
+        along = (dx / dist) * vx + (dy / dist) * vy
+        along = min(max(along, -v_max), v_max)
+    else:
+        along = 0.0
+    d = max(dist - reach, 0.0)
+    t_brake = 0.0
+    if along < 0:
+        t_brake = -along / a_max
+        d = d + along * along / (2 * a_max)
+    u0 = max(along, 0.0)
+    d_ramp = (v_max * v_max - u0 * u0) / (2 * a_max)
+    if d <= d_ramp:
+        return t_brake + (-u0 + math.sqrt(u0 * u0 + 2 * a_max * d)) / a_max
+    return t_brake + ((v_max - u0) / a_max + (d - d_ramp) / v_max)
+
+
+@kernel
+def _reach_time_py(
+    rx: float,
+    ry: float,
+    vx: float,
+    vy: float,
+    qx: float,
+    qy: float,
+    v_max: float,
+    a_max: float,
+    reach: float,
+) -> float:
+    """:func:`_reach_time_xy` compiled, the same expressions in the same order (and
+    Python's hypot, :func:`~fkmujoco.geometry.py_hypot`): for compiled callers that
+    must give :func:`intercept`'s answers bit for bit."""
+    dx, dy = qx - rx, qy - ry
+    dist = py_hypot(dx, dy)
     if dist <= reach:
         return 0.0
     if dist > 1e-9:
@@ -487,6 +524,68 @@ def _rolling_intercept(
         if t_r <= ti:
             return i, i + 1, x, y, t, t_r
     return -1, n + 1, x, y, t, t_r
+
+
+@kernel
+def intercept_rolling(
+    rx: float,
+    ry: float,
+    rvx: float,
+    rvy: float,
+    bx: float,
+    by: float,
+    vx: float,
+    vy: float,
+    model: tuple,
+    limits: tuple,
+) -> tuple[float, float, float, bool, float]:
+    """:func:`intercept` as the defenders call it (``fresh=False``, no kick speed: a
+    ball that only rolls), compiled: (point x, point y, t, feasible, ball_time), the
+    same arithmetic bit for bit. ``model`` is (slide_decel, roll_decel) of the ball
+    model, ``limits`` :func:`intercept_limits` (v_max, a_max, reach, horizon, delay,
+    the field's half length and width plus the ball's radius, STOPPED_SPEED, dt)."""
+    slide_decel, roll_decel = model
+    v_max, a_max, reach, horizon, delay, hx, hy, stopped, dt = limits
+    speed = py_hypot(vx, vy)
+    if speed < stopped or abs(bx) > hx or abs(by) > hy:  # at rest, or already off the field
+        t_r = _reach_time_py(rx, ry, rvx, rvy, bx, by, v_max, a_max, reach) + delay
+        return bx, by, 0.0 if t_r <= 0.0 else t_r, True, 0.0
+    # _path_setup with BallModel._phases of a ball that only rolls (v_switch = speed)
+    ux, uy = vx / speed, vy / speed
+    v0 = max(speed, 0.0)
+    vs = v0
+    t1 = (v0 - vs) / slide_decel
+    t_roll = vs / roll_decel
+    t_end = min(horizon, t1 + t_roll)
+    half_a = 0.5 * roll_decel
+    n = max(int(math.ceil(t_end / dt)), 1)
+    step = t_end / n
+    i, kept, x, y, ti, t_r = _rolling_intercept(
+        rx, ry, rvx, rvy, bx, by, ux, uy, vs, half_a, step, t_end, n, hx, hy,
+        v_max, a_max, reach, delay,
+    )  # fmt: skip
+    if i >= 0:
+        return x, y, ti, True, ti
+    if kept == 1:  # ball at rest: go to it
+        return x, y, t_r, True, 0.0
+    return x, y, t_r, False, ti
+
+
+def intercept_limits(
+    v_max: float = ROBOT_MAX_SPEED,
+    a_max: float = ROBOT_MAX_ACCEL,
+    reach: float = BALL_REACH,
+    horizon: float = INTERCEPT_HORIZON,
+    delay: float = 0.0,
+    field: FieldGeometry = FIELD_2015,
+) -> tuple:
+    """:func:`intercept_rolling`'s ``limits``: :func:`intercept`'s defaults and the field
+    as it reads them (read here, not in the kernel, so a changed value reaches it)."""
+    return (
+        float(v_max), float(a_max), float(reach), float(horizon), float(delay),
+        field.half_length + BALL.radius, field.half_width + BALL.radius,
+        float(STOPPED_SPEED), float(CONTROL_DT),
+    )  # fmt: skip
 
 
 def intercept(

@@ -56,6 +56,7 @@ from fkmujoco.jit import kernel
 from fkmujoco.skills import defend
 from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL, BallModel
 from fkmujoco.skills.defend import _marker_target
+from fkmujoco.skills.defend_kernel import goalie_target, interceptor_target, interceptor_wait
 from fkmujoco.state import Snapshot
 
 
@@ -286,6 +287,49 @@ def _frame(
     return ints, floats, n_blockers, k
 
 
+@kernel
+def _decide(
+    pose, vel, prev_robot, prev_role, prev_mark, n_blockers_before, stage_xy, stage_rows,
+    second_gap, second_need, opponents, tp, ts, measure, phi_max, sx, sy, bx, by, bvx, bvy,
+    kicked, legal, r, gx, half, hyst, mark_standoff, goalie, model, limits,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, int]:  # fmt: skip
+    """A role defense's whole frame in one compiled call: :func:`_frame` (roles and
+    marking), then every target row in role order: the goalie's
+    (:func:`~fkmujoco.skills.defend_kernel.goalie_target`), the interceptor's (waiting, or
+    at the intercept after the kick), the blockers' (``stage_rows``, from the spot) and
+    the markers'. Returns (_frame's ints, its floats, the rows (6, 3), how many blockers,
+    how many marked); rows past the marked ones are NaN (nobody left to mark: the Python
+    caller blocks with them). :meth:`RoleDefense.decide_reference` is the same in Python.
+    ``vel`` the robots' velocities, (``bvx``, ``bvy``) the ball's; ``goalie``, ``model``,
+    ``limits`` from :func:`~fkmujoco.skills.defend.defender_params`; the rest as
+    :func:`_frame` takes them."""
+    ints, floats, n_blockers, k = _frame(
+        pose, prev_robot, prev_role, prev_mark, n_blockers_before, stage_xy, second_gap,
+        second_need, opponents, tp, ts, measure, phi_max, sx, sy, bx, by, kicked, legal, r,
+        gx, half, hyst, mark_standoff,
+    )  # fmt: skip
+    rows = np.full((pose.shape[0] - 6, 3), np.nan)
+    g, it = ints[0], ints[1]
+    rows[0, 0], rows[0, 1], rows[0, 2] = goalie_target(
+        bx, by, bvx, bvy, pose[g, 0], pose[g, 1], vel[g, 0], vel[g, 1], goalie, model, limits
+    )
+    if kicked:
+        rows[1, 0], rows[1, 1], rows[1, 2] = interceptor_target(
+            pose[it, 0], pose[it, 1], vel[it, 0], vel[it, 1], bx, by, bvx, bvy, model, limits,
+            legal,
+        )  # fmt: skip
+    else:
+        rows[1, 0], rows[1, 1], rows[1, 2] = interceptor_wait(bx, by, goalie, legal)
+    for q in range(n_blockers):
+        for a in range(3):
+            rows[2 + q, a] = stage_rows[q, a]
+    first = 2 * opponents.shape[0]
+    for q in range(k):
+        for a in range(3):
+            rows[2 + n_blockers + q, a] = floats[first + 3 * q + a]
+    return ints, floats, rows, n_blockers, k
+
+
 class RoleDefense(DefenseBase):
     """A defense of the paper's kind: goalie, interceptor, blockers, then markers of the
     opponents ranked by a threat ``measure`` ("time", "angle" or "combined",
@@ -335,6 +379,7 @@ class RoleDefense(DefenseBase):
         self._opponent_memo: tuple | None = None  # (kicker, opponents, as an array)
         f = self.field
         self._frame_consts = (ROBOT.radius + BALL.radius, f.goal_width / 2 - BALL.radius)
+        self._defender = defend.defender_params(f, self.rules, self.model)[:3]
         # the modules' constants that _frame and the blockers use, read here (not frozen
         # in the kernel): both standoffs follow shot_blocking, in this one place
         if self.shot_blocking:
@@ -386,7 +431,67 @@ class RoleDefense(DefenseBase):
 
     # -- main --------------------------------------------------------------
     def decide(self, snapshot: Snapshot, kicked: bool) -> DefenseDecision:
-        """Roles and target poses for all six blue robots this frame."""
+        """Roles and target poses for all six blue robots this frame: one compiled call
+        (:func:`_decide`) on the frame's constants; :meth:`decide_reference` is the same
+        in Python (tests hold the two to the same decisions bit for bit)."""
+        pose, vel, _, bx, by, bvx, bvy = self._observe(snapshot, kicked)
+        sx, sy = self._spot_xy
+        prev_robot, prev_role, prev_mark = self._prev
+        stages, all_obstacles, all_avoid, second_need = self._blocker_stages(sx, sy, kicked)
+        memo = self._stage_memo
+        if memo is None or memo[0] is not stages:
+            memo = self._stage_memo = (
+                stages,
+                self._stage_xy(stages),
+                np.array([st[0] for st in stages]),
+            )
+        om = self._opponent_memo
+        if om is None or om[0] != self._kicker:
+            opp = [i for i in YELLOW if i != self._kicker]
+            om = self._opponent_memo = (self._kicker, opp, np.array(opp, dtype=np.int64))
+        opponents = om[1]
+        r_obs, half = self._frame_consts
+        ints, floats, rows, n_blockers, n_marked = _decide(
+            np.ascontiguousarray(pose), np.ascontiguousarray(vel), prev_robot, prev_role,
+            prev_mark, self._n_blockers, memo[1], memo[2], stages[1][1], second_need, om[2],
+            self._pass_phases, self._shot_phases, self._measure_code, self.phi_max, sx, sy,
+            bx, by, bvx, bvy, bool(kicked), self._legal, r_obs, self._goal_x, half,
+            *self._marking, *self._defender,
+        )  # fmt: skip
+        n_opp, nb = len(opponents), len(BLUE)
+        robots, codes, marks = ints[:nb], ints[nb : 2 * nb], ints[2 * nb : 3 * nb]
+        self._prev = (robots, codes, marks)  # robots, roles, marks
+        self._n_blockers = max(n_blockers, 1)
+        left_from = 2 + n_blockers + n_marked
+        if left_from < nb:  # nobody left to mark: block what is left
+            self._block_the_rest(
+                rows, left_from, n_blockers, all_obstacles, all_avoid, bx, by, kicked
+            )
+        return DefenseDecision.of_rows(
+            robots, codes, rows, _TOUCH[1 if kicked else 0], ints[3 * nb : 4 * nb], marks,
+            self._kicker,
+            arrays=(opponents, ints[4 * nb :], floats[n_opp : 2 * n_opp], floats[:n_opp]),
+        )  # fmt: skip
+
+    def _block_the_rest(
+        self, rows: np.ndarray, first: int, n_blockers: int, obstacles: list, avoid: list,
+        bx: float, by: float, kicked: bool,
+    ) -> None:  # fmt: skip
+        """Rows ``first`` on (robots with nobody left to mark) block too, each the widest
+        interval left from the spot (rare: fewer opponents than markers)."""
+        f, (sx, sy) = self.field, self._spot_xy
+        obstacles = list(obstacles[: 1 + n_blockers])
+        avoid = list(avoid[: 2 + n_blockers])
+        for k in range(first, len(rows)):
+            (x, y, yaw), _ = defend.blocker_target_xy(sx, sy, obstacles, False, avoid, field=f)
+            x, y = defend.legalize_xy(x, y, bx, by, kicked, False, f, 1, self.rules)
+            rows[k] = (x, y, yaw)
+            obstacles.append((x, y))
+            avoid.append((x, y))
+
+    def decide_reference(self, snapshot: Snapshot, kicked: bool) -> DefenseDecision:
+        """:meth:`decide` in Python, step by step: the compiled core (:func:`_frame`, held
+        to its own reference) and the targets of :mod:`fkmujoco.skills.defend`."""
         f, side = self.field, 1
         pose, vel, xy, bx, by, bvx, bvy = self._observe(snapshot, kicked)
         sx, sy = self._spot_xy
@@ -447,14 +552,9 @@ class RoleDefense(DefenseBase):
         left_from = marked_from + n_marked
         rows[marked_from:left_from] = floats[2 * n_opp :].reshape(n_marked, 3)
         if left_from < nb:  # nobody left to mark: block what is left
-            obstacles = list(all_obstacles[: 1 + n_blockers])
-            avoid = list(all_avoid[: 2 + n_blockers])
-            for k in range(left_from, nb):
-                (x, y, yaw), _ = defend.blocker_target_xy(sx, sy, obstacles, False, avoid, field=f)
-                x, y = defend.legalize_xy(x, y, bx, by, kicked, False, f, 1, self.rules)
-                rows[k] = (x, y, yaw)
-                obstacles.append((x, y))
-                avoid.append((x, y))
+            self._block_the_rest(
+                rows, left_from, n_blockers, all_obstacles, all_avoid, bx, by, kicked
+            )
         return DefenseDecision.of_rows(
             robots, codes, rows, _TOUCH[1 if kicked else 0], ints[3 * nb : 4 * nb],
             ints[2 * nb : 3 * nb],
