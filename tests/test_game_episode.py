@@ -316,6 +316,67 @@ def test_frame_start_writes_the_defense_rows_into_a_cleared_plan():
             assert plan.arrive_speed.tolist() == [0.0] * 6 + [DEFENDER_ARRIVE_SPEED] * 2 + [0.0] * 4
 
 
+def test_defense_rows_are_the_separation_then_the_frame_start():
+    """``defense_frame``'s one compiled call (``_defense_rows``) leaves the decision, the
+    plan and the commands as ``separate_defenders`` (before the kick) followed by
+    ``_start_frame`` did, bit for bit, on crowded random decisions of every role."""
+    from fkmujoco.constants import FIELD_2015
+    from fkmujoco.game.defenses import DefenseDecision, RoleAssignment, separate_defenders
+    from fkmujoco.game.defenses.separation import separation_constants
+    from fkmujoco.game.episode import _PLAN_CONSTANTS, _defense_rows, _start_frame
+    from fkmujoco.skills.motion import MotionPlan
+    from fkmujoco.state import Commands
+
+    rng = np.random.default_rng(31)
+    roles = ("goalie", "interceptor", "blocker", "blocker", "marker", "marker")
+    moved = 0
+    for k in range(300):
+        ball = np.array([rng.uniform(0.5, 3.5), rng.uniform(-2.0, 2.0)])
+        centre = ball + rng.normal(0.0, 0.8, 2)
+        order = rng.permutation(6)
+        dec = DefenseDecision(
+            {
+                6 + int(i): RoleAssignment(
+                    6 + int(i),
+                    roles[j],
+                    np.r_[centre + rng.normal(0, 0.3, 2), 0.0],
+                    may_touch_ball=j < 2,
+                )  # fmt: skip
+                for j, i in enumerate(order)
+            }
+        )
+        kicked = k % 3 == 0
+        ref = DefenseDecision.of_rows(
+            dec.robots, dec.role_codes, dec.target_rows.copy(), dec.touch, dec.ranks,
+            dec.marks, None,
+        )  # fmt: skip
+        plans, cmds = (MotionPlan(), MotionPlan()), (Commands(), Commands())
+        if not kicked:
+            separate_defenders(ref, ball, FIELD_2015)
+        want = _start_frame(
+            ref.robots, ref.role_codes, ref.target_rows, ref.touch, kicked,
+            plans[1].target, plans[1].avoid_ball, plans[1].ball_clearance,
+            plans[1].keep_out_defense, plans[1].max_speed, plans[1].arrive_speed,
+            plans[1].max_yaw_rate, cmds[1].kick_speed, cmds[1].dribble, _PLAN_CONSTANTS,
+        )  # fmt: skip
+        before = dec.target_rows.copy()
+        got = _defense_rows(
+            dec.robots, dec.role_codes, dec.target_rows, dec.touch, kicked,
+            float(ball[0]), float(ball[1]), *separation_constants(FIELD_2015),
+            plans[0].target, plans[0].avoid_ball, plans[0].ball_clearance,
+            plans[0].keep_out_defense, plans[0].max_speed, plans[0].arrive_speed,
+            plans[0].max_yaw_rate, cmds[0].kick_speed, cmds[0].dribble, _PLAN_CONSTANTS,
+        )  # fmt: skip
+        assert got == want
+        assert np.array_equal(dec.target_rows, ref.target_rows)
+        for name in ("target", "avoid_ball", "ball_clearance", "keep_out_defense",
+                     "max_speed", "arrive_speed", "max_yaw_rate"):  # fmt: skip
+            a, b = getattr(plans[0], name), getattr(plans[1], name)
+            assert np.array_equal(a, b, equal_nan=a.dtype.kind == "f"), name
+        moved += not np.array_equal(before, dec.target_rows)
+    assert moved > 20  # the separation moved targets
+
+
 def test_info_logs_the_committed_pass_score_and_its_terms(recorded):
     """``pass_*`` are the committed choice's: the score the pass_planned event printed,
     a product of terms in [0, 1), and a runner-up from the plan's other receivers."""

@@ -36,7 +36,7 @@ REFERENCE_TESTS: dict[tuple[str, str], tuple[str, ...]] = {
         "game.defenses.roles._frame",
     ),
     ("test_game_defense_kernels.py", "test_separation_matches_its_reference"): (
-        "game.defenses.separation._separate_rows",
+        "game.defenses.separation.separate_rows",
         "skills.defend._separate",
     ),
     ("test_game_defense_reference.py", "test_decide_kernel_matches_decide_reference"): (
@@ -60,6 +60,9 @@ REFERENCE_TESTS: dict[tuple[str, str], tuple[str, ...]] = {
     ),
     ("test_game_episode.py", "test_frame_start_writes_the_defense_rows_into_a_cleared_plan"): (
         "game.episode._start_frame",
+    ),
+    ("test_game_episode.py", "test_defense_rows_are_the_separation_then_the_frame_start"): (
+        "game.episode._defense_rows",
     ),
     ("test_game_receiver_kernel.py", "test_lane_kernel_matches_reference_bit_for_bit"): (
         "game.receiver_kernel.lane_margins",

@@ -46,7 +46,7 @@ from fkmujoco.game.defenses.decision import GOALIE as GOALIE_ROLE
 from fkmujoco.game.defenses.decision import INTERCEPTOR, ROLE_NAMES, DefenseDecision
 from fkmujoco.game.defenses.protocol import Defense
 from fkmujoco.game.defenses.registry import as_defense
-from fkmujoco.game.defenses.separation import separate_defenders
+from fkmujoco.game.defenses.separation import separate_rows, separation_constants
 from fkmujoco.game.pass_scores import PassScore, as_pass_score
 from fkmujoco.game.plans import Plan, default_plans, get_plan
 from fkmujoco.game.rules import ATTACK_GIVE_UP_FRAMES, RuleMonitor
@@ -172,6 +172,23 @@ def defenders_start(
 
 
 @kernel
+def _defense_rows(
+    robots, codes, rows, touch, kicked, bx, by, order, movable, base, legal, separation,
+    target, avoid, clear, keep, max_speed, arrive, max_yaw_rate, kick, dribble, consts,
+) -> int:  # fmt: skip
+    """The defense's frame after its decision, in one compiled call: before the kick the
+    rows separated (``separate_defenders``, its kernel ``separate_rows`` on the ball at
+    (``bx``, ``by``) and ``separation_constants``: ``order`` to ``separation``), then
+    :func:`_start_frame`. Returns the goalie (-1 if none)."""
+    if not kicked:
+        separate_rows(robots, codes, rows, order, movable, base, bx, by, legal, separation)
+    return _start_frame(
+        robots, codes, rows, touch, kicked, target, avoid, clear, keep, max_speed, arrive,
+        max_yaw_rate, kick, dribble, consts,
+    )  # fmt: skip
+
+
+@kernel
 def _start_frame(
     robots, codes, rows, touch, kicked,
     target, avoid, clear, keep, max_speed, arrive, max_yaw_rate, kick, dribble, consts,
@@ -233,10 +250,11 @@ def defense_frame(
     decision and the goalie the referee watches (None if there is none). One piece for
     :func:`run_episode` and the Gymnasium environments, whose attack is an agent."""
     decision = defense.decide(seen, kicked)
-    if not kicked:
-        separate_defenders(decision, seen.ball_pos, field)
-    g = _start_frame(
-        decision.robots, decision.role_codes, decision.target_rows, decision.touch, kicked,
+    order, movable, base, legal, separation = separation_constants(field)
+    ball = seen.ball_pos
+    g = _defense_rows(
+        decision.robots, decision.role_codes, decision.target_rows, decision.touch,
+        bool(kicked), float(ball[0]), float(ball[1]), order, movable, base, legal, separation,
         mplan.target, mplan.avoid_ball, mplan.ball_clearance, mplan.keep_out_defense,
         mplan.max_speed, mplan.arrive_speed, mplan.max_yaw_rate,
         cmd.kick_speed, cmd.dribble, _PLAN_CONSTANTS,

@@ -33,6 +33,24 @@ _SEPARATION_ROWS = (
 robot base; for the compiled separation (the same tables as the reference's)."""
 
 
+_CONSTANTS: list = [None, None]
+"""[field, its separation_constants] of the last call."""
+
+
+def separation_constants(field: FieldGeometry = FIELD_2015) -> tuple:
+    """What :func:`separate_rows` takes besides the rows and the ball, for ``field``:
+    (visiting order by role code, whether each role's targets may step back, the key's
+    robot base, ``defend._legal_params``, DEFENDER_SEPARATION), for callers that run it
+    inside their own compiled frame (the episode's). Read when the field changes."""
+    if _CONSTANTS[0] is not field:
+        order, movable, base = _SEPARATION_ROWS
+        _CONSTANTS[:] = [
+            field,
+            (order, movable, base, defend._legal_params(field, RULES), defend.DEFENDER_SEPARATION),
+        ]
+    return _CONSTANTS[1]
+
+
 def separate_defenders(
     decision: DefenseDecision, ball_xy: np.ndarray, field: FieldGeometry = FIELD_2015
 ) -> None:
@@ -42,13 +60,13 @@ def separate_defenders(
     target is too close to one already kept step back along their ray from the ball
     (the paper's blocker rule: "further along the ray if that spot overlaps a
     defender already placed"), so they wait beside, not against, the interceptor.
-    One compiled call on the decision's rows (:func:`_separate_rows`);
+    One compiled call on the decision's rows (:func:`separate_rows`);
     :func:`separate_defenders_reference` is the Python it is held to.
     """
     if len(decision.robots) == 0:
         return
     order, movable, base = _SEPARATION_ROWS
-    _separate_rows(
+    separate_rows(
         decision.robots, decision.role_codes, decision.target_rows, order, movable, base,
         float(ball_xy[0]), float(ball_xy[1]), defend._legal_params(field, RULES),
         defend.DEFENDER_SEPARATION,
@@ -56,7 +74,7 @@ def separate_defenders(
 
 
 @kernel
-def _separate_rows(
+def separate_rows(
     robots, codes, rows, order, movable, base, bx, by, legal, separation,
 ) -> None:  # fmt: skip
     """:func:`fkmujoco.skills.defend._separate` on a decision's rows, written back in
