@@ -78,6 +78,9 @@ REFERENCE_TESTS: dict[tuple[str, str], tuple[str, ...]] = {
         "game.rules._too_close",
     ),
     ("test_kernel_references.py", "test_libm_hypot_is_numpys_hypot"): ("geometry.libm_hypot",),
+    ("test_kernel_references.py", "test_find_kicker_kernel"): (
+        "game.defenses.stability.find_kicker_k",
+    ),
     ("test_kernel_references.py", "test_defense_area_distance"): (
         "geometry._defense_area_distance",
     ),
@@ -416,3 +419,23 @@ def test_rotate_rows():
     c, s = np.cos(yaw), np.sin(yaw)
     want = np.c_[c * vel[:, 0] + s * vel[:, 1], -s * vel[:, 0] + c * vel[:, 1], vel[:, 2]]
     assert np.array_equal(out, want)
+
+
+def test_find_kicker_kernel():
+    from fkmujoco.game.defenses import stability
+
+    rng = np.random.default_rng(19)
+    latched = 0
+    for _ in range(3000):
+        pose = np.c_[rng.uniform(-1.0, 1.0, (12, 2)), np.zeros(12)]
+        bx, by = rng.uniform(-0.3, 0.3, 2).tolist()
+        if rng.random() < 0.3:  # two robots the same distance from the ball
+            pose[3, :2] = 2 * np.array([bx, by]) - pose[1, :2]
+        current = int(rng.integers(-1, 6))
+        want = stability.find_kicker(pose.tolist(), bx, by, None if current < 0 else current)
+        got = stability.find_kicker_k(
+            pose, bx, by, current, stability.KICKER_RADIUS, stability.ROLE_HYSTERESIS
+        )
+        assert got == (-1 if want is None else want)
+        latched += want is not None and want == current
+    assert latched > 100

@@ -42,7 +42,7 @@ from fkmujoco.game.defenses.base import DefenseBase
 from fkmujoco.game.defenses.decision import _TOUCH, BLUE, YELLOW, DefenseDecision
 from fkmujoco.game.defenses.goalie import _pick_goalie
 from fkmujoco.game.defenses.reach import second_blocker_angle
-from fkmujoco.game.defenses.stability import _sticky
+from fkmujoco.game.defenses.stability import _sticky, find_kicker_k
 from fkmujoco.game.defenses.threats import (
     MEASURE_CODES,
     PASS_SPEED,
@@ -289,20 +289,32 @@ def _frame(
 
 @kernel
 def _decide(
-    pose, vel, prev_robot, prev_role, prev_mark, n_blockers_before, stage_xy, stage_rows,
-    second_gap, second_need, opponents, tp, ts, measure, phi_max, sx, sy, bx, by, bvx, bvy,
-    kicked, legal, r, gx, half, hyst, mark_standoff, goalie, model, limits,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, int]:  # fmt: skip
-    """A role defense's whole frame in one compiled call: :func:`_frame` (roles and
-    marking), then every target row in role order: the goalie's
-    (:func:`~fkmujoco.skills.defend_kernel.goalie_target`), the interceptor's (waiting, or
-    at the intercept after the kick), the blockers' (``stage_rows``, from the spot) and
-    the markers'. Returns (_frame's ints, its floats, the rows (6, 3), how many blockers,
-    how many marked); rows past the marked ones are NaN (nobody left to mark: the Python
-    caller blocks with them). :meth:`RoleDefense.decide_reference` is the same in Python.
-    ``vel`` the robots' velocities, (``bvx``, ``bvy``) the ball's; ``goalie``, ``model``,
-    ``limits`` from :func:`~fkmujoco.skills.defend.defender_params`; the rest as
-    :func:`_frame` takes them."""
+    pose, vel, kicker, kicker_radius, kicker_hyst, prev_robot, prev_role, prev_mark,
+    n_blockers_before, stage_xy, stage_rows, second_gap, second_need, tp, ts, measure,
+    phi_max, sx, sy, bx, by, bvx, bvy, kicked, legal, r, gx, half, hyst, mark_standoff,
+    goalie, model, limits,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, int, int]:  # fmt: skip
+    """A role defense's whole frame in one compiled call: before the kick the kicker
+    (:func:`~fkmujoco.game.defenses.stability.find_kicker_k` from last frame's
+    ``kicker``, -1 none; KICKER_RADIUS, ROLE_HYSTERESIS), the opponents (the yellow
+    robots but the kicker), :func:`_frame` (roles and marking), then every target row in
+    role order: the goalie's (:func:`~fkmujoco.skills.defend_kernel.goalie_target`), the
+    interceptor's (waiting, or at the intercept after the kick), the blockers'
+    (``stage_rows``, from the spot) and the markers'. Returns (_frame's ints, its floats,
+    the rows (6, 3), how many blockers, how many marked, the kicker); rows past the
+    marked ones are NaN (nobody left to mark: the Python caller blocks with them).
+    :meth:`RoleDefense.decide_reference` is the same in Python. ``vel`` the robots'
+    velocities, (``bvx``, ``bvy``) the ball's; ``goalie``, ``model``, ``limits`` from
+    :func:`~fkmujoco.skills.defend.defender_params`; the rest as :func:`_frame` takes
+    them."""
+    if not kicked:
+        kicker = find_kicker_k(pose, bx, by, kicker, kicker_radius, kicker_hyst)
+    opponents = np.empty(6 if kicker < 0 else 5, dtype=np.int64)
+    j = 0
+    for i in range(6):
+        if i != kicker:
+            opponents[j] = i
+            j += 1
     ints, floats, n_blockers, k = _frame(
         pose, prev_robot, prev_role, prev_mark, n_blockers_before, stage_xy, second_gap,
         second_need, opponents, tp, ts, measure, phi_max, sx, sy, bx, by, kicked, legal, r,
@@ -327,7 +339,7 @@ def _decide(
     for q in range(k):
         for a in range(3):
             rows[2 + n_blockers + q, a] = floats[first + 3 * q + a]
-    return ints, floats, rows, n_blockers, k
+    return ints, floats, rows, n_blockers, k, kicker
 
 
 class RoleDefense(DefenseBase):
@@ -380,6 +392,7 @@ class RoleDefense(DefenseBase):
         f = self.field
         self._frame_consts = (ROBOT.radius + BALL.radius, f.goal_width / 2 - BALL.radius)
         self._defender = defend.defender_params(f, self.rules, self.model)[:3]
+        self._kicker_consts = (float(stability.KICKER_RADIUS), float(stability.ROLE_HYSTERESIS))
         # the modules' constants that _frame and the blockers use, read here (not frozen
         # in the kernel): both standoffs follow shot_blocking, in this one place
         if self.shot_blocking:
@@ -433,8 +446,18 @@ class RoleDefense(DefenseBase):
     def decide(self, snapshot: Snapshot, kicked: bool) -> DefenseDecision:
         """Roles and target poses for all six blue robots this frame: one compiled call
         (:func:`_decide`) on the frame's constants; :meth:`decide_reference` is the same
-        in Python (tests hold the two to the same decisions bit for bit)."""
-        pose, vel, _, bx, by, bvx, bvy = self._observe(snapshot, kicked)
+        in Python (tests hold the two to the same decisions bit for bit).
+
+        The frame's start is :meth:`_observe`'s, with the kicker found in the compiled
+        call."""
+        t = snapshot.t
+        if self._last_t is not None and t < self._last_t:
+            self.reset()
+        self._last_t = t
+        bx, by, _ = snapshot.ball_pos.tolist()
+        bvx, bvy, _ = snapshot.ball_vel.tolist()
+        if not kicked or self._spot_xy is None:
+            self._spot_xy = (bx, by)
         sx, sy = self._spot_xy
         prev_robot, prev_role, prev_mark = self._prev
         stages, all_obstacles, all_avoid, second_need = self._blocker_stages(sx, sy, kicked)
@@ -445,19 +468,21 @@ class RoleDefense(DefenseBase):
                 self._stage_xy(stages),
                 np.array([st[0] for st in stages]),
             )
+        r_obs, half = self._frame_consts
+        ints, floats, rows, n_blockers, n_marked, kicker = _decide(
+            np.ascontiguousarray(snapshot.robot_pose), np.ascontiguousarray(snapshot.robot_vel),
+            -1 if self._kicker is None else self._kicker, *self._kicker_consts, prev_robot,
+            prev_role, prev_mark, self._n_blockers, memo[1], memo[2], stages[1][1],
+            second_need, self._pass_phases, self._shot_phases, self._measure_code,
+            self.phi_max, sx, sy, bx, by, bvx, bvy, bool(kicked), self._legal, r_obs,
+            self._goal_x, half, *self._marking, *self._defender,
+        )  # fmt: skip
+        self._kicker = None if kicker < 0 else kicker
         om = self._opponent_memo
         if om is None or om[0] != self._kicker:
             opp = [i for i in YELLOW if i != self._kicker]
             om = self._opponent_memo = (self._kicker, opp, np.array(opp, dtype=np.int64))
         opponents = om[1]
-        r_obs, half = self._frame_consts
-        ints, floats, rows, n_blockers, n_marked = _decide(
-            np.ascontiguousarray(pose), np.ascontiguousarray(vel), prev_robot, prev_role,
-            prev_mark, self._n_blockers, memo[1], memo[2], stages[1][1], second_need, om[2],
-            self._pass_phases, self._shot_phases, self._measure_code, self.phi_max, sx, sy,
-            bx, by, bvx, bvy, bool(kicked), self._legal, r_obs, self._goal_x, half,
-            *self._marking, *self._defender,
-        )  # fmt: skip
         n_opp, nb = len(opponents), len(BLUE)
         robots, codes, marks = ints[:nb], ints[nb : 2 * nb], ints[2 * nb : 3 * nb]
         self._prev = (robots, codes, marks)  # robots, roles, marks

@@ -13,6 +13,7 @@ import math
 import numpy as np
 
 from fkmujoco.game.defenses.decision import YELLOW
+from fkmujoco.geometry import py_hypot
 from fkmujoco.jit import kernel
 
 ROLE_HYSTERESIS = 0.3
@@ -33,6 +34,27 @@ def find_kicker(xy: list, bx: float, by: float, current: int | None) -> int | No
     if current is not None and d[current] <= d[i] + ROLE_HYSTERESIS:
         return current
     return YELLOW[i]
+
+
+@kernel
+def find_kicker_k(
+    pose: np.ndarray, bx: float, by: float, current: int, radius: float, hyst: float
+) -> int:
+    """:func:`find_kicker` compiled, on the (12, 3) poses (yellow robots 0..5), -1 for
+    None; KICKER_RADIUS and ROLE_HYSTERESIS as ``radius`` and ``hyst``. Python's hypot
+    (:func:`~fkmujoco.geometry.py_hypot`), as the Python's."""
+    best, d_best, d_current = 0, math.inf, math.inf
+    for i in range(6):
+        d = py_hypot(pose[i, 0] - bx, pose[i, 1] - by)
+        if d < d_best:  # the first of equals, like list.index(min(...))
+            best, d_best = i, d
+        if i == current:
+            d_current = d
+    if d_best > radius:
+        return -1
+    if current >= 0 and d_current <= d_best + hyst:
+        return current
+    return best
 
 
 @kernel
