@@ -308,15 +308,10 @@ class SSLFreeKickEnv(gym.Env):
         from fkmujoco.state import EpisodeTrace
 
         roles = [self._roles[0] if self._roles else {}, *self._roles]
-        t, pose, vel, bpos, bvel = (np.array(x) for x in zip(*self._frames, strict=True))
-        trace = EpisodeTrace(
-            t=t,
-            robot_pose=pose,
-            robot_vel=vel,
-            ball_pos=bpos,
-            ball_vel=bvel,
+        trace = EpisodeTrace.from_frames(
+            self._frames,
             roles=roles,
-            events=sorted(self._monitor.events, key=lambda e: e.t),
+            events=self._monitor.events,
             info={**info, "plan": "agent", "reward": int(info["outcome"] == "goal")},
         )
         if self.record_dir is None:

@@ -54,7 +54,7 @@ from fkmujoco.geometry import free_kick_spot_problem
 from fkmujoco.jit import kernel
 from fkmujoco.physics.simulator import Simulator
 from fkmujoco.skills.motion import KEEP_OUT_OWN, MotionController, MotionPlan
-from fkmujoco.state import Commands, EpisodeTrace, Event, Snapshot
+from fkmujoco.state import Commands, EpisodeTrace, Event, Frame, Snapshot
 
 SETTLE_TIME = 0.5
 """s at the setup points before the receivers run: the defense settles against them."""
@@ -330,7 +330,7 @@ def run_episode(
     cmd = Commands()
     mplan = MotionPlan()
     events: list[Event] = []
-    frames: list[tuple] = []
+    frames: list[Frame] = []
     roles: list[dict[int, str]] = []
     last_roles: dict[int, str] = {}
     goal_any_time: float | None = None
@@ -416,17 +416,8 @@ def run_episode(
         info["reward_full"] = int(goal_any_time is not None)
     trace = None
     if record:
-        t_arr, pose, vel_arr, bpos, bvel = (np.array(x) for x in zip(*frames, strict=True))
-        trace = EpisodeTrace(
-            t=t_arr,
-            robot_pose=pose,
-            robot_vel=vel_arr,
-            ball_pos=bpos,
-            ball_vel=bvel,
-            roles=roles,
-            events=sorted(events, key=lambda e: e.t),
-            info=info,
-            plan_points=concrete.as_trace_points(),
+        trace = EpisodeTrace.from_frames(
+            frames, roles=roles, events=events, info=info, plan_points=concrete.as_trace_points()
         )
     return EpisodeResult(info, trace, events)
 

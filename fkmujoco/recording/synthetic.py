@@ -157,17 +157,10 @@ def synthetic_trace(n_frames: int = 600, seed: int = 0) -> EpisodeTrace:
         "plan_points": {str(i): {k: list(v) for k, v in p.items()} for i, p in plan_points.items()},
         "synthetic": True,
     }
-    return EpisodeTrace(
-        t=t,
-        robot_pose=pose,
-        robot_vel=vel,
-        ball_pos=ball,
-        ball_vel=ball_vel,
-        roles=roles,
-        events=events,
-        info=info,
+    return EpisodeTrace.build(
+        t, pose, vel, ball, ball_vel, roles=roles, events=events, info=info,
         plan_points=plan_points,
-    )
+    )  # fmt: skip
 
 
 SYNTHETIC_PLANS = ("direct-shot", "pass-far-post", "pass-back")
