@@ -318,3 +318,22 @@ def test_option_flags_view_is_the_models_disableflags(sim):
     finally:
         opt.disableflags = before
     assert sim._frame_fn == _MJ_STEP != 0
+
+
+def test_kicker_ready_follows_the_recharge(sim):
+    """Each snapshot's kicker_ready is ``t - last kick >= recharge`` robot by robot (as
+    computed before it became a shared read-only array that changes only when a kicker
+    recharges), through a kick and its recharge."""
+    pose = parked_pose()
+    pose[0] = (0.0, 0.0, 0.0)
+    sim.reset(pose, (hold_distance(sim), 0.0))
+    cmd = Commands()
+    cmd.kick_speed[0] = 4.0
+    seen = []
+    for _ in range(50):
+        s = sim.step(cmd)
+        cmd.kick_speed[0] = 0.0
+        want = (s.t - sim._last_kick) >= sim.options.robot.kick_recharge
+        assert np.array_equal(s.kicker_ready, want) and not s.kicker_ready.flags.writeable
+        seen.append(bool(s.kicker_ready[0]))
+    assert sim.kicks and not seen[0] and seen[-1]  # fired, recharging, then ready again

@@ -363,6 +363,10 @@ class Simulator:
         self.firmware = WheelFirmware(self.options.robot, N_ROBOTS)
         self._last_kick = np.full(N_ROBOTS, -np.inf)
         self._kicked_any = False  # whether any _last_kick is finite
+        # after a kick: the snapshots' kicker_ready, shared while it does not change, and
+        # the robots whose kicker is still recharging (see _ready)
+        self._ready_now: np.ndarray | None = None
+        self._recharging: list[int] = []
         self._touch = np.zeros(N_ROBOTS, dtype=bool)
         a = self.idx.touch_sensor
         self._touch_now = self.data.sensordata[a : a + N_ROBOTS]  # a view, read every substep
@@ -452,6 +456,7 @@ class Simulator:
         mujoco.mj_forward(m, d)
         self._last_kick[:] = -np.inf
         self._kicked_any = False
+        self._ready_now, self._recharging = None, []
         self._touch[:] = False
         self.firmware.reset()
         self.frame = 0
@@ -499,11 +504,22 @@ class Simulator:
         )
 
     def _ready(self, t: float) -> np.ndarray:
-        """(12,) kicker recharged: ``t - last kick >= recharge`` (all True before any kick,
-        when every last kick is -inf: one shared read-only array)."""
-        if self._kicked_any:
-            return (t - self._last_kick) >= self._kick_recharge
-        return self._all_ready
+        """(12,) kicker recharged: ``t - last kick >= recharge``, as a read-only array
+        shared by the snapshots while it does not change (all True before any kick, when
+        every last kick is -inf). After a kick it changes only when a robot that kicked
+        recharges (time only goes on, and the test is monotonic in it): that robot's
+        test, in the same arithmetic, is all a frame asks until then."""
+        if not self._kicked_any:
+            return self._all_ready
+        ready = self._ready_now
+        if ready is None or any(
+            (t - self._last_kick[i]) >= self._kick_recharge for i in self._recharging
+        ):
+            ready = (t - self._last_kick) >= self._kick_recharge
+            ready.flags.writeable = False
+            self._ready_now = ready
+            self._recharging = np.flatnonzero(~ready).tolist()
+        return ready
 
     # ------------------------------------------------------------------- step
     def step(self, commands: Commands) -> Snapshot:
@@ -583,6 +599,7 @@ class Simulator:
             d.ctrl[ix.kicker_ctrl[i]] = self.kicker.force_for(kick[i], bool(dribble[i]))
             self._last_kick[i] = d.time
             self._kicked_any = True
+            self._ready_now = None  # kicker_ready changes with this kick
             self.kicks.append((float(d.time), int(i), float(kick[i])))
         return self.kicker.pulse_steps
 

@@ -388,6 +388,7 @@ class RoleDefense(DefenseBase):
         self._shot_phases = self.model.kick_phases(SHOT_SPEED)
         # per-frame constants of the compiled call, built when their inputs change
         self._stage_memo: tuple | None = None  # (stages, their xy array, target arrays)
+        self._last_stages: tuple | None = None  # (sx, sy, kicked, _blocker_stages' answer)
         self._opponent_memo: tuple | None = None  # (kicker, opponents, as an array)
         f = self.field
         self._frame_consts = (ROBOT.radius + BALL.radius, f.goal_width / 2 - BALL.radius)
@@ -414,9 +415,13 @@ class RoleDefense(DefenseBase):
         what the per-frame loop of the paper's rule computes, cached per (spot, kicked) and
         blocker standoff.
         """
+        last = self._last_stages  # the last call's: the spot stays all episode
+        if last is not None and last[0] == sx and last[1] == sy and last[2] is kicked:
+            return last[3]
         key = (sx, sy, kicked, self._blocker_standoff)
         hit = self._blocker_cache.get(key)
         if hit is not None:
+            self._last_stages = (sx, sy, kicked, hit)
             return hit
         f = self.field
         gc = goal_center(f, 1)
@@ -440,6 +445,7 @@ class RoleDefense(DefenseBase):
             self._blocker_cache.clear()
         need = second_blocker_angle(sx, sy, f, self.model)
         self._blocker_cache[key] = hit = (stages, obstacles, avoid, need)
+        self._last_stages = (sx, sy, kicked, hit)
         return hit
 
     # -- main --------------------------------------------------------------
