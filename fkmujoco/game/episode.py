@@ -336,6 +336,7 @@ def run_episode(
     goal_any_time: float | None = None
     t_start = snap.t
     horizon = RULES.kick_time_limit + RULES.reward_window + SETTLE_TIME
+    window_end = RULES.reward_window + CONTROL_DT  # after the kick: the loop's last frame
 
     # the plan's arrays are filled in place every frame (the motion controller checks
     # them once, see MotionController.drive)
@@ -360,28 +361,31 @@ def run_episode(
             roles.append(last_roles)
         motion.drive(view, mplan, cmd)
         snap = sim.step(cmd)
-        events += monitor.update(snap, goalie=goalie, attack_active=attack.active)
-        if attack.active and monitor.kicked and monitor.blue_hold_frames >= ATTACK_GIVE_UP_FRAMES:
+        active = attack.active
+        new = monitor.update(snap, goalie, active)
+        if new:
+            events += new
+        kicked = monitor.kicked
+        if active and kicked and monitor.blue_hold_frames >= ATTACK_GIVE_UP_FRAMES:
             events += attack.give_up(snap.t)
-        t = snap.t - t_start
-        stopped = monitor.done and monitor.rule_stop and monitor.outcome != "goal"
+        done = monitor.done
         if (
             not early_stop
             and goal_any_time is None
-            and monitor.kicked
-            and not stopped
+            and kicked
+            and not (done and monitor.rule_stop and monitor.outcome != "goal")  # stopped
             and _ball_in_goal(snap.ball_pos, field)
         ):
             assert monitor.kick_time is not None
             if snap.t - monitor.kick_time <= RULES.reward_window:
                 goal_any_time = snap.t
-        if monitor.done and early_stop:
+        if done and early_stop:
             break
-        if monitor.kicked:
+        if kicked:
             assert monitor.kick_time is not None
-            if snap.t - monitor.kick_time > RULES.reward_window + CONTROL_DT:
+            if snap.t - monitor.kick_time > window_end:
                 break
-        elif t > horizon:
+        elif snap.t - t_start > horizon:
             break
     if record:
         frames.append((snap.t, snap.robot_pose, snap.robot_vel, snap.ball_pos, snap.ball_vel))

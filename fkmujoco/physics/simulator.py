@@ -395,6 +395,10 @@ class Simulator:
         self._all_ready = np.ones(N_ROBOTS, dtype=bool)
         self._all_ready.flags.writeable = False  # shared by every snapshot before a kick
         self._ball_vel_slice = slice(ix.ball_qvel, ix.ball_qvel + 3)
+        # the ball's position and velocity as views, fetched once (slicing qpos anew each
+        # frame costs more than the copy)
+        self._ball_pos_view = self._qpos[self._ball_pos_slice]
+        self._ball_vel_view = self._qvel[self._ball_vel_slice]
         # what the compiled frame (_frame) takes, gathered once: each robot's addresses
         # in one table, the firmware's state and constants, the option flags' view
         self._robot_table = np.ascontiguousarray(
@@ -497,8 +501,8 @@ class Simulator:
             float(t),
             pv.copy() if pv is not None else qpos[ix.pose_qpos],  # fancy indexing copies
             vv.copy() if vv is not None else qvel[ix.pose_qvel],
-            qpos[self._ball_pos_slice].copy(),
-            qvel[self._ball_vel_slice].copy(),
+            self._ball_pos_view.copy(),
+            self._ball_vel_view.copy(),
             self._ready(t),
             self._touch.copy(),
         )
