@@ -30,6 +30,7 @@ REFERENCE_TESTS: dict[tuple[str, str], tuple[str, ...]] = {
     ("test_kernel_references.py", "test_attack_kernels"): (
         "game.attack._clear_of_area",
         "game.attack._face_ball",
+        "game.attack._yellow_rows",
         "game.attack._all_within",
     ),
     ("test_game_defense_reference.py", "test_frame_kernel_matches_its_reference"): (
@@ -365,6 +366,22 @@ def test_attack_kernels():
         want[rows, :2] = points[[r - 1 for r in rows]]
         want[rows, 2] = [math.atan2(-0.3 - want[r, 1], 0.5 - want[r, 0]) for r in rows]  # libm's
         assert np.array_equal(target, want)
+        # the attack's frame rows: keep-out, ball avoidance and the goalie home for all six,
+        # the receivers as _face_ball places them (or no receiver, with no points)
+        for pts in (points, np.empty((0, 2))):
+            plan_t, keep, avoid = (
+                np.full((12, 3), np.nan),
+                np.zeros(12, np.int64),
+                np.zeros(12, bool),
+            )
+            home = rng.normal(size=3)
+            attack._yellow_rows(plan_t, keep, avoid, pts, skip, 0.5, -0.3, home, 2)
+            want = np.full((12, 3), np.nan)
+            if len(pts):
+                attack._face_ball(want, pts, 1, skip, 0.5, -0.3)
+            want[5] = home
+            assert np.array_equal(plan_t, want, equal_nan=True)
+            assert keep.tolist() == [2] * 6 + [0] * 6 and avoid.tolist() == [True] * 6 + [False] * 6
         radius = rng.uniform(0.5, 3.0)
         within = bool(np.all(np.hypot(*(pose[1:5, :2] - points).T) < radius))
         assert attack._all_within(pose, 1, points, radius) == within

@@ -158,6 +158,31 @@ def _face_ball(
 
 
 @kernel
+def _yellow_rows(
+    target: np.ndarray,
+    keep_out: np.ndarray,
+    avoid: np.ndarray,
+    points: np.ndarray,
+    skip: int,
+    bx: float,
+    by: float,
+    goalie_row: np.ndarray,
+    keep_code: int,
+) -> None:
+    """The attack's part of every frame's plan in one compiled call: the six yellow rows
+    keep ``keep_code`` (KEEP_OUT_OPPONENT) and avoid the ball, the goalie (row 5) goes to
+    ``goalie_row``, and the receivers (rows 1..4, but ``skip``) to ``points`` facing the
+    ball (:func:`_face_ball`; none when ``points`` is empty)."""
+    for r in range(6):
+        keep_out[r] = keep_code
+        avoid[r] = True
+    for a in range(3):
+        target[5, a] = goalie_row[a]
+    if points.shape[0]:
+        _face_ball(target, points, 1, skip, bx, by)
+
+
+@kernel
 def _all_within(pose: np.ndarray, first: int, points: np.ndarray, radius: float) -> bool:
     """Whether every robot ``first + k`` is within ``radius`` of ``points[k]`` (centre to
     point; libm hypot, as numpy's)."""
@@ -181,6 +206,9 @@ _HOLD_KICKER = SkillOrder(target=np.full(3, np.nan), avoid_ball=True)
 """The kicker's order once it has passed: stay where it is, clear of the ball (the
 options of this one order, written with each frame's pose as the target)."""
 
+
+_NO_POINTS = np.empty((0, 2))
+"""No receiver points: the yellow rows of a frame in which nobody runs (the attack gave up)."""
 
 _NO_CHOICE = object()
 """FreeKickAttack's hover cache before the first pass choice (None is a choice: no pass)."""
@@ -283,9 +311,22 @@ class FreeKickAttack:
         self._events = []
         self._frame += 1
         t = snap.t
-        plan.keep_out_defense[:6] = KEEP_OUT_OPPONENT
-        plan.avoid_ball[:6] = True
-        plan.target[GOALIE] = _OWN_GOAL_ROW
+        # every yellow row's keep-out and ball avoidance, the goalie home, the receivers
+        # on their points (setup, then target) facing the ball: one compiled call
+        phase = self.phase
+        if phase == "setup":
+            points, skip = self._setups, -1
+        elif phase == "run":
+            points, skip = self._targets, -1
+        elif self._gave_up:
+            points, skip = _NO_POINTS, -1
+        else:  # the receiver's own order writes its row
+            points, skip = self._targets, self.committed.robot
+        b = snap.ball_pos.tolist()
+        _yellow_rows(
+            plan.target, plan.keep_out_defense, plan.avoid_ball, points, skip, b[0], b[1],
+            _OWN_GOAL_ROW, KEEP_OUT_OPPONENT,
+        )  # fmt: skip
         if self.phase == "setup":
             self._setup(snap, plan)
             if t >= self.settle_time:
@@ -302,16 +343,8 @@ class FreeKickAttack:
     def _event(self, t: float, kind: str, text: str, robot: int | None = None) -> None:
         self._events.append(Event(t, kind, text, robot))
 
-    def _face_targets(
-        self, snap: Snapshot, plan: MotionPlan, points: np.ndarray, skip: int | None = None
-    ) -> None:
-        """Receivers (but ``skip``) to ``points`` ((4, 2) floats), facing the ball: the
-        heading from each point to the ball, in one compiled call."""
-        b = snap.ball_pos.tolist()
-        _face_ball(plan.target, points, RECEIVERS[0], -1 if skip is None else skip, b[0], b[1])
-
     def _setup(self, snap: Snapshot, plan: MotionPlan) -> None:
-        self._face_targets(snap, plan, self._setups)
+        # the receivers are on their setup points already (update)
         if self._kicker_start is None:
             self._kicker_start = self.initial_pose()[KICKER]
         plan.target[KICKER] = self._kicker_start
@@ -319,7 +352,6 @@ class FreeKickAttack:
 
     def _run(self, snap: Snapshot, plan: MotionPlan, cmd: Commands) -> None:
         t = snap.t
-        self._face_targets(snap, plan, self._targets)
         if self.choice is None or self._frame % (CONTROL_HZ // DECIDE_HZ) == 0:
             self.choice = self._choose(snap)
         if self.choice is not self._hover_for:
@@ -387,8 +419,7 @@ class FreeKickAttack:
     def _play(self, snap: Snapshot, plan: MotionPlan, cmd: Commands) -> None:
         assert self.committed is not None and self.kick is not None and self.receive is not None
         t = snap.t
-        rec = self.committed.robot
-        self._face_targets(snap, plan, self._targets, skip=rec)
+        rec = self.committed.robot  # the other receivers are on their targets (update)
         # kicker
         if not self.kick.done:
             self.kick.hold_fire = not attackers_clear_of_area(snap, self.field)
