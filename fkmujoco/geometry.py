@@ -21,12 +21,13 @@ from fkmujoco.jit import kernel
 Point = Sequence[float] | np.ndarray
 
 
-@kernel
 def libm_hypot(x: float, y: float) -> float:
-    """``float(np.hypot(x, y))`` on two floats for a fifth of its cost: compiled
-    ``math.hypot`` is libm's hypot, as numpy's (Python's own ``math.hypot`` rounds
-    differently in ~0.1 % of cases, which episodes replayed bit for bit would show)."""
-    return math.hypot(x, y)
+    """``float(np.hypot(x, y))`` on two floats for a tenth of its cost: the absolute value
+    of a complex number is libm's ``hypot``, as numpy's (Python's own ``math.hypot``
+    rounds differently in ~0.3 % of cases, which episodes replayed bit for bit would
+    show). Plain Python, cheaper than a compiled call's dispatch; compiled code calls
+    ``math.hypot``, which is libm's too."""
+    return abs(complex(x, y))
 
 
 _VELTKAMP = 134217729.0

@@ -78,7 +78,6 @@ REFERENCE_TESTS: dict[tuple[str, str], tuple[str, ...]] = {
         "game.rules._near_and_slow",
         "game.rules._too_close",
     ),
-    ("test_kernel_references.py", "test_libm_hypot_is_numpys_hypot"): ("geometry.libm_hypot",),
     ("test_kernel_references.py", "test_find_kicker_kernel"): (
         "game.defenses.stability.find_kicker_k",
     ),
@@ -254,8 +253,17 @@ def test_open_goal_kernels():
 
 def test_libm_hypot_is_numpys_hypot():
     rng = np.random.default_rng(13)
-    for x, y in rng.normal(0.0, 3.0, (5000, 2)):
-        assert geometry.libm_hypot(float(x), float(y)) == float(np.hypot(x, y))
+    n = 100_000
+    for xy in (
+        rng.normal(0.0, 3.0, (n, 2)),
+        np.c_[np.exp(rng.uniform(-745, 700, n)), np.exp(rng.uniform(-745, 700, n))],
+        np.c_[rng.normal(0, 1e-310, n), rng.normal(0, 1e-300, n)],
+    ):
+        got = np.array([geometry.libm_hypot(a, b) for a, b in xy.tolist()])
+        assert np.array_equal(got, np.hypot(xy[:, 0], xy[:, 1]))
+    for a, b in ((math.inf, math.nan), (math.nan, 1.0), (0.0, -0.0)):
+        got, want = geometry.libm_hypot(a, b), float(np.hypot(a, b))
+        assert got == want or (math.isnan(got) and math.isnan(want))
 
 
 # ------------------------------------------------------------------ defenders' targets
