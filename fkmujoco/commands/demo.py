@@ -2,18 +2,42 @@
 
 A short online-learning session of the paper's GP-UCB against the Combined
 defense with rewards from the simulation, every kick recorded: the study of
-``runs/paper`` in miniature, a few minutes on a laptop.
+``runs/paper`` in miniature, a few minutes on a laptop. Regret is scored against
+that study's truth map of the defense, which ships in the package
+(``fkmujoco/data/truth/``, see its README), so an installed package needs no
+checkout of the repository.
 """
 
 from __future__ import annotations
 
 import argparse
+from importlib import resources
 from pathlib import Path
 
 from fkmujoco.errors import UserError
 from fkmujoco.game.defenses.registry import defense_name, describe_defenses
 
-REPO = Path(__file__).resolve().parents[2]
+
+def shipped_truth_dir() -> Path:
+    """The package's folder of truth maps, one sub-folder per defense."""
+    return Path(str(resources.files("fkmujoco") / "data" / "truth"))
+
+
+def shipped_truth(defense: str) -> Path | None:
+    """The shipped truth map (``map.csv``) of ``defense``, or None if none ships."""
+    path = shipped_truth_dir() / defense / "map.csv"
+    return path if path.is_file() else None
+
+
+def _make_folder(out: Path) -> list[Path]:
+    """Create ``out`` and its missing parents; the folders made, deepest first, so that
+    a refused run can remove exactly them."""
+    missing = [p for p in (out, *out.parents) if not p.exists()]
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:  # a parent is a file, or not writable
+        raise UserError(f"cannot create --out {str(out)!r}: {exc.strerror}") from None
+    return missing
 
 
 def _whole(text: str) -> int:
@@ -34,7 +58,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--defense", default="combined", help=describe_defenses())
     p.add_argument("--kicks", type=_whole, default=20, help="free kicks (default 20)")
     p.add_argument("--seed", type=_whole, default=0, help="seed, >= 0 (default 0)")
-    p.add_argument("--out", default="runs/demo", help="output folder (default runs/demo)")
+    p.add_argument(
+        "--out",
+        default="runs/demo",
+        help="output folder, made with its parents (default runs/demo)",
+    )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
 
@@ -45,30 +73,31 @@ def run(args: argparse.Namespace) -> int:
     if args.kicks < 1:
         raise UserError(f"--kicks {args.kicks} must be >= 1")
     out = Path(args.out)
-    truth = REPO / "runs" / "paper" / f"truth-{args.defense}" / "map.csv"
+    defense = defense_name(args.defense)  # a known defense, or a UserError naming them
+    truth = shipped_truth(defense)
     cfg = LearnConfig(
-        source="sim", defense=args.defense, policy="gp-ucb", runs=1, kicks=args.kicks,
+        source="sim", defense=defense, policy="gp-ucb", runs=1, kicks=args.kicks,
         seed=args.seed, out=str(out), record=str(out / "experiment.rrd"),
-        record_episodes=str(out / "episodes"), truth=str(truth) if truth.exists() else None,
+        record_episodes=str(out / "episodes"), truth=str(truth) if truth else None,
     )  # fmt: skip
     if out.exists() and not out.is_dir():
         raise UserError(f"--out {str(out)!r} is a file, not a folder")
-    if not out.resolve().parent.is_dir():
-        raise UserError(f"folder for --out {str(out)!r} does not exist")
-    defense_name(args.defense)  # a known defense, or a UserError naming the known ones
-    made = not out.exists()
-    out.mkdir(exist_ok=True)  # the recordings' folder: validate checks it exists
+    made = _make_folder(out)  # the recordings' folder: validate checks it exists
     try:
         cfg.validate()
     except UserError:
-        if made:
-            out.rmdir()  # nothing is left behind by a refused run
+        for folder in made:
+            folder.rmdir()  # nothing is left behind by a refused run
         raise
-    against = f" (regret against {truth.relative_to(REPO)})" if truth.exists() else ""
-    print(
-        f"GP-UCB, {args.kicks} free kicks against the {args.defense} defense, "
-        f"simulated in MuJoCo{against}"
-    )
+    print(f"GP-UCB, {args.kicks} free kicks against the {defense} defense, simulated in MuJoCo")
+    if truth:
+        print(f"regret against runs/paper's truth map, shipped as fkmujoco/data/truth/{defense}")
+    else:
+        shipped = ", ".join(sorted(p.parent.name for p in shipped_truth_dir().glob("*/map.csv")))
+        print(
+            f"no truth map ships for the {defense} defense (only {shipped}): regret is n/a; "
+            "make one with `fkmujoco truth` and learn against it with `fkmujoco learn --truth`"
+        )
     res = run_learning(cfg, progress=not args.no_progress)
     print(table_text(res.result))
     episodes = sorted((out / "episodes").glob("*.rrd"))
