@@ -25,14 +25,17 @@ $(STAMP): pyproject.toml uv.lock bootstrap.lock
 run: $(STAMP)
 	$(BIN)/fkmujoco demo
 
-test: $(STAMP)
+# the linters first (CI runs `make test` through .ci/run, so CI lints too)
+test: lint
 	$(BIN)/python -m pytest -q
 
 slow: $(STAMP)
 	$(BIN)/python -m pytest -q -m slow
 
+# the package, the tests, and the studies once they have a folder
+LINTED := fkmujoco tests $(wildcard studies)
 lint: $(STAMP)
-	$(BIN)/ruff check fkmujoco tests && $(BIN)/ruff format --check fkmujoco tests
+	$(BIN)/ruff check $(LINTED) && $(BIN)/ruff format --check $(LINTED)
 
 bench: $(STAMP)
 	$(BIN)/fkmujoco bench

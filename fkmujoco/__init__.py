@@ -6,4 +6,12 @@ import os as _os
 # through it, and a headless machine would print a GLFW warning otherwise.
 _os.environ.setdefault("MUJOCO_GL", "disable")
 
-__version__ = "0.1.0"
+
+def __getattr__(name: str) -> str:
+    """``fkmujoco.__version__``: the installed version (pyproject.toml's, the one place it
+    is written), looked up when asked for, not at every import."""
+    if name == "__version__":
+        from fkmujoco.provenance import package_version
+
+        return package_version("fkmujoco")
+    raise AttributeError(f"module 'fkmujoco' has no attribute {name!r}")

@@ -16,12 +16,38 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
+def version_text() -> str:
+    """``fkmujoco 0.2.0 on MuJoCo 4.1.0 (Python 3.11.7)``: read from the installed
+    packages' metadata, so that it answers at once (MuJoCo is not imported)."""
+    import platform
+
+    from fkmujoco.provenance import package_version
+
+    return (
+        f"fkmujoco {package_version('fkmujoco')} on MuJoCo {package_version('mujoco')} "
+        f"(Python {platform.python_version()})"
+    )
+
+
+class _Version(argparse.Action):
+    """``--version``, its text made only when asked for (argparse's own action wants
+    the text when the parser is built, which every command would pay for)."""
+
+    def __init__(self, option_strings: Sequence[str], dest: str, **kwargs: object) -> None:
+        super().__init__(option_strings, dest, nargs=0, help="print the version and exit")
+
+    def __call__(self, parser: argparse.ArgumentParser, *args: object) -> None:
+        print(version_text())  # to stdout, as argparse's own version action does
+        parser.exit(0)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="fkmujoco",
         description="RoboCup SSL offensive free kicks in MuJoCo, and online learning of "
         "which free-kick plan to run (GP-UCB).",
     )
+    parser.add_argument("--version", action=_Version)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
     for name in COMMANDS:

@@ -25,7 +25,9 @@ physics, the compiled control), a learner (the GPs) or a recording."""
 _SOURCE = Path(__file__).resolve().parent
 
 
-def _version(name: str) -> str:
+def package_version(name: str) -> str:
+    """The installed version of the distribution ``name``, read from its metadata
+    (nothing is imported), or "not installed"."""
     try:
         return metadata.version(name)
     except metadata.PackageNotFoundError:
@@ -72,7 +74,7 @@ def environment() -> dict[str, object]:
     study runs, and asking git per kick would cost more than the kick)."""
     return {
         "python": platform.python_version(),
-        "packages": {name: _version(name) for name in PACKAGES},
+        "packages": {name: package_version(name) for name in PACKAGES},
         "cpu": cpu_model(),
         "platform": platform.platform(),
         "commit": commit(),

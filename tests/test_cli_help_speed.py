@@ -1,4 +1,5 @@
-"""``fkmujoco --help`` and every ``SUB --help`` answer at once: no heavy import."""
+"""``fkmujoco --help``, ``--version`` and every ``SUB --help`` answer at once: no heavy
+import."""
 
 import subprocess
 import sys
@@ -20,7 +21,7 @@ print(code, dt, ",".join(heavy))
 """
 
 
-@pytest.mark.parametrize("argv", [["--help"]] + [[c, "--help"] for c in COMMANDS])
+@pytest.mark.parametrize("argv", [["--help"], ["--version"]] + [[c, "--help"] for c in COMMANDS])
 def test_help_is_fast_and_loads_nothing_heavy(argv):
     """CPU time of the CLI's own work (imports, parser, help), interpreter start
     aside: wall time on this shared 2-core machine mostly measures the others."""
@@ -31,6 +32,18 @@ def test_help_is_fast_and_loads_nothing_heavy(argv):
     code, dt, heavy = int(out[0]), float(out[1]), out[2] if len(out) > 2 else ""
     assert code == 0 and heavy == "", (argv, heavy)
     assert dt < 0.5, f"{' '.join(argv)} took {dt:.2f} s of CPU"
+
+
+def test_version_names_the_package_and_the_mujoco_it_runs_on():
+    from importlib import metadata
+
+    out = subprocess.run(
+        [sys.executable, "-m", "fkmujoco", "--version"], capture_output=True, text=True, check=True
+    ).stdout
+    assert out == (
+        f"fkmujoco {metadata.version('fkmujoco')} on MuJoCo {metadata.version('mujoco')} "
+        f"(Python {sys.version.split()[0]})\n"
+    )
 
 
 def test_physics_help_names_the_studies():
