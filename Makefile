@@ -42,7 +42,7 @@ bench: $(STAMP)
 
 # Refresh the lock: the newest releases that pyproject.toml's ranges admit,
 # and the uv that installs them. Review `git diff uv.lock`, run `make test`,
-# and rerun or replay the study (docs/reproduction.md) before committing.
+# and rerun or replay the study (docs/reports/reproduction.md) before committing.
 upgrade: $(STAMP)
 	$(BIN)/uv lock --upgrade
 	$(BIN)/uv export -q --no-hashes --all-extras --format requirements-txt | grep -E '^uv==' \

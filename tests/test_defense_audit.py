@@ -1,4 +1,4 @@
-"""docs/defense-audit.md: phi_max from the physics of the goalie's reach, and Combined with
+"""docs/reports/defense-audit.md: phi_max from the physics of the goalie's reach, and Combined with
 it behaving as the paper's text says (Angle's measure for narrow angles, Time's for wide)."""
 
 from __future__ import annotations

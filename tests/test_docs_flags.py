@@ -18,7 +18,7 @@ import pytest
 from fkmujoco.cli import build_parser
 
 ROOT = Path(__file__).resolve().parents[1]
-DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]  # reports too
 FLAG = re.compile(r"(?<![\w-])--[a-z][\w-]*")
 
 

@@ -1,4 +1,4 @@
-"""The shot-blocking variants (docs/defense-audit.md, change 4): the same roles and
+"""The shot-blocking variants (docs/reports/defense-audit.md, change 4): the same roles and
 ranking as the paper's defenses, with blockers and markers placed out from the goal as
 the derived open code places them (``defend.SHOT_BLOCK_BLOCKER``, ``SHOT_BLOCK_MARKER``)."""
 

@@ -81,8 +81,8 @@ CHOICE_MARGIN = 0.05
 """Score by which another receiver must beat the one the kicker is lined up for before
 the choice switches (hysteresis; scores are in [0, 1)). Without it, the best receiver
 flipped between two robots whose passes go opposite ways at every re-evaluation: the
-kicker's hover pose jumped across the ball and it committed only at 9 s (2 kicks of the
-17280 in the study of 2026-12-13 were never taken)."""
+kicker's hover pose jumped across the ball and it committed late or never (kicks left
+untaken: docs/reports/reproduction.md, "The first study's rule audit")."""
 HOVER_WAIT_MAX = 1.0
 """s after MAX_RUN: the kicker commits even if it is not yet in place behind the ball
 (the kick skill then drives round the ball onto the pass line itself)."""

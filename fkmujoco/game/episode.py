@@ -274,7 +274,7 @@ def run_episode(
     reset first and then called every frame. ``pass_score`` is how the kicker rates its
     passes, a registered name or an object (:mod:`fkmujoco.game.pass_scores`); None or
     "heuristic" is the default, and then ``info`` has no ``pass_scorer`` entry (episodes
-    as every study before 2026-12-17 played them). Any other score draws its episode
+    the committed studies played, bit for bit). Any other score draws its episode
     randomness from its own stream of ``seed``, so the episode's own draws (placement,
     latency, aim) are those of the default game."""
     wall0 = time.perf_counter()

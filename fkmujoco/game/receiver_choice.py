@@ -66,7 +66,7 @@ SHOT_SCALE = 4.0
 class PassChoice:
     """The chosen pass; ``receiver`` indexes the receivers passed in. ``runner_up`` is
     the best score of any other receiver (-inf if there is none): how close the argmax
-    was, for calibrating the score against outcomes (docs/diagnostics.md)."""
+    was, for calibrating the score against outcomes (docs/reports/diagnostics.md)."""
 
     receiver: int
     robot: int
@@ -254,7 +254,7 @@ def _score(
     (receiver positions and velocities (N,) too). ``paths`` is :func:`_paths` of the
     points, when the caller has it already. ``pass_score`` (a
     :class:`~fkmujoco.game.pass_scores.PassScore`) replaces the module docstring's
-    score; None computes that one inline, as every study before 2026-12-17 did."""
+    score; None computes that one inline, bit for bit as the committed studies played it."""
     n = len(px)
     dist, ux, uy, speed, t_arr, finite, any_finite, shot, shot_quality = paths or _paths(
         px, py, bx, by, field, model

@@ -52,7 +52,7 @@ SHOT_BLOCK_BLOCKER = (0.31, 2.0)
 """The shot-blocking variant's blockers (fraction, cap): on the ray from the ball to the
 gap, 31 % of the way out from the goal and at most 2 m from it, never nearer the ball
 than BLOCKER_BALL_DISTANCE. From the derived open code of
-shared/reference/defense-sources.md, as docs/defense-audit.md proposed (change 4); a
+shared/reference/defense-sources.md, as docs/reports/defense-audit.md proposed (change 4); a
 variant for the library of known opponents, not the paper's defenses."""
 SHOT_BLOCK_MARKER = (0.55, 3.0)
 """The shot-blocking variant's markers (fraction, cap): on the opponent-to-goal line, 55 %

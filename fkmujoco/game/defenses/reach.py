@@ -1,5 +1,5 @@
 """How much open goal the goalie closes during a shot: the physics behind the defenses'
-two angle thresholds (docs/defense-audit.md).
+two angle thresholds (docs/reports/defense-audit.md).
 
 An open interval of the goal seen from a shooter is only "open" if a shot through it
 beats the goalie. A shot at ``SHOT_SPEED`` from ``d`` metres reaches the goalie's line

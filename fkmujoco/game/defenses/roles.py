@@ -303,7 +303,7 @@ class RoleDefense(DefenseBase):
     ``shot_blocking`` places the blockers and markers as the derived open code of the
     CMDragons defense does (``defend.SHOT_BLOCK_BLOCKER``, ``SHOT_BLOCK_MARKER``: out
     from the goal, shadowing shots) instead of near the ball and 0.30 m goal-side of
-    the opponents: a variant for the library of known opponents (docs/defense-audit.md,
+    the opponents: a variant for the library of known opponents (docs/reports/defense-audit.md,
     change 4), not the paper's defenses.
     """
 

@@ -37,8 +37,8 @@ PHI_MAX = math.radians(5.0)
 the goalie. The goalie closes 3.0 deg during an 8 m/s shot from the plans' median
 receiving distance, 1.91 m from the goal (:func:`~fkmujoco.game.defenses.reach.goalie_reach_angle`),
 and the shot needs 1 deg (1 sigma of aim) on each side: 5 deg. Grounds in
-docs/defense-audit.md (physics and the plans' geometry; the paper gives no value). It
-was 10 deg until 2026-12-16, under which Combined marked as Angle in 176 of 192 setups."""
+docs/reports/defense-audit.md (physics and the plans' geometry; the paper gives no value),
+with why the 10 deg it replaced made Combined mark nearly as Angle."""
 THREAT_TIME_HYSTERESIS = 0.1
 """s: a newly ranked opponent must be this much quicker than a marked one to overtake it."""
 THREAT_ANGLE_HYSTERESIS = math.radians(1.0)
