@@ -3,7 +3,7 @@
 studies' READMEs under ``runs/``.
 
 Two kinds of reference are checked: Markdown links (``[text](path)``, relative to the
-file that holds them) and the plain ``docs/....md`` paths that prose, docstrings and
+file that holds them) and the plain paths into ``docs/`` that prose, docstrings and
 config comments write relative to the repository's root. A page moved without
 fixing what points at it fails here, naming the file, the line and the path."""
 
