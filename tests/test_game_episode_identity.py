@@ -7,12 +7,15 @@ shows up here. Each stored case holds the episode's ``info`` (minus its wall
 time) and a SHA-256 of its recorded trace: the state arrays' bytes, the role
 labels and the events.
 
-The hashes pin this environment (MuJoCo, numpy, numba, the CPU's SIMD paths
-and libm), so the file stores that platform too and the test is skipped, not
-failed, elsewhere (a CI machine with another CPU would otherwise fail on a
-last-digit difference that says nothing about the code). After a deliberate
-behaviour change, regenerate with ``python tests/test_game_episode_identity.py
---write`` and say why in the commit.
+The hashes pin their environment (MuJoCo, numpy, numba, the CPU's SIMD paths
+and libm), so the file stores one entry per platform the cases were recorded
+on, and the test is skipped, not failed, on a platform it has no entry for (a
+CI machine with another CPU would otherwise fail on a last-digit difference
+that says nothing about the code). ``python tests/test_game_episode_identity.py
+--write`` records this platform's entry, from code whose episodes are known to
+be the reference ones (a commit before the change under test), leaving the
+others; after a deliberate behaviour change, drop every entry, record again and
+say why in the commit.
 """
 
 from __future__ import annotations
@@ -81,10 +84,11 @@ def play(case: tuple, sim: Simulator) -> dict:
 
 @pytest.fixture(scope="module")
 def stored() -> list[dict]:
-    data = json.loads(DATA.read_text())
-    if data.get("platform") != platform_fingerprint():
-        pytest.skip("identity hashes were recorded on another platform (see the module doc)")
-    return data["cases"]
+    here = platform_fingerprint()
+    for entry in json.loads(DATA.read_text())["platforms"]:
+        if entry["platform"] == here:
+            return entry["cases"]
+    pytest.skip("identity hashes were recorded on other platforms only (see the module doc)")
 
 
 @pytest.mark.parametrize("k", range(len(CASES)))
@@ -102,6 +106,8 @@ def sim() -> Simulator:
 
 if __name__ == "__main__" and "--write" in sys.argv:
     s = Simulator()
-    data = {"platform": platform_fingerprint(), "cases": [play(c, s) for c in CASES]}
-    DATA.write_text(json.dumps(data, indent=1) + "\n")
-    print(f"wrote {DATA}")
+    here = platform_fingerprint()
+    entries = [e for e in json.loads(DATA.read_text())["platforms"] if e["platform"] != here]
+    entries.append({"platform": here, "cases": [play(c, s) for c in CASES]})
+    DATA.write_text(json.dumps({"platforms": entries}, indent=1) + "\n")
+    print(f"wrote {DATA} ({len(entries)} platforms)")
