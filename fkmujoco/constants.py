@@ -126,6 +126,8 @@ class Rules:
 
 
 RULES = Rules()
+MAX_BALL_SPEED_DIV_B = 6.5
+"""m/s: today's legal ball speed (Division B rules); the 2015 rules' is ``Rules.max_ball_speed``."""
 
 
 # --------------------------------------------------------------------------

@@ -197,7 +197,13 @@ def play_kick(task: tuple[str, float, float, int, int]) -> dict:
 
         name = f"{_WORKER['defense']}_{plan}_{x:.2f}_{y:.2f}.rrd"
         write_episode_recording(res.trace, Path(_WORKER["record_dir"]) / name)
-    r = res.info
+    return kick_row(plan, x, y, rep, seed, res.info)
+
+
+def kick_row(plan: str, x: float, y: float, rep: int, seed: int, r: dict) -> dict:
+    """The kick table's row (``KICK_FIELDS``) of one played kick, from its episode
+    ``info`` (:func:`~fkmujoco.game.episode.run_episode`'s keys); the SSL server's free
+    kicks (:mod:`fkmujoco.ssl.freekicks`) write theirs with it too."""
     dist = [v["distance"] for v in r["violations"] if v["kind"] == "defender_distance"]
     return {
         "plan": plan,
@@ -220,7 +226,8 @@ def play_kick(task: tuple[str, float, float, int, int]) -> dict:
 
 
 # ------------------------------------------------------------------ table
-def _key(plan: str, x: float, y: float, rep: int) -> tuple[str, float, float, int]:
+def kick_key(plan: str, x: float, y: float, rep: int) -> tuple[str, float, float, int]:
+    """A kick's place in a study, (plan, x, y, rep), as the resumed table is matched."""
     return (plan, round(float(x), 6), round(float(y), 6), int(rep))
 
 
@@ -283,13 +290,13 @@ def run_truth(
         write_config(conf_path, conf)
         table = kick_table(out / "kicks.csv")
         done = table.read()
-        have = {_key(r["plan"], r["x"], r["y"], r["rep"]) for r in done}
+        have = {kick_key(r["plan"], r["x"], r["y"], r["rep"]) for r in done}
         tasks = [
             (p, float(s[0]), float(s[1]), rep, kick_seed(cfg.seed, pi, si, rep))
             for rep in range(cfg.reps())
             for pi, p in enumerate(plans)
             for si, s in enumerate(spots)
-            if _key(p, s[0], s[1], rep) not in have
+            if kick_key(p, s[0], s[1], rep) not in have
         ]
         t0 = time.perf_counter()
         table.open(done)  # drop a torn line before appending

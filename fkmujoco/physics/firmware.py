@@ -81,6 +81,10 @@ class WheelFirmware:
     def reset(self) -> None:
         self._integral[:] = 0.0
 
+    def reset_robot(self, robot: int) -> None:
+        """Forget one robot's integrated error (it was placed somewhere else)."""
+        self._integral[robot] = 0.0
+
     def apply(
         self,
         body_vel: np.ndarray,

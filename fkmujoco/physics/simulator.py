@@ -366,6 +366,29 @@ class Simulator:
         self.kicks = []
         return self.snapshot()
 
+    def place_robot(self, robot: int, pose, vel=(0.0, 0.0, 0.0)) -> None:
+        """Put one robot at ``pose`` (x, y, yaw) moving at ``vel`` (world vx, vy, yaw rate).
+
+        For a caller that places things by request (the SSL server's teleports, the
+        referee's placement of absent robots); play itself never does. The robot's
+        firmware forgets its integrated error. Positions are checked by the caller."""
+        ix, d = self.idx, self.data
+        d.qpos[ix.pose_qpos[robot]] = pose
+        d.qvel[ix.pose_qvel[robot]] = vel
+        self.firmware.reset_robot(robot)
+        mujoco.mj_forward(self.model, d)
+
+    def place_ball(self, pos, vel=(0.0, 0.0, 0.0), roll: bool = False) -> None:
+        """Put the ball at ``pos`` (x, y, z) moving at ``vel``, without spin, or with the
+        spin of rolling along the carpet if ``roll`` (see :meth:`place_robot`)."""
+        ix, d, r = self.idx, self.data, self.options.ball.radius
+        d.qpos[ix.ball_qpos : ix.ball_qpos + 3] = pos
+        d.qpos[ix.ball_qpos + 3 : ix.ball_qpos + 7] = (1, 0, 0, 0)
+        d.qvel[ix.ball_qvel : ix.ball_qvel + 3] = vel
+        spin = (-vel[1] / r, vel[0] / r, 0.0) if roll else (0.0, 0.0, 0.0)
+        d.qvel[ix.ball_qvel + 3 : ix.ball_qvel + 6] = spin
+        mujoco.mj_forward(self.model, d)
+
     # ------------------------------------------------------------------ state
     @property
     def time(self) -> float:
@@ -414,8 +437,13 @@ class Simulator:
         return self._all_ready
 
     # ------------------------------------------------------------------- step
-    def step(self, commands: Commands) -> Snapshot:
-        """Apply one frame of commands, run the physics substeps, return the state."""
+    def step(self, commands: Commands, dribbler_speed: np.ndarray | None = None) -> Snapshot:
+        """Apply one frame of commands, run the physics substeps, return the state.
+
+        ``dribbler_speed`` (12,) sets each roller's speed (rad/s, 0 up to the rated
+        ``RobotParams.dribbler_speed``) where ``commands.dribble`` is on; None runs every
+        dribbling roller at the rated speed (what the kicker's dribbling table is fitted
+        for). The SSL protocol's ``dribbler_speed`` in rpm comes through here."""
         body_vel = np.asarray(commands.body_vel, dtype=float)
         kick = np.asarray(commands.kick_speed, dtype=float)
         dribble = np.asarray(commands.dribble, dtype=bool)
@@ -427,7 +455,10 @@ class Simulator:
         if bad >= 0:
             raise UserError(f"command for robot {bad} is not finite")
         self.firmware.apply(body_vel, self._act_vel, self._ctrl, ix.wheel_ctrl)
-        if self._dribbler_view is not None:
+        if dribbler_speed is not None:
+            roller = np.clip(np.asarray(dribbler_speed, dtype=float), 0.0, self._dribbler_speed)
+            self._ctrl[ix.dribbler_ctrl] = np.where(dribble, roller, 0.0)
+        elif self._dribbler_view is not None:
             np.multiply(dribble, self._dribbler_speed, out=self._dribbler_view)
         else:
             self._ctrl[ix.dribbler_ctrl] = dribble * self._dribbler_speed
