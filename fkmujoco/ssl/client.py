@@ -18,12 +18,12 @@ radians in the field frame (the packets' millimetres divided by 1000).
 from __future__ import annotations
 
 import ipaddress
+import math
 import select
 import socket
 import struct
 import time
 from collections.abc import Iterable
-from dataclasses import dataclass, field
 
 from fkmujoco.ssl import messages
 
@@ -104,62 +104,82 @@ def wheel_velocity(
     return _finish(c, kick_speed, kick_angle, dribbler_speed)
 
 
-@dataclass
 class VisionFrame:
     """One frame of vision, merged over the cameras that saw it (a robot or the ball
-    seen by two cameras is at the mean of the two)."""
+    seen by two cameras is at the mean of the two). The merge is made when first read,
+    so that a frame nobody reads costs only its parsing."""
 
-    frame_number: int
-    t_capture: float
-    t_sent: float
-    cameras: set[int] = field(default_factory=set)
-    balls: list[tuple[float, float, float]] = field(default_factory=list)
-    yellow: dict[int, tuple[float, float, float]] = field(default_factory=dict)
-    blue: dict[int, tuple[float, float, float]] = field(default_factory=dict)
-    _sums: dict = field(default_factory=dict, repr=False)
-
-    @property
-    def ball(self) -> tuple[float, float, float] | None:
-        """The ball (m), or None if no camera saw it."""
-        return self.balls[0] if self.balls else None
-
-    def robots(self, team) -> dict[int, tuple[float, float, float]]:
-        return self.yellow if _team(team) == messages.TEAM_YELLOW else self.blue
+    def __init__(self, frame_number: int, t_capture: float, t_sent: float):
+        self.frame_number = frame_number
+        self.t_capture = t_capture
+        self.t_sent = t_sent
+        self.cameras: set[int] = set()
+        self._detections: list = []
+        self._merged: tuple | None = None
 
     def add(self, det) -> None:
         """Merge one camera's ``SSL_DetectionFrame`` into the frame."""
         self.cameras.add(det.camera_id)
-        for b in det.balls[:1]:
-            self._merge("ball", 0, (b.x / 1000, b.y / 1000, b.z / 1000), angle=None)
-        for team, robots in (("yellow", det.robots_yellow), ("blue", det.robots_blue)):
-            for r in robots:
-                self._merge(team, r.robot_id, (r.x / 1000, r.y / 1000), angle=r.orientation)
-        self.balls = [self._mean("ball", 0)] if ("ball", 0) in self._sums else []
-        for team in ("yellow", "blue"):
-            setattr(
-                self,
-                team,
-                {k[1]: self._mean(*k) for k in sorted(self._sums) if k[0] == team},
-            )
+        self._detections.append(det)
+        self._merged = None
 
-    def _merge(self, kind: str, i: int, xyz: tuple, angle: float | None) -> None:
-        import math
+    @property
+    def balls(self) -> list[tuple[float, float, float]]:
+        """The ball as seen (m), merged: an empty list if no camera saw it."""
+        return self._merge()[0]
 
-        s = self._sums.setdefault((kind, i), [0, [0.0] * len(xyz), 0.0, 0.0])
-        s[0] += 1
-        s[1] = [a + b for a, b in zip(s[1], xyz, strict=True)]
-        if angle is not None:
-            s[2] += math.cos(angle)
-            s[3] += math.sin(angle)
+    @property
+    def ball(self) -> tuple[float, float, float] | None:
+        """The ball (m), or None if no camera saw it."""
+        balls = self._merge()[0]
+        return balls[0] if balls else None
 
-    def _mean(self, kind: str, i: int) -> tuple:
-        import math
+    @property
+    def yellow(self) -> dict[int, tuple[float, float, float]]:
+        """Yellow robots by id: (x, y, orientation), m and rad."""
+        return self._merge()[1]
 
-        n, total, c, s = self._sums[(kind, i)]
-        xyz = tuple(v / n for v in total)
-        if kind == "ball":
-            return xyz
-        return (*xyz, math.atan2(s, c))
+    @property
+    def blue(self) -> dict[int, tuple[float, float, float]]:
+        return self._merge()[2]
+
+    def robots(self, team) -> dict[int, tuple[float, float, float]]:
+        return self.yellow if _team(team) == messages.TEAM_YELLOW else self.blue
+
+    def _merge(self) -> tuple:
+        if self._merged is not None:
+            return self._merged
+        ball = [0, 0.0, 0.0, 0.0]
+        teams: tuple[dict, dict] = ({}, {})
+        for det in self._detections:
+            for b in det.balls[:1]:
+                ball[0] += 1
+                ball[1] += b.x
+                ball[2] += b.y
+                ball[3] += b.z
+            for team, robots in zip(teams, (det.robots_yellow, det.robots_blue), strict=True):
+                for r in robots:
+                    s = team.get(r.robot_id)
+                    if s is None:
+                        team[r.robot_id] = [1, r.x, r.y, math.cos(r.orientation),
+                                            math.sin(r.orientation)]  # fmt: skip
+                    else:
+                        s[0] += 1
+                        s[1] += r.x
+                        s[2] += r.y
+                        s[3] += math.cos(r.orientation)
+                        s[4] += math.sin(r.orientation)
+        n = ball[0]
+        balls = [(ball[1] / n / 1000, ball[2] / n / 1000, ball[3] / n / 1000)] if n else []
+        out = tuple(
+            {
+                i: (s[1] / s[0] / 1000, s[2] / s[0] / 1000, math.atan2(s[4], s[3]))
+                for i, s in sorted(team.items())
+            }
+            for team in teams
+        )
+        self._merged = (balls, *out)
+        return self._merged
 
 
 class Client:

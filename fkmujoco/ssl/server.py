@@ -348,3 +348,94 @@ class Server:
             self._sockets[name].sendto(data, address)
         except OSError:
             self.send_failures += 1
+
+
+def run_server(
+    config,
+    addresses: Addresses | None = None,
+    time_mode: str = "realtime",
+    out_dir=None,
+    lockstep_timeout: float = 1.0,
+    frames: int | None = None,
+    seconds: float | None = None,
+    ready=None,
+) -> dict:
+    """``fkmujoco serve`` as a function: a world for ``config`` (a
+    :class:`~fkmujoco.ssl.world.WorldConfig`) behind a :class:`Server`, until its free
+    kicks are played (or ``frames``/``seconds`` run out, or it is interrupted).
+
+    With free kicks and ``out_dir``, the folder gets ``serve.json`` (the options that
+    decide the kicks), ``kicks.csv`` (the truth study's table, one row per finished
+    free kick, flushed at once) and ``summary.json``; run again with the same options,
+    it resumes after the last finished free kick. ``ready(server)`` is called once the
+    ports are bound. Returns the summary."""
+    from dataclasses import asdict
+
+    from fkmujoco.experiments.store import (
+        FolderLock,
+        check_config,
+        prepare_folder,
+        write_config,
+    )
+    from fkmujoco.experiments.truth import kick_key, kick_table
+    from fkmujoco.provenance import environment
+
+    config.validate()
+    out = None
+    lock = None
+    table = None
+    done: set = set()
+    rows: list = []
+    if out_dir is not None and config.free_kicks:
+        out = prepare_folder(out_dir)
+        lock = FolderLock(out)
+        lock.__enter__()
+    try:
+        if out is not None:
+            conf = {**asdict(config), "environment": environment()}
+            check_config(out / "serve.json", conf, growable=("free_kicks",))
+            write_config(out / "serve.json", conf)
+            table = kick_table(out / "kicks.csv")
+            rows = table.read()
+            done = {kick_key(r["plan"], r["x"], r["y"], r["rep"]) for r in rows}
+            table.open(rows)
+
+        def on_kick(row: dict) -> None:
+            rows.append(row)
+            if table is not None:
+                table.append(row)
+
+        world = SSLWorld(config, time_mode=time_mode, on_kick=on_kick, done=done)
+        t0 = time.perf_counter()
+        with Server(world, addresses, lockstep_timeout=lockstep_timeout) as server:
+            if ready is not None:
+                ready(server)
+            try:
+                stepped = server.serve(frames=frames, seconds=seconds)
+            except KeyboardInterrupt:
+                stepped = world.stats.frames
+                log.warning("interrupted after %d frames", stepped)
+            wall = time.perf_counter() - t0
+            summary = {
+                "frames": world.stats.frames,
+                "sim_seconds": world.stats.frames * CONTROL_DT,
+                "wall_seconds": wall,
+                "free_kicks": len(rows),
+                "goals": sum(int(r["reward"]) for r in rows),
+                "done": world.done,
+                "packets": dict(world.stats.packets),
+                "errors": dict(world.stats.errors),
+                "dropped": dict(server.dropped),
+                "send_failures": server.send_failures,
+                "late_frames": server.late_frames,
+                "commands_lost": world.stats.commands_lost,
+                "environment": environment(),
+            }
+        if out is not None:
+            write_config(out / "summary.json", summary)
+        return summary
+    finally:
+        if table is not None:
+            table.close()
+        if lock is not None:
+            lock.__exit__(None, None, None)

@@ -181,12 +181,20 @@ def geometry_message(options: SceneOptions, ball_model: tuple[float, float, floa
 
 class VisionEncoder:
     """Detection packets of one frame, one per camera, with a realism's noise and
-    missed detections drawn from ``rng``."""
+    missed detections drawn from ``rng``.
+
+    Each camera keeps its message between frames and only the numbers change while the
+    same robots stay in view: building a detection anew costs protobuf several times
+    more than setting its fields (the packets are the same either way)."""
 
     def __init__(self, options: SceneOptions, robot_height: float):
         self.options = options
         self.cameras = cameras(options)
         self.robot_height = robot_height * MM
+        self._packets = [messages.SSL_WrapperPacket() for _ in self.cameras]
+        for cam, w in zip(self.cameras, self._packets, strict=True):
+            w.detection.camera_id = cam.id
+        self._in_view: list[tuple] = [((), False)] * len(self.cameras)
 
     def packets(
         self,
@@ -205,50 +213,80 @@ class VisionEncoder:
         out = []
         noisy = realism.robot_sigma > 0 or realism.heading_sigma > 0 or realism.ball_sigma > 0
         overlap = realism.camera_overlap
-        rz = np.full(len(pose), self.options.robot.height)
-        for cam in self.cameras:
-            p = pose
-            b = ball
-            if noisy:
-                p = pose.copy()
-                p[:, :2] += rng.normal(0.0, realism.robot_sigma, size=(len(pose), 2))
-                p[:, 2] += rng.normal(0.0, realism.heading_sigma, size=len(pose))
-                b = ball.copy()
-                b[:2] += rng.normal(0.0, realism.ball_sigma, size=2)
+        top = self.options.robot.height
+        n = len(pose)
+        for k, cam in enumerate(self.cameras):
+            if noisy or k == 0:
+                p = pose
+                b = ball
+                if noisy:
+                    p = pose.copy()
+                    p[:, :2] += rng.normal(0.0, realism.robot_sigma, size=(n, 2))
+                    p[:, 2] += rng.normal(0.0, realism.heading_sigma, size=n)
+                    b = ball.copy()
+                    b[:2] += rng.normal(0.0, realism.ball_sigma, size=2)
+                x, y = p[:, 0].tolist(), p[:, 1].tolist()
+                yaw = np.arctan2(np.sin(p[:, 2]), np.cos(p[:, 2])).tolist()
+                bx, by, bz = b.tolist()
+                alive = present.tolist()
             missed = realism.ball_missing > 0 and rng.random() < realism.ball_missing
-            w = messages.SSL_WrapperPacket()
+            sx, sy, cx, cy = cam.sx, cam.sy, cam.x, cam.y
+            view = tuple(
+                i for i in range(n) if alive[i] and sx * x[i] > -overlap and sy * y[i] > -overlap
+            )
+            ball_seen = not missed and sx * bx > -overlap and sy * by > -overlap
+            w = self._packets[k]
             d = w.detection
             d.frame_number = frame_number
             d.t_capture = t_capture
             d.t_sent = t_sent
-            d.camera_id = cam.id
-            seen = cam.sees(p[:, 0], p[:, 1], overlap) & present
-            u, v = cam.pixels(p[:, 0], p[:, 1], rz)
-            if not missed and cam.sees(b[0], b[1], overlap):
-                bu, bv = cam.pixels(b[0], b[1], b[2])
-                d.balls.add(
-                    confidence=1.0,
-                    x=b[0] * MM,
-                    y=b[1] * MM,
-                    z=b[2] * MM,
-                    pixel_x=bu,
-                    pixel_y=bv,
-                )
-            yaw = np.arctan2(np.sin(p[:, 2]), np.cos(p[:, 2]))
-            for i in np.flatnonzero(seen).tolist():
-                team = d.robots_yellow if i < ROBOTS_PER_TEAM else d.robots_blue
-                team.add(
-                    confidence=1.0,
-                    robot_id=i % ROBOTS_PER_TEAM,
-                    x=p[i, 0] * MM,
-                    y=p[i, 1] * MM,
-                    orientation=yaw[i],
-                    pixel_x=u[i],
-                    pixel_y=v[i],
-                    height=self.robot_height,
-                )
+            if self._in_view[k] != (view, ball_seen):
+                self._rebuild(d, view, ball_seen)
+                self._in_view[k] = (view, ball_seen)
+            half_w, half_h, f = IMAGE_SIZE[0] / 2, IMAGE_SIZE[1] / 2, FOCAL_LENGTH
+            if ball_seen:
+                det = d.balls[0]
+                depth = cam.z - bz
+                det.x, det.y, det.z = bx * MM, by * MM, bz * MM
+                det.pixel_x = half_w + f * (bx - cx) / depth
+                det.pixel_y = half_h - f * (by - cy) / depth
+            depth = cam.z - top
+            ny = nb = 0
+            for i in view:
+                if i < ROBOTS_PER_TEAM:
+                    det = d.robots_yellow[ny]
+                    ny += 1
+                else:
+                    det = d.robots_blue[nb]
+                    nb += 1
+                xi, yi = x[i], y[i]
+                det.x = xi * MM
+                det.y = yi * MM
+                det.orientation = yaw[i]
+                det.pixel_x = half_w + f * (xi - cx) / depth
+                det.pixel_y = half_h - f * (yi - cy) / depth
             out.append(w.SerializeToString())
         return out
+
+    def _rebuild(self, d, view: tuple, ball_seen: bool) -> None:
+        """A camera's detection lists for a new set of robots in view."""
+        del d.balls[:]
+        del d.robots_yellow[:]
+        del d.robots_blue[:]
+        if ball_seen:
+            d.balls.add(confidence=1.0, x=0.0, y=0.0, z=0.0, pixel_x=0.0, pixel_y=0.0)
+        for i in view:
+            team = d.robots_yellow if i < ROBOTS_PER_TEAM else d.robots_blue
+            team.add(
+                confidence=1.0,
+                robot_id=i % ROBOTS_PER_TEAM,
+                x=0.0,
+                y=0.0,
+                orientation=0.0,
+                pixel_x=0.0,
+                pixel_y=0.0,
+                height=self.robot_height,
+            )
 
 
 def geometry_packet(options: SceneOptions) -> bytes:
