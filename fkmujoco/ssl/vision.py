@@ -78,9 +78,14 @@ def measured_ball_model(options: SceneOptions) -> tuple[float, float, float]:
     """(acc_slide, acc_roll, k_switch) of this physics' straight kicks: the means of the
     physics report's 3 and 5 m/s roll-outs (accelerations negative, as the league's
     message has them). About half a second, once per process and scene."""
+    from dataclasses import replace
+
+    from fkmujoco.constants import FIELD_2015
     from fkmujoco.physics.studies import study_rollout
 
-    items = {i.name: i.value for i in study_rollout(options).items}
+    # the roll-out is the ball's and the carpet's: measured on the 2015 field, whose
+    # run-off holds the study's parked robots
+    items = {i.name: i.value for i in study_rollout(replace(options, field=FIELD_2015)).items}
     speeds = (3, 5)
     slide = np.mean([items[f"rollout_{v}_sliding_decel"] for v in speeds])
     roll = np.mean([items[f"rollout_{v}_rolling_decel"] for v in speeds])
