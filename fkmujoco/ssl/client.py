@@ -220,6 +220,32 @@ class Client:
         self.unreadable = 0
         """Vision or referee packets that did not parse."""
 
+    @classmethod
+    def from_ready_file(cls, path, **kw) -> Client:
+        """A client of the server that wrote ``path`` (``fkmujoco serve --ready-file``):
+        its ports, and its vision and referee addresses when they are on this host."""
+        import json
+
+        with open(path) as fh:
+            info = json.load(fh)
+        host = info.get("host", "127.0.0.1")
+        args = {
+            "host": host,
+            "control_port": info["control"],
+            "blue_port": info["blue"],
+            "yellow_port": info["yellow"],
+        }
+        vhost, vport = info["vision"]
+        args["vision_port"] = vport
+        if ipaddress.ip_address(vhost).is_multicast:
+            args["vision_group"] = vhost
+        if info.get("referee"):
+            rhost, rport = info["referee"]
+            args["referee_port"] = rport
+            if ipaddress.ip_address(rhost).is_multicast:
+                args["referee_group"] = rhost
+        return cls(**{**args, **kw})
+
     def _connected(self, host: str, port: int) -> socket.socket:
         s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         self._sockets.append(s)
