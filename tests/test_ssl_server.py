@@ -238,7 +238,7 @@ def test_a_free_kick_from_another_process_ends_as_the_same_commands_in_process(t
     assert out.returncode == 0, out.stderr
     assert len(rows) == 1 and world.done
     assert out.stdout.strip().startswith(rows[0]["outcome"])
-    assert rows[0]["kick_time"] != ""  # the script's robot kicked
+    assert rows[0]["kick_time"] is not None  # the script's robot kicked
 
     replay: list[dict] = []
     again = SSLWorld(config, time_mode="lockstep", on_kick=replay.append)
