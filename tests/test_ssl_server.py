@@ -224,8 +224,11 @@ def test_a_free_kick_from_another_process_ends_as_the_same_commands_in_process(t
         ready = tmp_path / "ports.json"
         ready.write_text(
             json.dumps(
-                {**run.server.ports, "vision": ["127.0.0.1", vision],
-                 "referee": ["127.0.0.1", referee]}  # fmt: skip
+                {
+                    **run.server.ports,
+                    "vision": ["127.0.0.1", vision],
+                    "referee": ["127.0.0.1", referee],
+                }  # fmt: skip
             )
         )
         out = subprocess.run(

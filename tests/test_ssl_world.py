@@ -216,7 +216,8 @@ def test_a_robot_taken_off_is_unseen_and_uncommanded_until_brought_back():
     w = world()
     assert teleport_robot(w, B, 2, 0.0, 0.0, present=False) == []
     vision, _ = w.step()
-    seen = [r.robot_id for p in vision for r in m.SSL_WrapperPacket.FromString(p).detection.robots_blue]
+    packets = [m.SSL_WrapperPacket.FromString(p) for p in vision]
+    seen = [r.robot_id for p in packets for r in p.detection.robots_blue]
     assert 2 not in seen and 3 in seen
     assert codes(send(w, B, local_velocity(2, forward=1.0))) == ["FKMUJOCO_ROBOT_ABSENT"]
     assert teleport_robot(w, B, 2, 1.0, 1.0, present=True) == []

@@ -9,7 +9,7 @@ import time
 
 from fkmujoco.errors import UserError
 
-PARTS = ("physics", "episode", "learner", "recording")
+PARTS = ("physics", "episode", "learner", "recording", "ssl")
 EPISODE_CASES = (
     ("fk1", "time", (3.0, 2.0)),
     ("fk3", "combined", (2.5, 1.5)),
@@ -143,6 +143,12 @@ def run(args: argparse.Namespace) -> int:
                 f"episode (target <= 5 %); per-frame rr.log would take "
                 f"{1e3 * rec['per_frame_log_s']:.0f} ms"
             )
+    if "ssl" in parts:
+        from fkmujoco.ssl.bench import bench_ssl, format_ssl
+
+        out["ssl"] = bench_ssl()
+        if not args.json:
+            print(format_ssl(out["ssl"]))
     if args.json:
         from fkmujoco.provenance import environment
 

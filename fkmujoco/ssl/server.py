@@ -108,7 +108,9 @@ class Server:
         self._budget: dict[str, int] = {}
         self._last_drop_log = -math.inf
         self.protocol_seconds = 0.0
-        """Wall time spent decoding, encoding, sending and receiving (for the bench)."""
+        """CPU time (the serving thread's) spent decoding, encoding, sending and
+        receiving (for the bench; CPU, not wall time: a shared machine's other processes
+        would otherwise count)."""
         try:
             for name, port in (
                 ("control", a.control_port),
@@ -265,17 +267,17 @@ class Server:
         """Apply the ``batch`` of (team, data, address) robot commands, step one frame,
         send its packets, then answer the batch."""
         world = self.world
-        t0 = time.perf_counter()
+        t0 = time.thread_time()
         applied = [(n, world.robot_control(self._team[n], data), addr) for n, data, addr in batch]
-        t1 = time.perf_counter()
+        t1 = time.thread_time()
         vision, referee = world.step()
-        t2 = time.perf_counter()
+        t2 = time.thread_time()
         self._send_packets(vision)
         if referee is not None and self.addresses.referee is not None:
             self._send(referee, self.addresses.referee)
         for n, (response, ids), addr in applied:
             self._reply(n, world.add_feedback(self._team[n], response, ids), addr)
-        self.protocol_seconds += (t1 - t0) + (time.perf_counter() - t2)
+        self.protocol_seconds += (t1 - t0) + (time.thread_time() - t2)
 
     def _poll(self, timeout: float, respond: bool) -> None:
         """Wait up to ``timeout`` for packets and take every one that is there: control
@@ -294,7 +296,7 @@ class Server:
     def _drain(self, name: str, respond: bool) -> None:
         s = self._sockets[name]
         for _ in range(MAX_PACKETS_PER_FRAME + DRAIN_PER_FRAME):
-            t0 = time.perf_counter()
+            t0 = time.thread_time()
             try:
                 data, addr = s.recvfrom(MAX_DATAGRAM)
             except (BlockingIOError, InterruptedError):
@@ -313,7 +315,7 @@ class Server:
                 self._reply(name, self.world.add_feedback(team, response, ids), addr)
             else:
                 self._pending.setdefault(name, []).append((data, addr))
-            self.protocol_seconds += time.perf_counter() - t0
+            self.protocol_seconds += time.thread_time() - t0
 
     def _reset_budget(self) -> None:
         self._budget.clear()
@@ -406,7 +408,7 @@ def run_server(
                 table.append(row)
 
         world = SSLWorld(config, time_mode=time_mode, on_kick=on_kick, done=done)
-        t0 = time.perf_counter()
+        t0, cpu0 = time.perf_counter(), time.process_time()
         with Server(world, addresses, lockstep_timeout=lockstep_timeout) as server:
             if ready is not None:
                 ready(server)
@@ -416,10 +418,12 @@ def run_server(
                 stepped = world.stats.frames
                 log.warning("interrupted after %d frames", stepped)
             wall = time.perf_counter() - t0
+            cpu = time.process_time() - cpu0
             summary = {
                 "frames": world.stats.frames,
                 "sim_seconds": world.stats.frames * CONTROL_DT,
                 "wall_seconds": wall,
+                "cpu_seconds": cpu,
                 "free_kicks": len(rows),
                 "goals": sum(int(r["reward"]) for r in rows),
                 "done": world.done,
@@ -429,6 +433,9 @@ def run_server(
                 "send_failures": server.send_failures,
                 "late_frames": server.late_frames,
                 "commands_lost": world.stats.commands_lost,
+                "physics_seconds": world.stats.physics_seconds,
+                "ai_seconds": world.stats.ai_seconds,
+                "protocol_seconds": server.protocol_seconds + world.stats.vision_seconds,
                 "environment": environment(),
             }
         if out is not None:

@@ -131,7 +131,11 @@ class Stats:
     commands_lost: int = 0
     feedback_lost: int = 0
     physics_seconds: float = 0.0
+    """CPU time (this thread's) in the simulator's step."""
     ai_seconds: float = 0.0
+    """CPU time of the built-in teams, the referee and the network teams' orders."""
+    vision_seconds: float = 0.0
+    """CPU time building the vision and referee packets."""
 
     def error(self, code: str) -> None:
         self.errors[code] = self.errors.get(code, 0) + 1
@@ -338,7 +342,7 @@ class SSLWorld:
         if self.phase == "stop" and self.clock >= self._stop_end - 1e-9:
             self._begin_play()
         cmd, snap = self.cmd, self.snap
-        t0 = time.perf_counter()
+        t0 = time.thread_time()
         if self.phase == "play":
             assert self.kick is not None
             self.kick.control(snap, cmd)
@@ -359,19 +363,21 @@ class SSLWorld:
             cmd.body_vel[absent] = 0.0
             cmd.kick_speed[absent] = 0.0
             cmd.dribble[absent] = False
-        t1 = time.perf_counter()
+        t1 = time.thread_time()
         self.snap = snap = self.sim.step(cmd, roller)
-        t2 = time.perf_counter()
+        t2 = time.thread_time()
         self.frame += 1
         self.stats.frames += 1
         if self.phase == "play":
             assert self.kick is not None
             if self.kick.observe(snap):
                 self._end_kick()
-        t3 = time.perf_counter()
+        t3 = time.thread_time()
+        packets = self._vision(), self._referee_packet()
         self.stats.physics_seconds += t2 - t1
         self.stats.ai_seconds += (t1 - t0) + (t3 - t2)
-        return self._vision(), self._referee_packet()
+        self.stats.vision_seconds += time.thread_time() - t3
+        return packets
 
     def current_packets(self) -> list[bytes]:
         """The geometry and the detection packets of the world as it is now, without
