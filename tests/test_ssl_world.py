@@ -304,3 +304,12 @@ def test_robot_stops_when_commands_stop():
     run(w, 30, Y, [local_velocity(1, forward=1.0)])
     run(w, round(0.5 / CONTROL_DT))
     assert abs(w.snap.robot_vel[1, 0]) < 0.05
+
+
+def test_the_commands_help_names_are_the_librarys():
+    from fkmujoco.commands import serve
+    from fkmujoco.ssl.realism import PROFILES
+    from fkmujoco.ssl.world import TIME_MODES
+
+    assert serve.REALISM == tuple(PROFILES)
+    assert serve.TIME_MODES == TIME_MODES
