@@ -41,7 +41,7 @@ def goal_center(field: FieldGeometry = FIELD_2015, side: int = 1) -> np.ndarray:
 
 
 @kernel
-def _defense_area_distance(
+def defense_area_distance(
     x: float,
     y: float,
     side: int,
@@ -76,7 +76,7 @@ _AREA_PARAMS: dict[int, tuple[FieldGeometry, tuple[float, bool, float, float, fl
 
 
 def defense_area_params(field: FieldGeometry) -> tuple[float, bool, float, float, float, float]:
-    """The numbers :func:`_defense_area_distance` needs, after ``side``.
+    """The numbers :func:`defense_area_distance` needs, after ``side``.
 
     Cached by identity: hashing a frozen dataclass costs more than the distance.
     """
@@ -101,7 +101,7 @@ def distance_to_defense_area(p: Point, field: FieldGeometry = FIELD_2015, side: 
     ``defense_radius`` of the segment joining (goal line, +-stretch/2), cut
     by the goal line; the Division B area is a rectangle.
     """
-    return _defense_area_distance(float(p[0]), float(p[1]), side, *defense_area_params(field))
+    return defense_area_distance(float(p[0]), float(p[1]), side, *defense_area_params(field))
 
 
 def on_field(p: Point, field: FieldGeometry = FIELD_2015, margin: float = 0.0) -> bool:
@@ -197,7 +197,7 @@ def _interval_ends(
 
 
 @kernel
-def _free_intervals(
+def free_intervals(
     ox: float, oy: float, obs: np.ndarray, r: float, gx: float, half: float, side: int
 ) -> tuple[np.ndarray, int]:
     """Open goal-line intervals from (ox, oy) as rows of a (N + 1, 2) array, and their count.
@@ -246,11 +246,11 @@ def _free_intervals(
 
 
 @kernel
-def _widest_angle(
+def widest_angle(
     ox: float, oy: float, obs: np.ndarray, r: float, gx: float, half: float, side: int
 ) -> float:
     """Widest angle an open interval subtends at (ox, oy); 0 if none."""
-    free, m = _free_intervals(ox, oy, obs, r, gx, half, side)
+    free, m = free_intervals(ox, oy, obs, r, gx, half, side)
     dx = gx - ox
     best = 0.0
     for k in range(m):
@@ -268,7 +268,7 @@ def _widest_angles(
 ) -> np.ndarray:
     out = np.empty(px.shape[0])
     for i in range(px.shape[0]):
-        out[i] = _widest_angle(px[i], py[i], obs, r, gx, half, side)
+        out[i] = widest_angle(px[i], py[i], obs, r, gx, half, side)
     return out
 
 
@@ -315,7 +315,7 @@ def open_goal_intervals(
     as an aim point (interval midpoint) and as an angle (see
     :func:`open_goal_angle`).
     """
-    free, m = _free_intervals(
+    free, m = free_intervals(
         float(origin[0]),
         float(origin[1]),
         *_goal_view(obstacles, obstacle_radius, field, side, ball_radius),
@@ -344,7 +344,7 @@ def open_goal_angle(
     ball_radius: float = BALL.radius,
 ) -> float:
     """Widest open angle on the goal from ``origin`` (rad); 0 if none."""
-    return _widest_angle(
+    return widest_angle(
         float(origin[0]),
         float(origin[1]),
         *_goal_view(obstacles, obstacle_radius, field, side, ball_radius),

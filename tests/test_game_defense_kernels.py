@@ -18,7 +18,7 @@ from fkmujoco.game.defenses import (
     separate_defenders_reference,
     threat_time,
 )
-from fkmujoco.game.defenses.threats import _threat_times
+from fkmujoco.game.defenses.threats import threat_times
 from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL as MODEL
 from fkmujoco.skills.ball_model import time_to_distance_at as _time_to
 from fkmujoco.skills.defend import DEFENDER_SEPARATION
@@ -45,7 +45,7 @@ def test_threat_times_match_threat_time():
     for _ in range(200):
         xy = np.c_[rng.uniform(-4.5, 4.5, N_ROBOTS), rng.uniform(-3.0, 3.0, N_ROBOTS)]
         ball = rng.uniform(-3.0, 3.0, 2)
-        got = _threat_times(xy, opp, ball[0], ball[1], FIELD_2015.half_length, tp, ts)
+        got = threat_times(xy, opp, ball[0], ball[1], FIELD_2015.half_length, tp, ts)
         want = [threat_time(xy[i], ball, FIELD_2015, MODEL) for i in opp]
         assert np.allclose(got, want, rtol=0.0, atol=TOL)
 

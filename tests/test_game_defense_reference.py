@@ -14,7 +14,7 @@ import pytest
 from fkmujoco.constants import N_ROBOTS
 from fkmujoco.game.defenses import make_defense, roles
 from fkmujoco.game.defenses.reference import rank_reference, role_frame_reference, unpack_frame
-from fkmujoco.game.defenses.threats import _rank
+from fkmujoco.game.defenses.threats import threat_order
 from fkmujoco.state import Snapshot
 
 
@@ -72,7 +72,7 @@ def test_rank_kernel_matches_its_reference():
         angles = rng.uniform(0.0, 0.5, n)
         inc = rng.random(n) < 0.3
         for measure in (0, 1, 2):
-            got = _rank(times, angles, inc, measure, 0.17).tolist()
+            got = threat_order(times, angles, inc, measure, 0.17).tolist()
             assert got == rank_reference(
                 times.tolist(), angles.tolist(), inc.tolist(), measure, 0.17
             )

@@ -159,7 +159,7 @@ _PROBE = textwrap.dedent(
     import json
     from fkmujoco.skills import defend
     # a point inside the defense area (x = 4.0 near the goal at +4.5): pushed out by
-    # defend._push_out, which calls geometry._defense_area_distance (another file)
+    # defend._push_out, which calls geometry.defense_area_distance (another file)
     x, y = defend.legalize_xy(4.0, 0.6, 0.0, 0.0, True)
     print(json.dumps({"x": x, "y": y, "hits": sum(defend._legalize.stats.cache_hits.values())}))
     """

@@ -40,10 +40,10 @@ REFERENCE_TESTS: dict[tuple[str, str], tuple[str, ...]] = {
         "skills.defend._separate",
     ),
     ("test_game_defense_reference.py", "test_rank_kernel_matches_its_reference"): (
-        "game.defenses.threats._rank",
+        "game.defenses.threats.threat_order",
     ),
     ("test_game_defense_kernels.py", "test_threat_times_match_threat_time"): (
-        "game.defenses.threats._threat_times",
+        "game.defenses.threats.threat_times",
     ),
     ("test_game_episode.py", "test_frame_start_writes_the_defense_rows_into_a_cleared_plan"): (
         "game.episode._start_frame",
@@ -63,11 +63,11 @@ REFERENCE_TESTS: dict[tuple[str, str], tuple[str, ...]] = {
     ),
     ("test_kernel_references.py", "test_libm_hypot_is_numpys_hypot"): ("geometry.libm_hypot",),
     ("test_kernel_references.py", "test_defense_area_distance"): (
-        "geometry._defense_area_distance",
+        "geometry.defense_area_distance",
     ),
     ("test_kernel_references.py", "test_open_goal_kernels"): (
-        "geometry._free_intervals",
-        "geometry._widest_angle",
+        "geometry.free_intervals",
+        "geometry.widest_angle",
         "geometry._widest_angles",
     ),
     ("test_physics_simulator.py", "test_compiled_firmware_matches_its_numpy_statement"): (
@@ -104,14 +104,14 @@ REFERENCE_TESTS: dict[tuple[str, str], tuple[str, ...]] = {
 }
 """(test file, test) -> the kernels it holds to a reference."""
 CALLED_BY = {
-    "game.defenses.goalie._pick_goalie": "game.defenses.roles._frame",
+    "game.defenses.goalie.pick_goalie": "game.defenses.roles._frame",
     "game.defenses.roles._open_angles_of": "game.defenses.roles._frame",
     "game.defenses.roles._mark": "game.defenses.roles._frame",
     "game.defenses.roles._k_permutations": "game.defenses.roles._frame",
-    "game.defenses.stability._sticky": "game.defenses.roles._frame",
+    "game.defenses.stability.sticky_choice": "game.defenses.roles._frame",
     "game.receiver_kernel._beyond": "game.receiver_kernel.lane_margins",
     "game.receiver_kernel._grid_time": "game.receiver_kernel.reach_times",
-    "geometry._interval_ends": "geometry._free_intervals",
+    "geometry._interval_ends": "geometry.free_intervals",
     "skills.defend._push_out": "skills.defend._legalize",
     "skills.defend._crowded_k": "skills.defend._separate",
     "skills.intercept._reach_time": "skills.intercept._rolling_intercept",
@@ -208,7 +208,7 @@ def test_open_goal_kernels():
         o = (rng.uniform(-1.0, 4.3), rng.uniform(-2.5, 2.5))
         obs = np.c_[rng.uniform(0.0, 4.6, 7), rng.uniform(-1.5, 1.5, 7)][: rng.integers(0, 8)]
         want = open_intervals_reference(o, obs.tolist(), r, gx, half)
-        free, m = geometry._free_intervals(o[0], o[1], obs, r, gx, half, 1)
+        free, m = geometry.free_intervals(o[0], o[1], obs, r, gx, half, 1)
         assert [tuple(v) for v in free[:m].tolist()] == want
         angles = [
             abs(math.atan2(hi - o[1], gx - o[0]) - math.atan2(lo - o[1], gx - o[0]))
@@ -216,14 +216,14 @@ def test_open_goal_kernels():
             if hi - lo > 1e-6
         ]
         widest = max((min(d, 2 * math.pi - d) for d in angles), default=0.0)
-        assert geometry._widest_angle(o[0], o[1], obs, r, gx, half, 1) == widest
+        assert geometry.widest_angle(o[0], o[1], obs, r, gx, half, 1) == widest
         some += widest > 0 and len(want) > 1
     assert some > 40
     px, py = rng.uniform(0, 4, 50), rng.uniform(-2, 2, 50)
     obs = np.c_[rng.uniform(2, 4.4, 4), rng.uniform(-1, 1, 4)]
     many = geometry._widest_angles(px, py, obs, r, gx, half, 1)
     assert many.tolist() == [
-        geometry._widest_angle(a, b, obs, r, gx, half, 1) for a, b in zip(px, py, strict=True)
+        geometry.widest_angle(a, b, obs, r, gx, half, 1) for a, b in zip(px, py, strict=True)
     ]
 
 

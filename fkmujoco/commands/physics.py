@@ -39,10 +39,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from fkmujoco.physics.studies import STUDIES, run_studies
+    from fkmujoco.physics.studies import STUDIES, calibrate_kicker, run_studies
 
     if args.calibrate:
-        from fkmujoco.physics.calibration import calibrate_kicker, write_kicker_calibration
+        from fkmujoco.physics.calibration import write_kicker_calibration
 
         cal, err = calibrate_kicker()
         print(f"plain:     {cal.plain}")

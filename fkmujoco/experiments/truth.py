@@ -326,9 +326,7 @@ def run_truth(
 
 
 # ------------------------------------------------------------------ maps
-def _gp_map(
-    spots: np.ndarray, mean: np.ndarray, count: np.ndarray, query: np.ndarray
-) -> np.ndarray:
+def gp_map(spots: np.ndarray, mean: np.ndarray, count: np.ndarray, query: np.ndarray) -> np.ndarray:
     """GP posterior mean of the goal rate at ``query``, from per-spot rates.
 
     One GP per plan over the spot, fitted to the per-spot goal rates with
@@ -353,6 +351,9 @@ def _gp_map(
         warnings.simplefilter("ignore", ConvergenceWarning)
         gp.fit(spots, mean - prior)
     return np.clip(gp.predict(query) + prior, 0.0, 1.0)
+
+
+_gp_map = gp_map  # experiments/controls.py's name, until it moves to studies/ (issue 26)
 
 
 def fine_grid(step: float = FINE_STEP) -> np.ndarray:
@@ -381,7 +382,7 @@ def write_maps(rows: Sequence[dict], plans: Sequence[str], spots: np.ndarray, ou
         seen = count[:, j] > 0
         if seen.sum() >= 3:
             q = np.r_[spots, fine]
-            pred = _gp_map(spots[seen], rate[seen, j], count[seen, j], q)
+            pred = gp_map(spots[seen], rate[seen, j], count[seen, j], q)
             gp_grid[:, j], gp_fine[:, j] = pred[:n_s], pred[n_s:]
         else:
             gp_grid[:, j] = rate[:, j]

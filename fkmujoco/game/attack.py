@@ -36,7 +36,7 @@ from fkmujoco.game.pass_scores import PassScore
 from fkmujoco.game.plans import ConcretePlan
 from fkmujoco.game.receiver_choice import PassChoice, choose_receiver
 from fkmujoco.geometry import (
-    _defense_area_distance,
+    defense_area_distance,
     defense_area_params,
     goal_center,
     libm_hypot,
@@ -130,12 +130,12 @@ def _clear_of_area(
     for r in range(n):
         px, py = pose[r, 0], pose[r, 1]
         # min(d(p), d(q)) < need, asking for d(q) only when d(p) does not decide it
-        d = _defense_area_distance(px, py, 1, half_length, circles, radius, stretch, width, depth)
+        d = defense_area_distance(px, py, 1, half_length, circles, radius, stretch, width, depth)
         if d < need:
             return False
         qx = px + vel[r, 0] * lookahead
         qy = py + vel[r, 1] * lookahead
-        d = _defense_area_distance(qx, qy, 1, half_length, circles, radius, stretch, width, depth)
+        d = defense_area_distance(qx, qy, 1, half_length, circles, radius, stretch, width, depth)
         if d < need:
             return False
     return True

@@ -1,4 +1,5 @@
-"""The built-in pass scores (:mod:`fkmujoco.game.pass_scores` is their registry)."""
+"""The built-in pass scores (:mod:`fkmujoco.game.pass_scores` is their registry, which
+names them by import path: this module imports it, never the other way round)."""
 
 from __future__ import annotations
 
@@ -12,7 +13,7 @@ import numpy as np
 
 from fkmujoco.errors import UserError
 from fkmujoco.game.pass_scores import CALIBRATED_PATH, HEURISTIC, TIME_CLIP, TIME_TERMS
-from fkmujoco.game.receiver_choice import ANGLE_HALF, TIME_SCALE, _sigmoid
+from fkmujoco.game.receiver_choice import ANGLE_HALF, TIME_SCALE, sigmoid
 
 
 class HeuristicPassScore:
@@ -24,8 +25,8 @@ class HeuristicPassScore:
     def score(self, terms: Mapping[str, np.ndarray]) -> np.ndarray:
         angle = terms["open_angle"]
         return (
-            _sigmoid(terms["lane"] / TIME_SCALE)
-            * _sigmoid(terms["slack"] / TIME_SCALE)
+            sigmoid(terms["lane"] / TIME_SCALE)
+            * sigmoid(terms["slack"] / TIME_SCALE)
             * angle
             / (angle + ANGLE_HALF)
             * terms["shot_quality"]
@@ -134,6 +135,22 @@ class SplineLogisticPassScore:
 
 def _rows(values: Sequence[Sequence[float]]) -> tuple[tuple[float, ...], ...]:
     return tuple(tuple(float(v) for v in row) for row in values)
+
+
+_LOADED: dict[tuple[str, int], SplineLogisticPassScore] = {}
+
+
+def calibrated_pass_score() -> SplineLogisticPassScore:
+    """The packaged model ("calibrated"), read once per version of its file (every
+    episode asks for it; the model is immutable, so one object serves them all)."""
+    try:
+        key = (str(CALIBRATED_PATH), CALIBRATED_PATH.stat().st_mtime_ns)
+    except FileNotFoundError:
+        return SplineLogisticPassScore.from_json(CALIBRATED_PATH)  # its one-line error
+    if key not in _LOADED:
+        _LOADED.clear()
+        _LOADED[key] = SplineLogisticPassScore.from_json(CALIBRATED_PATH)
+    return _LOADED[key]
 
 
 class UniformPassScore:

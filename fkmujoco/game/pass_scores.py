@@ -9,8 +9,9 @@ distance) and takes the argmax of a score of them. A score is an object with a
 ``TERMS`` to an array over the candidates) and ``start_episode(rng) -> PassScore``
 (the score used for one episode: stateless scores return themselves).
 
-The models live in :mod:`fkmujoco.game.pass_score_models`; this module is the
-registry and imports nothing heavy (help texts list the names). The built-ins:
+The models live in :mod:`fkmujoco.game.pass_score_models`; this module is their
+registry, ``PASS_SCORES`` (a :class:`fkmujoco.registry.Registry`, the built-ins by
+import path), and imports nothing heavy (help texts list the names). The built-ins:
 
 * ``heuristic``: the hand-made product of soft time margins and shot quality
   (``receiver_choice``'s docstring). The default, and the game of every study up to
@@ -25,17 +26,16 @@ registry and imports nothing heavy (help texts list the names). The built-ins:
 
 A user registers their own like a defense::
 
-    register_pass_score("greedy-angle", lambda: MyScore())
+    PASS_SCORES.register("greedy-angle", MyScore)
 """
 
 from __future__ import annotations
 
-import re
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
-from fkmujoco.errors import UserError
+from fkmujoco.registry import Registry
 
 if TYPE_CHECKING:
     import numpy as np
@@ -73,72 +73,26 @@ class PassScore(Protocol):
 
 
 # ----------------------------------------------------------------------- registry
-PassScoreFactory = Callable[[], PassScore]
-_NAME = re.compile(r"[a-z0-9][a-z0-9_-]*\Z")
-
-
-def _heuristic() -> PassScore:
-    from fkmujoco.game.pass_score_models import HeuristicPassScore
-
-    return HeuristicPassScore()
-
-
-_LOADED: dict[tuple[str, int], PassScore] = {}
-
-
-def _calibrated() -> PassScore:
-    """The packaged model, read once per version of its file (every episode asks for it;
-    the model is immutable, so one object serves them all)."""
-    from fkmujoco.game.pass_score_models import SplineLogisticPassScore
-
-    try:
-        key = (str(CALIBRATED_PATH), CALIBRATED_PATH.stat().st_mtime_ns)
-    except FileNotFoundError:
-        return SplineLogisticPassScore.from_json(CALIBRATED_PATH)  # its one-line error
-    if key not in _LOADED:
-        _LOADED.clear()
-        _LOADED[key] = SplineLogisticPassScore.from_json(CALIBRATED_PATH)
-    return _LOADED[key]
-
-
-def _uniform() -> PassScore:
-    from fkmujoco.game.pass_score_models import UniformPassScore
-
-    return UniformPassScore()
-
-
-_FACTORIES: dict[str, PassScoreFactory] = {
-    HEURISTIC: _heuristic,
-    "calibrated": _calibrated,
-    "uniform": _uniform,
-}
-
-
-def register_pass_score(name: str, factory: PassScoreFactory, *, replace: bool = False) -> None:
-    """Make ``factory`` (no arguments, returns a :class:`PassScore`) the score ``name``."""
-    if not isinstance(name, str) or not _NAME.match(name):
-        raise UserError(f"pass score name {name!r} must be lower case letters, digits, '-' or '_'")
-    if not callable(factory):
-        raise UserError(f"pass score factory {factory!r} for {name!r} is not callable")
-    if name in _FACTORIES and not replace:
-        raise UserError(f"pass score {name!r} is already registered (pass replace=True)")
-    _FACTORIES[name] = factory
-
-
-def pass_score_names() -> tuple[str, ...]:
-    return tuple(_FACTORIES)
-
-
-def pass_score_name(name: object) -> str:
-    """``name`` as registered, or a UserError naming it and the known names."""
-    key = str(name).strip().lower()
-    if key not in _FACTORIES:
-        raise UserError(f"unknown pass score {name!r} (choose from {', '.join(_FACTORIES)})")
-    return key
+PASS_SCORES: Registry[PassScore] = Registry(
+    "pass score", methods=("score", "start_episode"), attributes={"name": str}
+)
+"""Every pass score by name; what it builds (no arguments) has ``score``,
+``start_episode`` and a str ``name``."""
+_MODELS = "fkmujoco.game.pass_score_models:"
+PASS_SCORES.register(HEURISTIC, _MODELS + "HeuristicPassScore", description="hand-made")
+PASS_SCORES.register(
+    "calibrated", _MODELS + "calibrated_pass_score", description="fitted to randomized kicks"
+)
+PASS_SCORES.register(
+    "uniform", _MODELS + "UniformPassScore", description="random: the calibration's explorer"
+)
+_INLINE = PASS_SCORES[HEURISTIC]
+"""The built-in default's entry: while it is registered, the episode computes it inline."""
 
 
 def make_pass_score(name: str) -> PassScore:
-    return _checked(_FACTORIES[pass_score_name(name)](), name)
+    """A pass score by name (its entry's target called without arguments, checked)."""
+    return PASS_SCORES.build(name)
 
 
 def as_pass_score(score: str | PassScore | None) -> PassScore | None:
@@ -147,20 +101,11 @@ def as_pass_score(score: str | PassScore | None) -> PassScore | None:
     if score is None:
         return None
     if isinstance(score, str):
-        if pass_score_name(score) == HEURISTIC and _FACTORIES[HEURISTIC] is _heuristic:
+        if PASS_SCORES[score] is _INLINE:
             return None
         return make_pass_score(score)
-    return _checked(score, getattr(score, "name", type(score).__name__))
+    return PASS_SCORES.check(score)
 
 
-def _checked(score: Any, name: object) -> PassScore:
-    missing = [m for m in ("score", "start_episode") if not callable(getattr(score, m, None))]
-    if missing or not isinstance(getattr(score, "name", None), str):
-        what = ", ".join(missing) if missing else "a str name"
-        raise UserError(f"pass score {name!r} ({type(score).__name__}) has no {what}")
-    return score
-
-
-def describe_pass_scores() -> str:
-    """The registered names, for a help text."""
-    return ", ".join(_FACTORIES)
+# The name under which the study modules being moved to studies/ (issue 26) still ask.
+pass_score_name = PASS_SCORES.key

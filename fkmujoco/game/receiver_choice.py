@@ -269,8 +269,8 @@ def _score(
     angle = open_goal_angles(px, py, defs, ROBOT.radius, field)
     if pass_score is None:
         score = (
-            _sigmoid(lane / TIME_SCALE)
-            * _sigmoid(slack / TIME_SCALE)
+            sigmoid(lane / TIME_SCALE)
+            * sigmoid(slack / TIME_SCALE)
             * angle
             / (angle + ANGLE_HALF)
             * shot_quality
@@ -326,8 +326,13 @@ def score_points(
     )  # fmt: skip
 
 
-def _sigmoid(x: np.ndarray) -> np.ndarray:
+def sigmoid(x: np.ndarray) -> np.ndarray:
+    """The logistic function, argument clipped to +-50 (no overflow warnings): the
+    heuristic score's soft margin, shared with its object form (pass_score_models)."""
     return 0.5 * (1.0 + np.tanh(0.5 * np.clip(x, -50, 50)))
+
+
+_sigmoid = sigmoid  # experiments/transects.py's name, until it moves to studies/ (issue 26)
 
 
 _CANDIDATES: dict[tuple, tuple | None] = {}

@@ -2,7 +2,9 @@
 commanded speed, kept as data (``fkmujoco/data/kicker_calibration.json``).
 
 :func:`kicker_calibration` reads the file (the simulator's kicker takes its
-table from it); :func:`calibrate_kicker` measures a new table and
+table from it); :func:`fkmujoco.physics.studies.calibrate_kicker` measures a new
+table with the simulator (it lives beside the kick study it iterates, so that this
+module, which the kicker reads, never imports the simulator) and
 :func:`write_kicker_calibration` writes it back with what measured it (the
 environment, the last residuals), which is what ``fkmujoco physics
 --calibrate`` does. The kick study then checks the table.
@@ -13,7 +15,6 @@ from __future__ import annotations
 import functools
 import json
 import math
-from dataclasses import replace
 from importlib import resources
 from pathlib import Path
 
@@ -103,28 +104,3 @@ def write_kicker_calibration(
     tmp.replace(path)
     kicker_calibration.cache_clear()
     return path
-
-
-def calibrate_kicker(
-    options=None, iterations: int = 4, start: KickerCalibration | None = None
-) -> tuple[KickerCalibration, dict[str, np.ndarray]]:
-    """Fixed-point iteration u <- u * v_wanted / v_measured, per table entry,
-    from ``start`` (default: the package's table). Returns the new table and
-    the residuals (measured/commanded - 1) of the last iteration."""
-    from fkmujoco.physics.simulator import Simulator
-    from fkmujoco.physics.studies import measure_kick
-
-    sim = Simulator(options)
-    cal = kicker_calibration() if start is None else start
-    speeds = np.array(cal.speeds)
-    errors: dict[str, np.ndarray] = {}
-    for _ in range(iterations):
-        sim.kicker = sim.kicker.with_calibration(cal)
-        new = {}
-        for mode, dribble in (("plain", False), ("dribbling", True)):
-            table = np.array(getattr(cal, mode))
-            measured = np.array([measure_kick(sim, float(v), dribble)[1] for v in speeds])
-            errors[mode] = measured / speeds - 1.0
-            new[mode] = tuple(round(float(u), 4) for u in table * speeds / measured)
-        cal = replace(cal, **new)
-    return cal, errors

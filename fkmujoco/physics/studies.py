@@ -11,11 +11,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 
-from fkmujoco.constants import CONTROL_DT, N_ROBOTS
+from fkmujoco.constants import CONTROL_DT, N_ROBOTS, KickerCalibration
+from fkmujoco.physics.calibration import kicker_calibration
 from fkmujoco.physics.criteria import CRITERIA, Criterion
 from fkmujoco.physics.scene import SceneOptions
 from fkmujoco.physics.simulator import Simulator
@@ -186,6 +187,30 @@ def measure_kick(sim: Simulator, speed: float, dribble: bool, offset_y: float = 
     fired = bool(sim.kicks)
     v = s.ball_vel[:2]
     return fired, float(np.hypot(*v)), math.degrees(math.atan2(v[1], v[0]))
+
+
+def calibrate_kicker(
+    options: SceneOptions | None = None,
+    iterations: int = 4,
+    start: KickerCalibration | None = None,
+) -> tuple[KickerCalibration, dict[str, np.ndarray]]:
+    """Fixed-point iteration u <- u * v_wanted / v_measured, per table entry,
+    from ``start`` (default: the package's table). Returns the new table and
+    the residuals (measured/commanded - 1) of the last iteration."""
+    sim = Simulator(options)
+    cal = kicker_calibration() if start is None else start
+    speeds = np.array(cal.speeds)
+    errors: dict[str, np.ndarray] = {}
+    for _ in range(iterations):
+        sim.kicker = sim.kicker.with_calibration(cal)
+        new = {}
+        for mode, dribble in (("plain", False), ("dribbling", True)):
+            table = np.array(getattr(cal, mode))
+            measured = np.array([measure_kick(sim, float(v), dribble)[1] for v in speeds])
+            errors[mode] = measured / speeds - 1.0
+            new[mode] = tuple(round(float(u), 4) for u in table * speeds / measured)
+        cal = replace(cal, **new)
+    return cal, errors
 
 
 def study_kick(options: SceneOptions | None = None) -> StudyResult:

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fkmujoco.constants import BALL, FIELD_2015, ROBOT, RULES, FieldGeometry
-from fkmujoco.geometry import _free_intervals, goal_center, libm_hypot
+from fkmujoco.geometry import free_intervals, goal_center, libm_hypot
 from fkmujoco.jit import kernel
 from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL, BallModel
 from fkmujoco.skills.motion import MotionPlan
@@ -373,7 +373,7 @@ def _shot_interval(
     open_goal_intervals` (its kernel, its filter, its widest-first stable sort) and the
     Python around it did: the widest interval, ties to the leftmost; but the widest of
     those holding ``held_y`` (the aim so far) while it is at least ``keep`` as wide."""
-    free, m = _free_intervals(ox, oy, obs, r, gx, half, 1)
+    free, m = free_intervals(ox, oy, obs, r, gx, half, 1)
     best = -1
     held = -1
     for k in range(m):

@@ -20,7 +20,7 @@ import math
 import numpy as np
 
 from fkmujoco.constants import BALL, FIELD_2015, ROBOT, RULES, FieldGeometry, Rules
-from fkmujoco.geometry import _defense_area_distance, defense_area_params, open_goal_intervals
+from fkmujoco.geometry import defense_area_distance, defense_area_params, open_goal_intervals
 from fkmujoco.jit import kernel
 from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL, BallModel
 from fkmujoco.skills.intercept import ROBOT_MAX_ACCEL, ROBOT_MAX_SPEED, intercept
@@ -88,14 +88,14 @@ def _face(p: np.ndarray, look_at: np.ndarray) -> float:
 def _push_out(x: float, y: float, side: int, area: tuple, clearance: float) -> tuple[float, float]:
     """Move (x, y) along the distance gradient until it is ``clearance`` outside."""
     for _ in range(4):
-        d = _defense_area_distance(x, y, side, *area)
+        d = defense_area_distance(x, y, side, *area)
         if d >= clearance - 1e-9:
             break
         h = 1e-4
-        gx = _defense_area_distance(x + h, y, side, *area) - _defense_area_distance(
+        gx = defense_area_distance(x + h, y, side, *area) - defense_area_distance(
             x - h, y, side, *area
         )
-        gy = _defense_area_distance(x, y + h, side, *area) - _defense_area_distance(
+        gy = defense_area_distance(x, y + h, side, *area) - defense_area_distance(
             x, y - h, side, *area
         )
         n = math.hypot(gx, gy)

@@ -26,10 +26,8 @@ _EXPORTS = {
     ),
     "protocol": ("Defense",),
     "base": ("DefenseBase",),
-    "registry": (
-        "DEFENSE_NAMES", "as_defense", "defense_name", "defense_names", "describe_defenses",
-        "make_defense", "register_defense", "unregister_defense",
-    ),
+    "registry": ("DEFENSES", "DEFENSE_NAMES", "as_defense", "defense_name", "describe_defenses",
+                 "make_defense"),
     "stability": ("KICKER_RADIUS", "ROLE_HYSTERESIS", "find_kicker"),
     "goalie": ("GoalieTarget",),
     "threats": (

@@ -69,7 +69,7 @@ class DefenseDecision:
         a = list(assignments.values())
         self._set(
             np.array(list(assignments), dtype=np.int64),
-            np.array([_ROLE_CODES[x.role] for x in a], dtype=np.int64),
+            np.array([ROLE_CODES[x.role] for x in a], dtype=np.int64),
             np.array([np.asarray(x.target, dtype=float)[:3] for x in a]).reshape(-1, 3),
             np.array([x.may_touch_ball for x in a], dtype=bool),
             np.array([-1 if x.threat_rank is None else x.threat_rank for x in a], np.int64),
@@ -161,13 +161,13 @@ class DefenseDecision:
 
 ROLE_NAMES = (GOALIE, INTERCEPTOR, BLOCKER, MARKER, IDLE)
 """Role by code (``DefenseDecision.role_codes``, the compiled core's codes)."""
-_ROLE_CODES = {r: k for k, r in enumerate(ROLE_NAMES)}
-_TOUCH = (np.zeros(ROBOTS_PER_TEAM, dtype=bool), np.arange(ROBOTS_PER_TEAM) < 2)
+ROLE_CODES = {r: k for k, r in enumerate(ROLE_NAMES)}
+TOUCH = (np.zeros(ROBOTS_PER_TEAM, dtype=bool), np.arange(ROBOTS_PER_TEAM) < 2)
 """``DefenseDecision.touch`` in role order before and after the kick: the goalie and the
 interceptor (rows 0 and 1) may touch the ball once it is kicked."""
-_TOUCH_GOALIE_ONLY = (_TOUCH[0], np.arange(ROBOTS_PER_TEAM) < 1)
+TOUCH_GOALIE_ONLY = (TOUCH[0], np.arange(ROBOTS_PER_TEAM) < 1)
 """The same for the goalie-only defense (the goalie, then five idle robots)."""
-_NONE_PER_ROW = np.full(ROBOTS_PER_TEAM, -1, dtype=np.int64)
+NONE_PER_ROW = np.full(ROBOTS_PER_TEAM, -1, dtype=np.int64)
 """-1 for each row: no threat rank, no marked opponent."""
-for _a in (*_TOUCH, *_TOUCH_GOALIE_ONLY, _NONE_PER_ROW):
+for _a in (*TOUCH, *TOUCH_GOALIE_ONLY, NONE_PER_ROW):
     _a.flags.writeable = False

@@ -9,14 +9,14 @@ import math
 import numpy as np
 
 from fkmujoco.constants import FieldGeometry
-from fkmujoco.game.defenses.stability import _sticky
+from fkmujoco.game.defenses.stability import sticky_choice
 from fkmujoco.jit import kernel
 from fkmujoco.skills import defend
 from fkmujoco.skills.ball_model import BallModel
 
 
 @kernel
-def _pick_goalie(
+def pick_goalie(
     xy: np.ndarray, prev_robot: np.ndarray, prev_role: np.ndarray, gx: float, hyst: float
 ) -> int:
     """The blue robot (6..11) closest to its goal centre (x = gx), sticky by ``hyst``
@@ -25,7 +25,9 @@ def _pick_goalie(
     cost = np.empty(n_blue)
     for i in range(n_blue):
         cost[i] = math.hypot(xy[6 + i, 0] - gx, xy[6 + i, 1])
-    return 6 + _sticky(cost, np.ones(n_blue, dtype=np.bool_), prev_robot - 6, prev_role, 0, hyst)
+    return 6 + sticky_choice(
+        cost, np.ones(n_blue, dtype=np.bool_), prev_robot - 6, prev_role, 0, hyst
+    )
 
 
 class GoalieTarget:

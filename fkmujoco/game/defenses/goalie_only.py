@@ -12,15 +12,15 @@ import numpy as np
 from fkmujoco.game.defenses import stability
 from fkmujoco.game.defenses.base import DefenseBase
 from fkmujoco.game.defenses.decision import (
-    _NONE_PER_ROW,
-    _ROLE_CODES,
-    _TOUCH_GOALIE_ONLY,
     BLUE,
     GOALIE,
     IDLE,
+    NONE_PER_ROW,
+    ROLE_CODES,
+    TOUCH_GOALIE_ONLY,
     DefenseDecision,
 )
-from fkmujoco.game.defenses.goalie import _pick_goalie
+from fkmujoco.game.defenses.goalie import pick_goalie
 from fkmujoco.skills import defend
 from fkmujoco.state import Snapshot
 
@@ -36,7 +36,7 @@ class GoalieOnlyDefense(DefenseBase):
         f, side = self.field, 1
         pose, vel, xy, bx, by, bvx, bvy = self._observe(snapshot, kicked)
         prev_robot, prev_role, _ = self._prev
-        g = _pick_goalie(
+        g = pick_goalie(
             np.ascontiguousarray(pose), prev_robot, prev_role, self._goal_x,
             stability.ROLE_HYSTERESIS,
         )  # fmt: skip
@@ -46,15 +46,15 @@ class GoalieOnlyDefense(DefenseBase):
         ball = np.array([bx, by])
         for k in range(1, len(BLUE)):
             rows[k] = defend.formation_target(k - 1, ball, f, side)
-        codes = np.full(len(BLUE), _ROLE_CODES[IDLE], dtype=np.int64)
-        codes[0] = _ROLE_CODES[GOALIE]
-        self._prev = (robots, codes, _NONE_PER_ROW)  # as the role core's memory
+        codes = np.full(len(BLUE), ROLE_CODES[IDLE], dtype=np.int64)
+        codes[0] = ROLE_CODES[GOALIE]
+        self._prev = (robots, codes, NONE_PER_ROW)  # as the role core's memory
         return DefenseDecision.of_rows(
             robots,
             codes,
             rows,
-            _TOUCH_GOALIE_ONLY[1 if kicked else 0],
-            _NONE_PER_ROW,
-            _NONE_PER_ROW,
+            TOUCH_GOALIE_ONLY[1 if kicked else 0],
+            NONE_PER_ROW,
+            NONE_PER_ROW,
             self._kicker,
         )

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fkmujoco.game.defenses import threats
-from fkmujoco.geometry import _widest_angle
+from fkmujoco.geometry import widest_angle
 from fkmujoco.skills.ball_model import time_to_distance_at
 from fkmujoco.skills.defend import _marker_target
 
@@ -38,7 +38,7 @@ def sticky_choice(
     cost: list[float], free: list[bool], prev_robot: list[int], prev_role: list[int], role: int,
     hyst: float,
 ) -> int:  # fmt: skip
-    """:func:`~.stability._sticky`: the free robot of least cost (the first of equals),
+    """:func:`~.stability.sticky_choice`: the free robot of least cost (the first of equals),
     unless last frame's holder of ``role`` is free and within ``hyst`` of it."""
     best = min((i for i in range(len(cost)) if free[i]), key=lambda i: cost[i])
     for i, r in zip(prev_robot, prev_role, strict=True):
@@ -50,7 +50,7 @@ def sticky_choice(
 def rank_reference(
     times: list[float], angles: list[float], incumbent: list[bool], measure: int, phi_max: float
 ) -> list[int]:
-    """:func:`~.threats._rank`: positions most threatening first; a stable sort, so equal
+    """:func:`~.threats.threat_order`: positions most threatening first; a stable sort, so equal
     keys keep robot order. Time: quicker first. Angle: wider first. Combined: those
     wider than ``phi_max`` by time, then the rest by angle. Incumbents get the
     hysteresis bonus."""
@@ -125,7 +125,7 @@ def role_frame_reference(
     markers = [6 + i for i in range(len(blue)) if free[i]]
     # open angles past the goalie, the interceptor and the blockers
     obs = np.array([pos[c] for c in chosen])
-    angles = [_widest_angle(*pos[o], obs, r, gx, half, 1) for o in opp]
+    angles = [widest_angle(*pos[o], obs, r, gx, half, 1) for o in opp]
     # who was marked last frame, and which marker marked whom
     marked_before = [False] * len(opp)
     incumbent = [-1] * len(markers)

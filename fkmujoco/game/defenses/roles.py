@@ -39,19 +39,19 @@ import numpy as np
 from fkmujoco.constants import BALL, FIELD_2015, ROBOT, RULES, FieldGeometry, Rules
 from fkmujoco.game.defenses import stability
 from fkmujoco.game.defenses.base import DefenseBase
-from fkmujoco.game.defenses.decision import _TOUCH, BLUE, YELLOW, DefenseDecision
-from fkmujoco.game.defenses.goalie import _pick_goalie
+from fkmujoco.game.defenses.decision import BLUE, TOUCH, YELLOW, DefenseDecision
+from fkmujoco.game.defenses.goalie import pick_goalie
 from fkmujoco.game.defenses.reach import second_blocker_angle
-from fkmujoco.game.defenses.stability import _sticky
+from fkmujoco.game.defenses.stability import sticky_choice
 from fkmujoco.game.defenses.threats import (
     MEASURE_CODES,
     PASS_SPEED,
     PHI_MAX,
     SHOT_SPEED,
-    _rank,
-    _threat_times,
+    threat_order,
+    threat_times,
 )
-from fkmujoco.geometry import _widest_angle, goal_center
+from fkmujoco.geometry import goal_center, widest_angle
 from fkmujoco.jit import kernel
 from fkmujoco.skills import defend
 from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL, BallModel
@@ -73,7 +73,7 @@ def _open_angles_of(
         obs[k, 0], obs[k, 1] = pose[seen_by[k], 0], pose[seen_by[k], 1]
     out = np.empty(rows.shape[0])
     for k in range(rows.shape[0]):
-        out[k] = _widest_angle(pose[rows[k], 0], pose[rows[k], 1], obs, r, gx, half, 1)
+        out[k] = widest_angle(pose[rows[k], 0], pose[rows[k], 1], obs, r, gx, half, 1)
     return out
 
 
@@ -197,17 +197,17 @@ def _frame(
     Each compiled call costs ~2 us of dispatch, more than the work in it, hence one call.
     """
     n_blue = xy.shape[0] - 6
-    times = _threat_times(xy, opponents, sx, sy, gx, tp, ts)
+    times = threat_times(xy, opponents, sx, sy, gx, tp, ts)
     free = np.ones(n_blue, dtype=np.bool_)
     prev = prev_robot - 6
     cost = np.empty(n_blue)
     chosen = np.full(n_blue, -1, dtype=np.int64)
-    g = _pick_goalie(xy, prev_robot, prev_role, gx, hyst) - 6
+    g = pick_goalie(xy, prev_robot, prev_role, gx, hyst) - 6
     free[g] = False
     chosen[0] = g
     for i in range(n_blue):
         cost[i] = math.hypot(xy[6 + i, 0] - bx, xy[6 + i, 1] - by)
-    it = _sticky(cost, free, prev, prev_role, 1, hyst)
+    it = sticky_choice(cost, free, prev, prev_role, 1, hyst)
     free[it] = False
     chosen[1] = it
     n_chosen = 2
@@ -220,7 +220,7 @@ def _frame(
         tx, ty = stage_xy[n_blockers, 0], stage_xy[n_blockers, 1]
         for i in range(n_blue):
             cost[i] = math.hypot(xy[6 + i, 0] - tx, xy[6 + i, 1] - ty)
-        b = _sticky(cost, free, prev, prev_role, 2, hyst)
+        b = sticky_choice(cost, free, prev, prev_role, 2, hyst)
         free[b] = False
         chosen[n_chosen] = b
         n_chosen += 1
@@ -246,7 +246,7 @@ def _frame(
             for q in range(n_m):
                 if markers[q] == prev_robot[k]:
                     incumbent[q] = prev_mark[k]
-    order = _rank(times, angles, marked_before, measure, phi_max)
+    order = threat_order(times, angles, marked_before, measure, phi_max)
     k = min(n_m, opponents.shape[0])
     ranked = np.empty(k, dtype=np.int64)
     for q in range(k):
@@ -467,7 +467,7 @@ class RoleDefense(DefenseBase):
                 obstacles.append((x, y))
                 avoid.append((x, y))
         return DefenseDecision.of_rows(
-            robots, codes, rows, _TOUCH[1 if kicked else 0], ints[3 * nb : 4 * nb],
+            robots, codes, rows, TOUCH[1 if kicked else 0], ints[3 * nb : 4 * nb],
             ints[2 * nb : 3 * nb],
             self._kicker,
             arrays=(opponents, ints[4 * nb :], floats[n_opp : 2 * n_opp], floats[:n_opp]),

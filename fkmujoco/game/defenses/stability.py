@@ -1,7 +1,7 @@
 """Role stability shared by every built-in defense: who keeps a role, who the kicker is.
 
 A robot keeps its role while it is no more than ``ROLE_HYSTERESIS`` worse than the best
-candidate (:func:`_sticky`, compiled: the role core calls it inside its frame kernel),
+candidate (:func:`sticky_choice`, compiled: the role core calls it inside its frame kernel),
 and the kicker (the yellow robot at the ball) is latched the same way
 (:func:`find_kicker`).
 """
@@ -36,7 +36,7 @@ def find_kicker(xy: list, bx: float, by: float, current: int | None) -> int | No
 
 
 @kernel
-def _sticky(
+def sticky_choice(
     cost: np.ndarray,
     free: np.ndarray,
     prev_robot: np.ndarray,

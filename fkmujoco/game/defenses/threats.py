@@ -12,7 +12,7 @@ those are:
   Time; the others follow, ranked by Angle.
 
 Marked opponents keep their rank unless beaten by ``THREAT_TIME_HYSTERESIS`` /
-``THREAT_ANGLE_HYSTERESIS``. The three are one compiled ranking (:func:`_rank`, called
+``THREAT_ANGLE_HYSTERESIS``. The three are one compiled ranking (:func:`threat_order`, called
 inside the role core's frame kernel), selected by ``MEASURE_CODES``.
 """
 
@@ -83,7 +83,7 @@ def rank_threats(
         raise ValueError(f"unknown threat measure {measure!r}")
     inc = set(incumbents)
     ids = sorted(times)
-    order = _rank(
+    order = threat_order(
         np.array([times[i] for i in ids], dtype=float),
         np.array([0.0 if code == 0 else angles[i] for i in ids], dtype=float),
         np.array([i in inc for i in ids], dtype=np.bool_),
@@ -94,11 +94,11 @@ def rank_threats(
 
 
 MEASURE_CODES = {"time": 0, "angle": 1, "combined": 2}
-"""Threat measure -> its code in the compiled ranking (:func:`_rank`)."""
+"""Threat measure -> its code in the compiled ranking (:func:`threat_order`)."""
 
 
 @kernel
-def _rank(
+def threat_order(
     times: np.ndarray, angles: np.ndarray, incumbent: np.ndarray, measure: int, phi_max: float
 ) -> np.ndarray:
     """Positions of the opponents (given in robot order), most threatening first.
@@ -134,7 +134,7 @@ def _rank(
 
 
 @kernel
-def _threat_times(
+def threat_times(
     xy: np.ndarray, opponents: np.ndarray, bx: float, by: float, gx: float, tp: tuple, ts: tuple
 ) -> np.ndarray:
     """:func:`threat_time` of each opponent (goal centre (gx, 0)), inside :func:`_frame`."""
