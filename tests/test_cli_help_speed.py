@@ -42,7 +42,7 @@ def test_physics_help_names_the_studies():
 
 def test_learn_help_names_every_policy():
     from fkmujoco.experiments.learn_config import LearnConfig
-    from fkmujoco.learning.policies import POLICIES
+    from fkmujoco.learning.registry import POLICIES
 
     help_ = LearnConfig.__dataclass_fields__["policy"].metadata["help"]
     assert all(p in help_ for p in POLICIES)

@@ -10,7 +10,7 @@ import pytest
 
 from fkmujoco.errors import UserError
 from fkmujoco.game.defenses import (
-    DEFENSE_NAMES,
+    DEFENSES,
     GOALIE,
     IDLE,
     Defense,
@@ -19,11 +19,7 @@ from fkmujoco.game.defenses import (
     RoleAssignment,
     RoleDefense,
     as_defense,
-    defense_name,
-    describe_defenses,
     make_defense,
-    register_defense,
-    unregister_defense,
 )
 from fkmujoco.game.episode import run_episode
 from fkmujoco.physics.simulator import Simulator
@@ -51,9 +47,9 @@ class Still:
 
 @pytest.fixture
 def registered():
-    register_defense("still", Still, description="nobody moves")
+    DEFENSES.register("still", Still, description="nobody moves")
     yield
-    unregister_defense("still")
+    DEFENSES.unregister("still")
 
 
 BUILTINS = (
@@ -62,10 +58,10 @@ BUILTINS = (
 
 
 def test_the_builtins_are_registered_in_order():
-    assert tuple(DEFENSE_NAMES) == BUILTINS
-    assert DEFENSE_NAMES == BUILTINS
-    assert describe_defenses().startswith("time, angle, combined, none (goalie only), ")
-    assert "time-shotblock (shot-blocking variant)" in describe_defenses()
+    assert tuple(DEFENSES) == DEFENSES.names() == BUILTINS
+    assert DEFENSES.describe().startswith("time, angle, combined, none (goalie only), ")
+    assert "time-shotblock (shot-blocking variant)" in DEFENSES.describe()
+    assert all(DEFENSES[n].lazy for n in BUILTINS)  # import paths: nothing loaded to list them
     assert isinstance(make_defense("combined"), RoleDefense)
     assert isinstance(make_defense("none"), GoalieOnlyDefense)
     assert make_defense("angle").name == "angle"
@@ -75,9 +71,9 @@ def test_the_builtins_are_registered_in_order():
 
 
 def test_a_registered_defense_is_known_everywhere(registered):
-    assert "still" in DEFENSE_NAMES and DEFENSE_NAMES[-1] == "still"
-    assert "still (nobody moves)" in describe_defenses()
-    assert defense_name(" Still ") == "still"
+    assert "still" in DEFENSES and DEFENSES.names()[-1] == "still" and " STILL" in DEFENSES
+    assert "still (nobody moves)" in DEFENSES.describe()
+    assert DEFENSES.key(" Still ") == "still" and DEFENSES["still"].target is Still
     assert isinstance(make_defense("still", tag="x"), Still)
     assert make_defense("still", tag="x").tag == "x"
     with pytest.raises(UserError, match=r"unknown defense 'zonal' \(choose from .*k, still\)"):
@@ -85,25 +81,40 @@ def test_a_registered_defense_is_known_everywhere(registered):
 
 
 def test_the_name_is_gone_once_unregistered():
-    register_defense("still", Still)
-    unregister_defense("still")
-    assert "still" not in DEFENSE_NAMES
+    DEFENSES.register("still", Still)
+    DEFENSES.unregister("still")
+    assert "still" not in DEFENSES
     with pytest.raises(UserError, match="unknown defense 'still'"):
         make_defense("still")
 
 
 def test_names_are_checked_and_not_taken_twice(registered):
     with pytest.raises(UserError, match="already registered"):
-        register_defense("still", Still)
+        DEFENSES.register("still", Still)
     with pytest.raises(UserError, match="already registered"):
-        register_defense("time", Still)
-    register_defense("still", lambda: Still("again"), replace=True)
+        DEFENSES.register("time", Still)
+    DEFENSES.register("still", lambda: Still("again"), replace=True)
     assert make_defense("still").tag == "again"
     for bad in ("", "Two Words", "Upper", None):
         with pytest.raises(UserError, match="defense name"):
-            register_defense(bad, Still)
+            DEFENSES.register(bad, Still)
     with pytest.raises(UserError, match="not callable"):
-        register_defense("other", "Still")
+        DEFENSES.register("other", 3)
+    with pytest.raises(UserError, match="'Still' is not 'package.module:attribute'"):
+        DEFENSES.register("other", "Still")
+
+
+def test_a_lazy_entry_is_imported_when_first_built():
+    DEFENSES.register("still-lazy", "tests.test_game_defense_registry:Still", kwargs={"tag": "k"})
+    DEFENSES.register("missing", "tests.no_such_module:Still")
+    try:
+        assert make_defense("still-lazy").tag == "k"
+        assert make_defense("still-lazy", tag="given").tag == "given"  # the caller's win
+        with pytest.raises(UserError, match="no module 'tests.no_such_module'"):
+            make_defense("missing")
+    finally:
+        DEFENSES.unregister("still-lazy")
+        DEFENSES.unregister("missing")
 
 
 def test_an_object_without_the_protocol_is_refused():
@@ -115,12 +126,12 @@ def test_an_object_without_the_protocol_is_refused():
 
     with pytest.raises(UserError, match=r"defense 'broken' \(NoDecide\) has no decide"):
         as_defense(NoDecide())
-    register_defense("broken", NoDecide)
+    DEFENSES.register("broken", NoDecide)
     try:
         with pytest.raises(UserError, match="has no decide"):
             make_defense("broken")
     finally:
-        unregister_defense("broken")
+        DEFENSES.unregister("broken")
     assert isinstance(Still(), Defense) and not isinstance(NoDecide(), Defense)
 
 
@@ -154,8 +165,8 @@ def test_bad_defense_and_plan_arguments_are_one_line_errors():
 def test_the_registry_imports_no_kernel():
     """Help texts read the names: that must not compile or load MuJoCo or numba."""
     code = (
-        "import sys; from fkmujoco.game.defenses import DEFENSE_NAMES, describe_defenses; "
-        "describe_defenses(); list(DEFENSE_NAMES); "
+        "import sys; from fkmujoco.game.defenses import DEFENSES; "
+        "DEFENSES.describe(); list(DEFENSES); "
         "print(sorted(m for m in ('numba', 'mujoco', 'fkmujoco.game.defenses.roles') "
         "if m in sys.modules))"
     )

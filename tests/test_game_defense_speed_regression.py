@@ -22,7 +22,7 @@ import numpy as np
 import pytest
 
 from fkmujoco.constants import CONTROL_DT
-from fkmujoco.game.defenses import DEFENSE_NAMES, make_defense
+from fkmujoco.game.defenses import DEFENSES, make_defense
 from fkmujoco.state import Snapshot
 
 GOLDEN = Path(__file__).parent / "data" / "defense_golden.npz"
@@ -126,7 +126,7 @@ def _decide(frames: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     """Run every defense through the frames in order; pack the decisions into arrays."""
     n = len(frames["t"])
     res: dict[str, np.ndarray] = {}
-    for name in DEFENSE_NAMES:
+    for name in DEFENSES:
         d = make_defense(name)
         role = np.full((n, 6), -1, dtype=np.int64)
         rank = np.full((n, 6), -1, dtype=np.int64)
@@ -208,7 +208,7 @@ def test_golden_frames_are_plausible(golden):
     assert (roles[1:] != roles[:-1]).any()
 
 
-@pytest.mark.parametrize("name", DEFENSE_NAMES)
+@pytest.mark.parametrize("name", DEFENSES)
 def test_decisions_match_golden(name, golden, decided):
     for key in ("role", "rank", "marked", "may", "threats", "kicker"):
         np.testing.assert_array_equal(decided[f"{name}/{key}"], golden[f"{name}/{key}"], key)

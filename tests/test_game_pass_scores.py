@@ -7,20 +7,13 @@ import numpy as np
 import pytest
 
 from fkmujoco.errors import UserError
-from fkmujoco.game import pass_scores
 from fkmujoco.game.pass_score_models import (
     HeuristicPassScore,
     SplineLogisticPassScore,
     UniformPassScore,
     bspline_basis,
 )
-from fkmujoco.game.pass_scores import (
-    as_pass_score,
-    make_pass_score,
-    pass_score_name,
-    pass_score_names,
-    register_pass_score,
-)
+from fkmujoco.game.pass_scores import PASS_SCORES, as_pass_score, make_pass_score
 from fkmujoco.game.receiver_choice import choose_receiver, score_points
 from tests.test_game_receiver_choice import scene
 
@@ -37,14 +30,16 @@ def test_heuristic_object_gives_the_inline_bits(marked_first):
 
 
 def test_names_and_errors():
-    assert {"heuristic", "calibrated", "uniform"} <= set(pass_score_names())
+    assert {"heuristic", "calibrated", "uniform"} <= set(PASS_SCORES)
     assert as_pass_score(None) is None and as_pass_score(" Heuristic ") is None
     with pytest.raises(UserError, match="unknown pass score 'bogus'.*heuristic"):
-        pass_score_name("bogus")
+        PASS_SCORES.key("bogus")
     with pytest.raises(UserError, match="already registered"):
-        register_pass_score("uniform", UniformPassScore)
+        PASS_SCORES.register("uniform", UniformPassScore)
     with pytest.raises(UserError, match="lower case"):
-        register_pass_score("Bad Name", UniformPassScore)
+        PASS_SCORES.register("Bad Name", UniformPassScore)
+    assert isinstance(make_pass_score("calibrated"), SplineLogisticPassScore)
+    assert make_pass_score("calibrated") is make_pass_score("calibrated")  # read once
     with pytest.raises(UserError, match="has no score"):
         as_pass_score(object())
 
@@ -62,8 +57,8 @@ def test_a_user_score_is_used_by_name(request):
         def start_episode(self, rng):
             return self
 
-    register_pass_score("angle-only", AngleOnly, replace=True)
-    request.addfinalizer(lambda: pass_scores._FACTORIES.pop("angle-only", None))
+    PASS_SCORES.register("angle-only", AngleOnly)
+    request.addfinalizer(lambda: PASS_SCORES.unregister("angle-only"))
     s, receivers, targets = scene(True)
     c = choose_receiver(s, receivers, targets, pass_score=make_pass_score("angle-only"))
     terms = score_points(

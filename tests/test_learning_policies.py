@@ -5,7 +5,8 @@ import pytest
 
 from fkmujoco.errors import UserError
 from fkmujoco.learning.loop import GridSpots, run_experiment
-from fkmujoco.learning.policies import POLICIES, PolicyConfig, argmax_tie, make_policy
+from fkmujoco.learning.policies import PolicyConfig, argmax_tie, make_policy
+from fkmujoco.learning.registry import POLICIES
 from fkmujoco.learning.sources import SurrogateSource
 from fkmujoco.learning.synthetic import synthetic_map
 

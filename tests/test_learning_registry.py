@@ -14,16 +14,8 @@ import pytest
 
 from fkmujoco.errors import UserError
 from fkmujoco.learning import policies as P
-from fkmujoco.learning.policies import GPSettings, Policy, PolicyConfig
-from fkmujoco.learning.registry import (
-    POLICIES,
-    beta_help,
-    describe_policy,
-    make_policy,
-    policy_spec,
-    register_policy,
-    unregister_policy,
-)
+from fkmujoco.learning.policies import GPSettings, Policy, PolicyConfig, make_policy
+from fkmujoco.learning.registry import POLICIES, PolicyEntry, beta_help, describe_policy
 from fkmujoco.learning.synthetic import synthetic_map
 
 TRUTH = synthetic_map()
@@ -31,16 +23,16 @@ TRUTH = synthetic_map()
 
 def test_defaults_are_the_classes_own():
     for name in POLICIES:
-        spec = policy_spec(name)
+        spec = POLICIES[name]
         sig = inspect.signature(spec.load())
         for param, default in spec.defaults().items():
             assert sig.parameters[param].default == default
-    assert policy_spec("gp-ucb").beta_for(None) == P.DEFAULT_BETA
-    assert policy_spec("gpc-ucb").beta_for(None) == P.DEFAULT_GPC_BETA
-    assert policy_spec("linucb").beta_for(None) == P.DEFAULT_LINUCB_ALPHA
-    assert policy_spec("gp-ucb").beta_for(0.3) == 0.3
-    assert policy_spec("ucb1").beta_for(0.3) is None
-    assert [n for n in POLICIES if policy_spec(n).needs_truth] == ["best-fixed", "oracle"]
+    assert POLICIES["gp-ucb"].beta_for(None) == P.DEFAULT_BETA
+    assert POLICIES["gpc-ucb"].beta_for(None) == P.DEFAULT_GPC_BETA
+    assert POLICIES["linucb"].beta_for(None) == P.DEFAULT_LINUCB_ALPHA
+    assert POLICIES["gp-ucb"].beta_for(0.3) == 0.3
+    assert POLICIES["ucb1"].beta_for(0.3) is None
+    assert [n for n in POLICIES if POLICIES[n].needs_truth] == ["best-fixed", "oracle"]
     assert "linucb: alpha, 1.0" in beta_help() and "gp-ucb: 1.0" in beta_help()
 
 
@@ -50,7 +42,7 @@ def test_get_params_returns_what_was_built(name):
     cfg = PolicyConfig(beta=0.4, gp=gp, epsilon=0.25, delta=0.05, rho=0.3, n_spots=9)
     pol = make_policy(name, TRUTH.plans, cfg, truth=TRUTH)
     params = pol.get_params()
-    spec = policy_spec(name)
+    spec = POLICIES[name]
     assert set(params) >= {p.name for p in spec.parameters()}
     expected = {"gp": gp, "epsilon": 0.25, "delta": 0.05, "rho": 0.3, "n_spots": 9}
     for key, value in expected.items():
@@ -89,19 +81,20 @@ class Sticky(Policy):
 
 
 def test_a_users_policy_is_built_from_the_settings_it_names():
-    spec = register_policy("sticky", Sticky, help="always one plan")
+    spec = POLICIES.register("sticky", Sticky, description="always one plan")
     try:
-        assert "sticky" in POLICIES and spec.beta == "beta"
-        assert policy_spec("sticky").defaults() == {"beta": 2.0, "prefer": 1, "gp": None}
+        assert "sticky" in POLICIES and spec.beta == "beta" and spec.help == "always one plan"
+        assert isinstance(spec, PolicyEntry) and POLICIES["sticky"] is spec
+        assert POLICIES["sticky"].defaults() == {"beta": 2.0, "prefer": 1, "gp": None}
         default = make_policy("sticky", TRUTH.plans)
         assert default.get_params(deep=False) == {"beta": 2.0, "prefer": 1, "gp": GPSettings()}
         pol = make_policy("sticky", TRUTH.plans, PolicyConfig(beta=0.5))
         assert pol.beta == 0.5 and pol.select((2.0, 1.0), np.random.default_rng(0)) == "fk2"
         assert describe_policy(pol)["params"]["beta"] == 0.5
         with pytest.raises(UserError, match="already registered"):
-            register_policy("sticky", Sticky)
+            POLICIES.register("sticky", Sticky)
     finally:
-        unregister_policy("sticky")
+        POLICIES.unregister("sticky")
     assert "sticky" not in POLICIES
 
 

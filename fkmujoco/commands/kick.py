@@ -9,8 +9,9 @@ import re
 from pathlib import Path
 
 from fkmujoco.errors import UserError
-from fkmujoco.game.defenses.registry import describe_defenses
-from fkmujoco.game.pass_scores import describe_pass_scores
+from fkmujoco.experiments.config import number_arg, whole_arg
+from fkmujoco.game.defenses.registry import DEFENSES
+from fkmujoco.game.pass_scores import PASS_SCORES
 
 
 def _number(text: str) -> float:
@@ -41,7 +42,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "reward 1 if the kicking team scores within 10 s of the kick.",
     )
     p.add_argument("--plan", required=True, help="plan id (fk1..fk6 by default)")
-    p.add_argument("--defense", required=True, help=describe_defenses())
+    p.add_argument("--defense", required=True, help=DEFENSES.describe())
     p.add_argument(
         "--ball", required=True, nargs=2, type=_number, metavar=("X", "Y"), help="ball spot (m)"
     )
@@ -52,7 +53,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--pass-score",
         metavar="NAME",
         default=None,
-        help=f"how the kicker rates its passes: {describe_pass_scores()} (default heuristic)",
+        help=f"how the kicker rates its passes: {PASS_SCORES.describe()} (default heuristic)",
     )
     p.add_argument(
         "--vision-noise", type=_number, default=0.0, metavar="SIGMA", help="position noise (m)"

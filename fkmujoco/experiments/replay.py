@@ -25,7 +25,7 @@ from fkmujoco.errors import UserError
 from fkmujoco.experiments.progress import progress_bar
 from fkmujoco.experiments.runner import Backend, LocalBackend
 from fkmujoco.experiments.truth import init_worker, play_kick, read_kicks
-from fkmujoco.game.pass_scores import HEURISTIC, pass_score_name
+from fkmujoco.game.pass_scores import HEURISTIC, PASS_SCORES
 from fkmujoco.provenance import differences
 
 COMPARED = ("reward", "outcome", "kick_time", "end_time", "receiver", "violations")
@@ -95,7 +95,7 @@ def replay_study(
     try:
         conf = json.loads(conf_path.read_text())
         defense, plans_file = conf["defense"], conf.get("plans_file")
-        pass_score = pass_score_name(conf.get("pass_score", HEURISTIC))
+        pass_score = PASS_SCORES.key(conf.get("pass_score", HEURISTIC))
         recorded = conf.get("environment")
     except (ValueError, KeyError, TypeError, AttributeError, UnicodeDecodeError) as exc:
         raise UserError(f"{conf_path}: not a truth study configuration ({exc})") from None

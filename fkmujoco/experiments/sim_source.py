@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from fkmujoco.game.defenses.registry import defense_name
+from fkmujoco.game.defenses.registry import DEFENSES
 from fkmujoco.game.episode import run_episode
 from fkmujoco.game.plans import load_plans
 from fkmujoco.physics.simulator import Simulator
@@ -29,7 +29,7 @@ class SimSource:
         record_dir: str | Path | None = None,
         vision_noise: float = 0.0,
     ):
-        defense_name(defense)  # a known defense, or a UserError naming the known ones
+        DEFENSES.key(defense)  # a known defense, or a UserError naming the known ones
         self.defense = defense
         self._plans = load_plans(plans_file)
         self.plans = [p.id for p in self._plans]

@@ -13,7 +13,7 @@ from collections.abc import Iterable
 import numpy as np
 
 from fkmujoco.constants import BALL, N_ROBOTS
-from fkmujoco.game.defenses.registry import DEFENSE_NAMES, make_defense
+from fkmujoco.game.defenses.registry import DEFENSES, make_defense
 from fkmujoco.game.plans import get_plan, load_plans
 from fkmujoco.game.receiver_choice import candidate_points, choose_receiver, score_points
 from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL
@@ -55,7 +55,7 @@ def benchmark_snapshots() -> dict[str, tuple[Snapshot, bool]]:
     return out
 
 
-def measure_assign_time(calls: int = 300, names: Iterable[str] = DEFENSE_NAMES) -> dict:
+def measure_assign_time(calls: int = 300, names: Iterable[str] = DEFENSES) -> dict:
     """Median wall time (ms) of one ``decide`` call, per defense and frame kind.
 
     Returns ``{defense: {"before_kick": ms, "after_kick": ms, "after_kick_shot": ms}}``

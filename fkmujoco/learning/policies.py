@@ -27,7 +27,7 @@ import numpy as np
 from sklearn.gaussian_process import GaussianProcessClassifier, GaussianProcessRegressor
 from sklearn.gaussian_process.kernels import RBF, ConstantKernel, Kernel
 
-from fkmujoco.constants import LEARNER, FieldGeometry, Rules
+from fkmujoco.constants import FIELD_2015, LEARNER, RULES, FieldGeometry, Rules
 from fkmujoco.errors import UserError
 from fkmujoco.learning.gp_bank import (
     DEFAULT_AMPLITUDE,
@@ -41,6 +41,7 @@ from fkmujoco.learning.gp_bank import (
     fold,
     prior_functions,
 )
+from fkmujoco.learning.registry import POLICIES
 from fkmujoco.learning.reward_map import RewardMap
 
 DEFAULT_BETA = 1.0
@@ -466,6 +467,31 @@ class PolicyConfig:
     n_spots: int = 32
 
 
-# the registry's views, under the names this module has always had
-from fkmujoco.learning.registry import POLICIES as POLICIES  # noqa: E402
-from fkmujoco.learning.registry import make_policy as make_policy  # noqa: E402
+# ---------------------------------------------------------------- building by name
+def make_policy(
+    name: str,
+    plans: Sequence[str],
+    config: PolicyConfig | None = None,
+    truth: RewardMap | None = None,
+    field: FieldGeometry = FIELD_2015,
+    rules: Rules = RULES,
+) -> Policy:
+    """A fresh learner by its name in :data:`~fkmujoco.learning.registry.POLICIES`,
+    given what of ``config`` (and ``truth``) its ``__init__`` asks for by name; a
+    UserError names a bad name or value."""
+    entry = POLICIES[name]
+    c = config or PolicyConfig()
+    if c.beta is not None and not (math.isfinite(c.beta) and c.beta >= 0):
+        raise UserError(f"beta {c.beta!r} must be a number >= 0")
+    if entry.needs_truth and truth is None:
+        raise UserError(f"policy {name!r} needs the true reward map (--truth)")
+    kwargs: dict[str, Any] = {}
+    for p in entry.parameters():
+        if p.name == entry.beta:
+            if c.beta is not None:
+                kwargs[p.name] = c.beta
+        elif p.name == "truth":
+            kwargs[p.name] = truth
+        elif p.name != "beta" and hasattr(c, p.name):
+            kwargs[p.name] = getattr(c, p.name)
+    return POLICIES.build(entry.name, plans, field, rules, **kwargs)
