@@ -41,8 +41,14 @@ def test_physics_help_names_the_studies():
 
 
 def test_learn_help_names_every_policy():
+    from fkmujoco.experiments.config import help_of
     from fkmujoco.experiments.learn_config import LearnConfig
     from fkmujoco.learning.registry import POLICIES
 
-    help_ = LearnConfig.__dataclass_fields__["policy"].metadata["help"]
+    help_ = help_of(LearnConfig.__dataclass_fields__["policy"])
     assert all(p in help_ for p in POLICIES)
+    POLICIES.register("my-ucb", "fkmujoco.learning.policies:GPUCB")
+    try:  # a script's learner shows too: the names are read when the parser is built
+        assert "my-ucb" in help_of(LearnConfig.__dataclass_fields__["policy"])
+    finally:
+        POLICIES.unregister("my-ucb")

@@ -8,6 +8,7 @@ import statistics
 import time
 
 from fkmujoco.errors import UserError
+from fkmujoco.experiments.config import number_arg, whole_arg
 
 PARTS = ("physics", "episode", "learner", "recording")
 EPISODE_CASES = (
@@ -33,8 +34,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--only", action="append", metavar="PART", help=f"run only these: {', '.join(PARTS)}"
     )
-    p.add_argument("--seconds", type=float, default=5.0, help="sim seconds per physics run")
-    p.add_argument("--episodes", type=int, default=12, help="episodes for the episode figures")
+    p.add_argument("--seconds", type=number_arg, default=5.0, help="sim seconds per physics run")
+    p.add_argument(
+        "--episodes", type=whole_arg, default=12, help="episodes for the episode figures"
+    )
     p.set_defaults(func=run)
 
 

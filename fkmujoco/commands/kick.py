@@ -4,34 +4,14 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import re
 from pathlib import Path
 
 from fkmujoco.errors import UserError
-from fkmujoco.experiments.config import number_arg, whole_arg
+from fkmujoco.experiments.config import argument, number_arg, whole
 from fkmujoco.game.defenses.registry import DEFENSES
 from fkmujoco.game.pass_scores import PASS_SCORES
-
-
-def _number(text: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not math.isfinite(v):
-        raise argparse.ArgumentTypeError(f"{text!r} is not a finite number")
-    return v
-
-
-def _seed(text: str) -> int:
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"seed {text!r} is not a whole number") from None
-    if not 0 <= v <= 2**63 - 1:
-        raise argparse.ArgumentTypeError(f"seed {v} must be in [0, 2**63 - 1]")
-    return v
+from fkmujoco.game.plan_sets import PLAN_SETS
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -44,10 +24,16 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--plan", required=True, help="plan id (fk1..fk6 by default)")
     p.add_argument("--defense", required=True, help=DEFENSES.describe())
     p.add_argument(
-        "--ball", required=True, nargs=2, type=_number, metavar=("X", "Y"), help="ball spot (m)"
+        "--ball", required=True, nargs=2, type=number_arg, metavar=("X", "Y"), help="ball spot (m)"
     )
-    p.add_argument("--seed", type=_seed, default=0, help="random seed (default 0)")
-    p.add_argument("--plans", metavar="FILE", help="plan file (TOML); default: the built-in six")
+    p.add_argument(
+        "--seed", type=argument(whole, "seed", at_least=0, at_most=2**63 - 1), default=0,
+        help="random seed (default 0)",
+    )  # fmt: skip
+    p.add_argument(
+        "--plans", metavar="NAME|FILE",
+        help=f"plan set ({', '.join(PLAN_SETS)}) or plan file (TOML); default: the draft set",
+    )  # fmt: skip
     p.add_argument("--record", metavar="FILE.rrd", help="write the episode as a Rerun recording")
     p.add_argument(
         "--pass-score",
@@ -56,7 +42,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help=f"how the kicker rates its passes: {PASS_SCORES.describe()} (default heuristic)",
     )
     p.add_argument(
-        "--vision-noise", type=_number, default=0.0, metavar="SIGMA", help="position noise (m)"
+        "--vision-noise", type=number_arg, default=0.0, metavar="SIGMA", help="position noise (m)"
     )
     p.add_argument(
         "--full",

@@ -1,9 +1,10 @@
 """``fkmujoco learn``: R online-learning runs of K free kicks, regret against a true map.
 
 A thin adapter over :mod:`fkmujoco.experiments.learn`: every option is a field
-of ``LearnConfig`` (its flag, help and default come from there) and may also
-come from ``--config FILE.toml`` (keys mirror the long flags, ``-`` or ``_``);
-the command line overrides the file. A ``[sim]`` table of the file is passed as
+of ``LearnConfig`` (its flag, help and default come from there,
+:mod:`fkmujoco.experiments.config`) and may also come from ``--config FILE.toml``
+(keys mirror the long flags, at the top level or in a ``[learn]`` table); the
+command line overrides the file. A ``[sim]`` table of the file is passed as
 keyword arguments to the simulator source.
 """
 
@@ -25,35 +26,23 @@ DESCRIPTION = (
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    from fkmujoco.experiments.learn_config import OPTION_FIELDS, flag
+    from fkmujoco.experiments.config import add_arguments
+    from fkmujoco.experiments.learn_config import LearnConfig
 
     p = subparsers.add_parser(
         "learn",
         help="online learning of free-kick plans (GP-UCB and baselines) against a reward map",
         description=DESCRIPTION,
     )
-    p.add_argument("--config", metavar="FILE.toml", help="TOML file of options")
-    for f in OPTION_FIELDS:
-        m = f.metadata
-        help_ = (
-            m["help"] if f.default is None or m["switch"] else f"{m['help']} (default {f.default})"
-        )
-        if m["switch"]:
-            p.add_argument(flag(f.name), action="store_true", default=None, help=help_)
-        else:
-            p.add_argument(
-                *m["aliases"], flag(f.name), dest=f.name, default=None, metavar=m["metavar"],
-                help=help_, choices=m["choices"],
-            )  # fmt: skip
+    add_arguments(p, LearnConfig)
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    from fkmujoco.experiments.learn import OPTION_FIELDS, LearnConfig, run_learning, table_text
+    from fkmujoco.experiments.learn import LearnConfig, run_learning, table_text
 
-    given = {f.name: getattr(args, f.name, None) for f in OPTION_FIELDS}
-    cfg = LearnConfig.from_options(given, getattr(args, "config", None))
+    cfg = LearnConfig.from_args(args)
     res = run_learning(cfg, progress=not getattr(args, "no_progress", False))
     text = json.dumps(res.result, indent=2)
     if cfg.json:

@@ -7,12 +7,7 @@ import json
 import os
 import sys
 
-
-def _whole(text: str) -> int:
-    try:
-        return int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+from fkmujoco.experiments.config import whole_arg
 
 
 def _cell(v: str) -> str:
@@ -30,10 +25,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "prints the replay's speed per kick. Exit code 1 if any kick differs.",
     )
     p.add_argument("folder", help="a truth study folder, e.g. runs/paper/truth-time")
-    p.add_argument("--kicks", type=_whole, default=100, metavar="N", help="kicks (default 100)")
-    p.add_argument("--seed", type=_whole, default=0, help="which kicks are drawn (default 0)")
+    p.add_argument("--kicks", type=whole_arg, default=100, metavar="N", help="kicks (default 100)")
+    p.add_argument("--seed", type=whole_arg, default=0, help="which kicks are drawn (default 0)")
     p.add_argument(
-        "--workers", type=_whole, default=os.cpu_count() or 1, metavar="K",
+        "--workers", type=whole_arg, default=os.cpu_count() or 1, metavar="K",
         help="processes (default: all cores)",
     )  # fmt: skip
     p.add_argument("--json", action="store_true", help="print the report as one JSON object")

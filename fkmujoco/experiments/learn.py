@@ -31,12 +31,7 @@ from typing import Any
 
 from fkmujoco.constants import FIELDS, RULES
 from fkmujoco.errors import UserError
-from fkmujoco.experiments.learn_config import (  # noqa: F401  (the library's names)
-    BUILTIN_TRUTH,
-    OPTION_FIELDS,
-    LearnConfig,
-    flag,
-)
+from fkmujoco.experiments.learn_config import BUILTIN_TRUTH, LearnConfig
 from fkmujoco.experiments.runner import Backend, LocalBackend
 from fkmujoco.experiments.store import (
     FolderLock,
@@ -138,31 +133,15 @@ def effective_beta(policy: Any) -> float | None:
 
 
 def describe(cfg: LearnConfig, built: Built) -> dict[str, Any]:
-    """The configuration part of results.json (and of the resume check)."""
-    return {
-        "policy": cfg.policy,
-        "source": cfg.source,
-        "defense": cfg.defense,
-        "truth": cfg.truth or (BUILTIN_TRUTH if cfg.source == "surrogate" else None),
-        "runs": cfg.runs,
-        "kicks": cfg.kicks,
-        "seed": cfg.seed,
-        "spots": cfg.spots,
-        "field": cfg.field,
-        "plans": list(built.plans),
-        "settings": {
-            "beta": effective_beta(built.factory()),
-            "length_scale": cfg.length_scale,
-            "amplitude": cfg.amplitude,
-            "noise": cfg.noise,
-            "prior_mean": DEFAULT_PRIOR_MEAN if cfg.prior_mean is None else cfg.prior_mean,
-            "prior_map": cfg.prior_map,
-            "fit_hyperparameters": cfg.fit_hyperparameters,
-            "epsilon": cfg.epsilon,
-            "delta": cfg.delta,
-            "plan_correlation": cfg.plan_correlation,
-        },
-    }
+    """The configuration part of results.json (and of the resume check): the options
+    the config records (:meth:`~fkmujoco.experiments.config.Config.describe`), with
+    what the run made of the ones it resolves."""
+    return cfg.describe(
+        truth=cfg.truth or (BUILTIN_TRUTH if cfg.source == "surrogate" else None),
+        plans=list(built.plans),
+        beta=effective_beta(built.factory()),
+        prior_mean=DEFAULT_PRIOR_MEAN if cfg.prior_mean is None else cfg.prior_mean,
+    )
 
 
 # ---------------------------------------------------------------- the record table
@@ -202,14 +181,14 @@ def load_records(path: str | Path) -> dict[int, list[KickRecord]]:
 _WORKER: dict[str, Any] = {}
 
 
-def init_worker(options: dict[str, Any]) -> None:
-    """A learning worker process: the run's map, source and policy factory, built once."""
+def init_worker(cfg: LearnConfig) -> None:
+    """A learning worker process: the run's map, source and policy factory, built once
+    from the config object itself (a frozen dataclass, pickled as it is)."""
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C
     from threadpoolctl import threadpool_limits
 
     _WORKER["limits"] = threadpool_limits(1)  # kept for the life of the process
-    cfg = LearnConfig.from_options(options)
     _WORKER["built"], _WORKER["config"] = build(cfg), cfg
 
 
@@ -251,7 +230,6 @@ def _run_parallel(
     result is the same as with one process."""
     per_part = 1 if cfg.source == "sim" else cfg.kicks
     done = {r: list(history.get(r, ())) for r in range(cfg.runs)}
-    options = {**cfg.as_options(), "sim": dict(cfg.sim)}
     while True:
         tasks = [
             (r, [k.as_dict() for k in done[r]], min(cfg.kicks, len(done[r]) + per_part))
@@ -260,7 +238,7 @@ def _run_parallel(
         ]
         if not tasks:
             return done
-        for part in backend.run(init_worker, (options,), play_run_part, tasks):
+        for part in backend.run(init_worker, (cfg,), play_run_part, tasks):
             for row in part["records"]:
                 rec = KickRecord(**row)
                 done[rec.run].append(rec)

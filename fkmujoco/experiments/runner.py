@@ -150,3 +150,29 @@ def make_backend(name: str, workers: int, address: str | None = None) -> Backend
             raise UserError(f"backend 'ray' is not available ({exc.name} is missing)") from None
         return module.RayBackend(workers, address)
     raise UserError(f"unknown backend {name!r} (choose from {', '.join(BACKENDS)})")
+
+
+def backend_option(what: str) -> Any:
+    """The ``--backend`` option of a command whose ``what`` run in parallel."""
+    from fkmujoco.experiments.config import TEXT, option
+
+    return option(
+        "local", TEXT, f"where {what} run: local processes or a Ray cluster (docs/scaling.md)",
+        "NAME", choices=BACKENDS, record=None,
+    )  # fmt: skip
+
+
+def address_option() -> Any:
+    """The ``--address`` option: the Ray cluster to join (with ``--backend ray``)."""
+    from fkmujoco.experiments.config import TEXT, option
+
+    return option(
+        None, TEXT, "with --backend ray: the cluster to join (host:port, or auto); default: a "
+        "Ray of this machine's own", "ADDR", record=None,
+    )  # fmt: skip
+
+
+def check_address(backend: str, address: str | None) -> None:
+    """An ``--address`` means a Ray cluster: refused with any other backend."""
+    if address is not None and backend != "ray":
+        raise UserError(f"--address {address!r} needs --backend ray")

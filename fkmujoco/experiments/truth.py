@@ -14,21 +14,18 @@ figures; ``empirical.csv`` the raw goal rate per (spot, plan) with its count.
 from __future__ import annotations
 
 import csv
-import math
 import os
 import signal
 import time
 from collections.abc import Sequence
-from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 
 import numpy as np
 
-from fkmujoco.constants import FIELD_2015
 from fkmujoco.errors import UserError
 from fkmujoco.experiments.grids import FINE_STEP, image_grid
 from fkmujoco.experiments.progress import progress_bar
-from fkmujoco.experiments.runner import Backend, LocalBackend, default_workers
+from fkmujoco.experiments.runner import Backend, LocalBackend, default_workers, make_backend
 from fkmujoco.experiments.store import (
     FolderLock,
     Table,
@@ -36,9 +33,8 @@ from fkmujoco.experiments.store import (
     prepare_folder,
     write_config,
 )
-from fkmujoco.game.defenses.registry import defense_name
-from fkmujoco.game.pass_scores import HEURISTIC, pass_score_name
-from fkmujoco.geometry import forward_left_grid
+from fkmujoco.experiments.truth_config import TruthConfig
+from fkmujoco.game.pass_scores import HEURISTIC
 from fkmujoco.learning.reward_map import RewardMap
 from fkmujoco.provenance import environment
 
@@ -62,88 +58,6 @@ KICK_FIELDS = (
 )
 LEGACY_KICK_FIELDS = tuple(f for f in KICK_FIELDS if f != "phase")
 """The table before it had ``phase`` (runs/paper/): still read, with ``phase`` empty."""
-
-
-@dataclass(frozen=True)
-class TruthConfig:
-    """The options of a truth study; its defaults are the command's defaults."""
-
-    defense: str
-    kicks_per_plan: int = 1000
-    grid_step: float = 0.5
-    x_range: tuple[float, float] = (0.5, 4.0)
-    y_range: tuple[float, float] = (0.5, 2.5)
-    seed: int = 0
-    plans_file: str | None = None
-    record_dir: str | None = None
-    """Write the first repetition of every (plan, spot) as an .rrd recording here."""
-    pass_score: str = HEURISTIC
-    """How the kicker rates its passes (:mod:`fkmujoco.game.pass_scores`); the default
-    is left out of ``truth.json``, so that every study made before the option exists
-    is the same study still."""
-
-    def spots(self) -> np.ndarray:
-        return forward_left_grid(self.grid_step, self.x_range, self.y_range)
-
-    def reps(self) -> int:
-        return max(1, math.ceil(self.kicks_per_plan / len(self.spots())))
-
-    def validate(self) -> None:
-        """Every option in its meaning, or a UserError naming the flag and the value."""
-        defense_name(self.defense)  # a known defense, or a UserError naming the known ones
-        pass_score_name(self.pass_score)
-        _whole(self.kicks_per_plan, "--kicks-per-plan", 1, MAX_KICKS_PER_PLAN)
-        _whole(self.seed, "--seed", 0, MAX_SEED)
-        step = _finite(self.grid_step, "--grid")
-        half = (FIELD_2015.half_length, FIELD_2015.half_width)
-        if not MIN_GRID_STEP <= step <= half[0]:
-            raise UserError(
-                f"--grid {step!r} must be in [{MIN_GRID_STEP}, {half[0]}] m "
-                "(a step beyond the half field spans one spot)"
-            )
-        for flag, pair, h in (
-            ("--x-range", self.x_range, half[0]),
-            ("--y-range", self.y_range, half[1]),
-        ):
-            if not isinstance(pair, (tuple, list)) or len(pair) != 2:
-                raise UserError(f"{flag} {pair!r} must be two numbers LO HI")
-            lo, hi = (_finite(v, flag) for v in pair)
-            if lo > hi:
-                raise UserError(f"{flag} {lo!r} {hi!r}: LO must be <= HI")
-            if lo < -h or hi > h:
-                raise UserError(f"{flag} {lo!r} {hi!r} must lie on the field, within +-{h} m")
-        if not len(self.spots()):
-            raise UserError(
-                f"the grid (step {self.grid_step}, x {tuple(self.x_range)}, "
-                f"y {tuple(self.y_range)}) has no legal free-kick spot"
-            )
-
-
-MIN_GRID_STEP = 0.05
-"""m: a finer grid than about a ball's width (43 mm) resolves nothing the kicks differ in."""
-MAX_KICKS_PER_PLAN = 10**7
-"""More kicks than a study can play (about 0.4 s each on one core) is a typo."""
-MAX_SEED = 2**63 - 1
-
-
-def _whole(value: object, flag: str, lo: int, hi: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, int):
-        raise UserError(f"{flag} {value!r} is not a whole number")
-    if not lo <= value <= hi:
-        raise UserError(f"{flag} {value!r} must be in [{lo}, {hi}]")
-    return value
-
-
-def _finite(value: object, flag: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise UserError(f"{flag} {value!r} is not a number")
-    if not math.isfinite(value):
-        raise UserError(f"{flag} {value!r} is not a finite number")
-    return float(value)
-
-
-TRUTH_DEFAULTS = {f.name: f.default for f in fields(TruthConfig) if f.name != "defense"}
-"""The defaults, read by the command's help and its options."""
 
 
 def kick_seed(base: int, plan_index: int, spot_index: int, rep: int) -> int:
@@ -244,37 +158,38 @@ def read_kicks(path: str | Path) -> list[dict]:
 
 # ------------------------------------------------------------------ study
 def study_config(cfg: TruthConfig, plans: Sequence[str]) -> dict:
-    """What ``truth.json`` holds: the options that decide the kicks, the plan ids
-    and the environment (recording does not change the kicks, so it is not in it)."""
-    conf = {**asdict(cfg), "plans": list(plans)}
-    conf.pop("record_dir")
-    if pass_score_name(conf["pass_score"]) == HEURISTIC:
-        conf.pop("pass_score")
-    return {**conf, "environment": environment()}
+    """What ``truth.json`` holds: the options that decide the kicks (the config's
+    record, :meth:`~fkmujoco.experiments.config.Config.describe`), the plan ids and the
+    environment."""
+    return {**cfg.describe(plans=list(plans)), "environment": environment()}
 
 
 def run_truth(
     cfg: TruthConfig,
-    out_dir: str | Path,
+    out_dir: str | Path | None = None,
     workers: int | None = None,
     progress: bool = True,
     backend: Backend | None = None,
 ) -> dict:
-    """Play every missing kick of the study into ``out_dir``, then model the map.
+    """Play every missing kick of the study into ``out_dir`` (default ``cfg.out``),
+    then model the map.
 
-    Everything is checked before anything is written; the folder is locked for
-    the run; a folder written with other options is refused (more kicks per
-    plan are more repetitions of the same seeded kicks, so they may grow)."""
+    ``workers`` (default ``cfg.workers``, else every core) and ``backend`` (default:
+    the one ``cfg.backend`` names) say where the kicks run. Everything is checked
+    before anything is written; the folder is locked for the run; a folder written
+    with other options is refused (more kicks per plan are more repetitions of the
+    same seeded kicks, so they may grow)."""
     from fkmujoco.game.plans import load_plans
 
     cfg.validate()
+    out_dir = out_dir if out_dir is not None else cfg.out
+    if out_dir is None:
+        raise UserError("no output folder: give out_dir or TruthConfig(out=...)")
+    workers = workers if workers is not None else cfg.workers
     if workers is not None:
         LocalBackend(workers)  # the same check of --workers for every backend
     plans = [p.id for p in load_plans(cfg.plans_file)]
     spots = cfg.spots()
-    if cfg.record_dir is not None and Path(cfg.record_dir).exists():
-        if not Path(cfg.record_dir).is_dir():
-            raise UserError(f"--record {cfg.record_dir!r} is a file, not a folder")
     out = prepare_folder(out_dir)
     with FolderLock(out):
         conf_path = out / "truth.json"
@@ -297,7 +212,10 @@ def run_truth(
             if tasks:
                 if cfg.record_dir:
                     Path(cfg.record_dir).mkdir(parents=True, exist_ok=True)
-                runner = backend or LocalBackend(workers or default_workers())
+                made = backend is None  # made here: its workers end with the sweep
+                runner = backend or make_backend(
+                    cfg.backend, workers or default_workers(), cfg.address
+                )
                 bar = progress_bar(
                     len(have) + len(tasks), f"truth {cfg.defense}", "kick", progress, len(have)
                 )
@@ -308,7 +226,7 @@ def run_truth(
                         bar.update(1)
                 finally:
                     bar.close()
-                    if backend is None:  # made here: its workers end with the sweep
+                    if made:
                         runner.close()
         finally:
             table.close()

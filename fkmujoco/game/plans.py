@@ -32,13 +32,13 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
 
 from fkmujoco.constants import FIELD_2015, ROBOT, RULES, FieldGeometry
 from fkmujoco.errors import UserError
+from fkmujoco.game.plan_sets import PLAN_SETS, is_plan_set, packaged
 from fkmujoco.geometry import distance_to_defense_area, mirror_y
 
 try:  # Python >= 3.11
@@ -155,7 +155,8 @@ def _repair(
 # loading
 # ----------------------------------------------------------------------
 def default_plans_path() -> Path:
-    return Path(str(resources.files("fkmujoco") / "data" / "plans.toml"))
+    """The package's plan file: the set no ``plans`` means (named "default")."""
+    return packaged("plans.toml")
 
 
 _DEFAULT_CACHE: dict[tuple, list[Plan]] = {}
@@ -266,10 +267,14 @@ def load_plans(
 ) -> list[Plan]:
     """A plan set, checked, in the order given: the one way to get plans.
 
-    ``path`` is None (the package's plans.toml), a TOML file of the schema above, or
-    plans built in code: :class:`Plan` objects or tables like a file's ``[[plan]]``
-    (``{"id": ..., "name": ..., "receivers": [{"setup": [x, y], "target": [x, y]},
-    ...]}``), checked exactly as a file's plans are."""
+    ``path`` is None (the package's plans.toml), the name of a plan set
+    (:data:`~fkmujoco.game.plan_sets.PLAN_SETS`: "default", "principled", a script's), a
+    TOML file of the schema above, or plans built in code: :class:`Plan` objects or
+    tables like a file's ``[[plan]]`` (``{"id": ..., "name": ..., "receivers":
+    [{"setup": [x, y], "target": [x, y]}, ...]}``), checked exactly as a file's plans
+    are."""
+    if is_plan_set(path):
+        path = list(PLAN_SETS.build(str(path)))
     if path is not None and not isinstance(path, (str, Path)):
         return parse_plans({"plan": [_table(t) for t in path]}, "plans given in code", field)
     p = default_plans_path() if path is None else Path(path)
