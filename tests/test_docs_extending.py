@@ -10,9 +10,12 @@ from pathlib import Path
 
 import pytest
 
-from fkmujoco.game import pass_scores as pass_score_registry
-from fkmujoco.game.defenses import registry as defense_registry
-from fkmujoco.learning import registry as policy_registry
+from fkmujoco.game.defenses.registry import DEFENSES
+from fkmujoco.game.pass_scores import PASS_SCORES
+from fkmujoco.game.plan_sets import PLAN_SETS
+from fkmujoco.learning.registry import POLICIES
+
+REGISTRIES = (DEFENSES, POLICIES, PLAN_SETS, PASS_SCORES)
 
 DOC = Path(__file__).resolve().parents[1] / "docs" / "extending.md"
 
@@ -23,27 +26,18 @@ def code_blocks(text: str) -> list[str]:
 
 @pytest.fixture
 def clean_registries():
-    defenses = dict(defense_registry._FACTORIES), dict(defense_registry._DESCRIPTIONS)
-    policies = dict(policy_registry._SPECS)
-    scores = dict(pass_score_registry._FACTORIES)
+    saved = [r.snapshot() for r in REGISTRIES]
     yield
-    for saved, now in zip(
-        (*defenses, policies, scores),
-        (
-            defense_registry._FACTORIES,
-            defense_registry._DESCRIPTIONS,
-            policy_registry._SPECS,
-            pass_score_registry._FACTORIES,
-        ),
-        strict=True,
-    ):
-        now.clear()
-        now.update(saved)
+    for r, entries in zip(REGISTRIES, saved, strict=True):
+        r.restore(entries)
 
 
 def test_the_page_has_code_for_a_defense_a_learner_and_a_plan_set():
     code = "\n".join(code_blocks(DOC.read_text()))
-    for call in ("register_defense(", "register_policy(", "load_plans(", "run_episode("):
+    for call in (
+        "DEFENSES.register(", "POLICIES.register(", "PLAN_SETS.register(", "load_plans(",
+        "run_episode(",
+    ):  # fmt: skip
         assert call in code
 
 
@@ -60,9 +54,10 @@ def test_extending_md_runs(clean_registries, tmp_path, monkeypatch, capsys):
     assert namespace["res"]["plan"] == "box"
     assert {p.id for p in namespace["plans"]} == {"wide", "box"}
     assert namespace["greedy"]["pass_scorer"] == "open-angle"
+    assert namespace["named"]["plan"] == "wide"
+    assert "wide-and-box (my two plans)" in out
 
 
 def test_the_page_leaves_the_registries_as_they_were():
-    assert "wall" not in defense_registry.DEFENSE_NAMES
-    assert "win-rate" not in policy_registry.POLICIES
-    assert "open-angle" not in pass_score_registry.pass_score_names()
+    assert "wall" not in DEFENSES and "win-rate" not in POLICIES
+    assert "open-angle" not in PASS_SCORES and "wide-and-box" not in PLAN_SETS
