@@ -22,10 +22,7 @@ from fkmujoco.experiments.config import (
     WHOLE,
     Config,
     add_arguments,
-    argument,
-    number,
     option,
-    whole,
 )
 from fkmujoco.experiments.learn_config import LearnConfig
 from fkmujoco.experiments.truth import study_config
@@ -33,6 +30,7 @@ from fkmujoco.experiments.truth_config import TruthConfig
 from fkmujoco.game.defenses.registry import DEFENSES
 from fkmujoco.game.plan_sets import PLAN_SETS
 from fkmujoco.game.plans import load_plans
+from fkmujoco.values import argument, number, whole
 
 ROOT = Path(__file__).resolve().parents[1]
 

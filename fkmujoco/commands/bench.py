@@ -8,7 +8,7 @@ import statistics
 import time
 
 from fkmujoco.errors import UserError
-from fkmujoco.experiments.config import number_arg, whole_arg
+from fkmujoco.values import number_arg, whole_arg
 
 PARTS = ("physics", "episode", "learner", "recording")
 EPISODE_CASES = (

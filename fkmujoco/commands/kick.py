@@ -8,10 +8,10 @@ import re
 from pathlib import Path
 
 from fkmujoco.errors import UserError
-from fkmujoco.experiments.config import argument, number_arg, whole
 from fkmujoco.game.defenses.registry import DEFENSES
 from fkmujoco.game.pass_scores import PASS_SCORES
 from fkmujoco.game.plan_sets import PLAN_SETS
+from fkmujoco.values import argument, number_arg, whole
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:

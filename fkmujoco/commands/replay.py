@@ -7,7 +7,7 @@ import json
 import os
 import sys
 
-from fkmujoco.experiments.config import whole_arg
+from fkmujoco.values import whole_arg
 
 
 def _cell(v: str) -> str:

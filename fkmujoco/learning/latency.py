@@ -19,6 +19,7 @@ from threadpoolctl import threadpool_limits
 
 from fkmujoco.geometry import forward_left_grid
 from fkmujoco.learning.policies import GPSettings, PolicyConfig, make_policy
+from fkmujoco.values import argument, whole
 
 
 def measure_decision_latency(
@@ -69,9 +70,10 @@ def measure_decision_latency(
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m fkmujoco.learning.latency", description=__doc__)
-    p.add_argument("--plans", type=int, default=6)
-    p.add_argument("--past", type=int, default=200)
-    p.add_argument("--repeats", type=int, default=200)
+    count = argument(whole, at_least=1)
+    p.add_argument("--plans", type=count, default=6)
+    p.add_argument("--past", type=argument(whole, at_least=0), default=200)
+    p.add_argument("--repeats", type=count, default=200)
     p.add_argument("--policy", default="gp-ucb")
     p.add_argument("--fit-hyperparameters", action="store_true")
     p.add_argument("--json", action="store_true")

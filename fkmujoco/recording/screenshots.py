@@ -26,6 +26,7 @@ import time
 from pathlib import Path
 
 from fkmujoco.recording import layout as L
+from fkmujoco.values import number_arg
 
 
 def _free_port() -> int:
@@ -117,7 +118,9 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("rrd")
     p.add_argument("prefix")
-    p.add_argument("times", nargs="+", type=float, help="moments: seconds, or steps of --timeline")
+    p.add_argument(
+        "times", nargs="+", type=number_arg, help="moments: seconds, or steps of --timeline"
+    )
     p.add_argument("--size", default="1600x900")
     p.add_argument("--timeline", default=L.SIM_TIME, help="sim_time (default) or kick")
     args = p.parse_args(argv)
