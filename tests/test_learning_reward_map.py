@@ -60,7 +60,7 @@ def test_best_fixed_plan_is_best_average():
         ("x,y,plan,reward\n", "no data rows"),
         ("x,y,plan,reward\n1,abc,fk1,0.2\n", "y 'abc' is not a number"),
         ("x,y,plan,reward\n1,1,fk1,1.5\n", "reward 1.5 is not an expected reward"),
-        ("x,y,plan,reward\n1,1,fk1,nan\n", "reward 'nan' is not finite"),
+        ("x,y,plan,reward\n1,1,fk1,nan\n", "reward 'nan' is not a finite number"),
         ("x,y,plan,reward\n9,1,fk1,0.2\n", "(9, 1) is off the field"),
         ("x,y,plan,reward\n1,1,,0.2\n", "empty plan id"),
         (

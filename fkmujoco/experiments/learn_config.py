@@ -86,7 +86,7 @@ class LearnConfig(Config):
         None,
         TEXT,
         "comma-separated plan ids for --source sim without --truth (--plans, the old "
-        "spelling, still works; kick and truth's --plans is a plan file)",
+        "spelling, still works; kick and truth's --plans is a plan set or file)",
         "IDS",
         aliases=("--plan-ids",),
     )

@@ -18,7 +18,6 @@ value.
 from __future__ import annotations
 
 import csv
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -30,6 +29,7 @@ from scipy.spatial import Delaunay, QhullError, cKDTree
 from fkmujoco.constants import FIELD_2015, RULES, FieldGeometry, Rules
 from fkmujoco.errors import UserError
 from fkmujoco.geometry import free_kick_spot_problem
+from fkmujoco.values import number
 
 REQUIRED_COLUMNS = ("x", "y", "plan", "reward")
 _KEY_DIGITS = 6  # spots closer than 1 micrometre are the same grid point
@@ -155,13 +155,11 @@ class RewardMap:
 
 
 def _number(text: str, what: str, where: str) -> float:
+    """A cell as a number (:func:`fkmujoco.values.number`), its error naming the place."""
     try:
-        v = float(text)
-    except (TypeError, ValueError):
-        raise UserError(f"{where}: {what} {text!r} is not a number") from None
-    if not math.isfinite(v):
-        raise UserError(f"{where}: {what} {text!r} is not finite")
-    return v
+        return number(text)
+    except UserError as exc:
+        raise UserError(f"{where}: {what} {exc}") from None
 
 
 def load_reward_map(
