@@ -125,7 +125,7 @@ def test_a_file_may_hold_a_table_per_command(tmp_path, monkeypatch):
     with pytest.raises(UserError, match=r"has the tables \[truth\] but no \[learn\]"):
         LearnConfig.from_options({}, conf)
     conf.write_text('seed = 1\n[truth]\ndefense = "time"\n')
-    with pytest.raises(UserError, match="key 'seed' is outside a table"):
+    with pytest.raises(UserError, match=r"key 'seed' is outside the tables \[truth\]"):
         TruthConfig.from_options({}, conf)
 
 

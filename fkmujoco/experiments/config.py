@@ -58,8 +58,8 @@ learn's ``[sim]``) makes the file sectioned. **A relative path in a config file 
 relative to the folder the file is in**, so a config can be moved with the results it
 points to and read from any current directory; paths given as flags are relative to
 the current directory, as always. Values in a file are typed as in code (``runs =
-"2"`` is refused); on the command line they are text, parsed by :func:`whole`,
-:func:`number`.
+"2"`` is refused); on the command line they are text, parsed by
+:mod:`fkmujoco.values`, the one number parser of every command (a config's or not).
 
 **The record** (:meth:`Config.describe`). Each option says whether and where it is
 recorded in the run's configuration file (``truth.json``, ``run.json``): at the top
@@ -67,9 +67,6 @@ level (``record=""``, the default), in a named group (``record="settings"``) or 
 at all (``record=None``: where to write, how many processes, how to print). An option
 added later with ``omit_default=True`` is left out while it has its default, so that
 every folder written before it exists still matches its options (resumes, replays).
-
-Numbers are parsed by :mod:`fkmujoco.values`, the one parser of every command (a
-config's or not).
 """
 
 from __future__ import annotations
@@ -261,7 +258,9 @@ def read_config(cls: type[Config], path: str | Path) -> dict[str, Any]:
             )
         outside = [k for k in data if k not in sections]
         if outside:
-            raise UserError(f"{where}: key {outside[0]!r} is outside a table ([...])")
+            raise UserError(
+                f"{where}: key {outside[0]!r} is outside the tables [{'], ['.join(sections)}]"
+            )
         data, where = data[cls.SECTION], f"{where} [{cls.SECTION}]"
     by_key = {k: f for f in fields.values() for k in keys_of(f)}
     out: dict[str, Any] = {}
@@ -321,9 +320,9 @@ class Config:
         cls, options: Mapping[str, Any] | None = None, config_file: str | Path | None = None
     ) -> Self:
         """Defaults < ``config_file`` (TOML) < ``options`` by field name (None: not
-        given). A string for an option that is not text is parsed as a flag's value
-        (:func:`whole`, :func:`number`); a table option merges the file's and the
-        given keys."""
+        given). A string (or, for a pair, a list of strings) is parsed as a flag's
+        value (:func:`fkmujoco.values.whole`, :func:`~fkmujoco.values.number`); a
+        table option merges the file's and the given keys."""
         given = read_config(cls, config_file) if config_file is not None else {}
         fields = {f.name: f for f in cls.options()}
         for key, value in (options or {}).items():
