@@ -12,9 +12,9 @@ The layers, bottom up (a module may import its own layer and those below)::
     experiments  truth, learn, replay, backends, store, config
 
 and at the edge, each importing what it adapts: ``recording`` (writes files; base
-only), ``envs`` (Gymnasium), ``commands`` and ``cli``. Every import counts, the ones
-inside functions too (a lazy import is still a dependency), except those under ``if
-TYPE_CHECKING:`` (annotations only, never run).
+only), ``envs`` (Gymnasium), ``ssl`` (the league's protocols), ``commands`` and
+``cli``. Every import counts, the ones inside functions too (a lazy import is still a
+dependency), except those under ``if TYPE_CHECKING:`` (annotations only, never run).
 """
 
 from __future__ import annotations
@@ -37,7 +37,8 @@ ALLOWED = {
     "experiments": {"base", *CORE, "recording"},
     "recording": {"base", "recording"},
     "envs": {"base", *CORE, "recording", "envs"},
-    "commands": {"base", *CORE, "recording", "envs", "commands"},
+    "ssl": {"base", *CORE, "recording", "ssl"},
+    "commands": {"base", *CORE, "recording", "envs", "ssl", "commands"},
     "cli": {"base", "commands", "cli"},
     "main": {"cli"},
 }

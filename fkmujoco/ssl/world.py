@@ -88,13 +88,13 @@ class WorldConfig:
     """The kick table's ``plan`` for a network attack."""
 
     def validate(self) -> None:
-        from fkmujoco.game.defenses.registry import defense_name
+        from fkmujoco.game.defenses.registry import DEFENSES
 
         if self.field not in FIELDS:
             raise UserError(f"--field {self.field!r} is not one of {', '.join(FIELDS)}")
         realism_profile(self.realism)
         if self.blue != NETWORK:
-            defense_name(self.blue)
+            DEFENSES.key(self.blue)
         if self.yellow not in (NETWORK, PLANS):
             from fkmujoco.game.plans import get_plan, load_plans
 
