@@ -1,6 +1,13 @@
 """Fixtures shared by several test modules."""
 
+import os
+
 import pytest
+
+# The suite's studies are throwaway, and a checkout being edited is dirty: the studies
+# it starts (in this process and in the commands it runs) do not refuse a dirty tree.
+# tests/test_robustness_dirty.py unsets it to test the refusal.
+os.environ["FKMUJOCO_ALLOW_DIRTY"] = "1"
 
 TWO_PLANS = """
 schema = 1

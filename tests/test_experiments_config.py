@@ -211,6 +211,8 @@ def test_every_committed_truth_study_is_what_its_config_makes(study, monkeypatch
     made = study_config(cfg, [p.id for p in load_plans(cfg.plans_file)])
     saved = json.loads((study / "truth.json").read_text())
     made.pop("environment"), saved.pop("environment")
+    if "plan_hashes" not in saved:  # recorded before plan hashes: read as it is
+        made.pop("plan_hashes")
     assert list(made.items()) == list(saved.items())
     assert cfg.out == str(study.relative_to(ROOT))
 

@@ -4,7 +4,8 @@ no module takes another module's ``_private`` names.
 
 The layers, bottom up (a module may import its own layer and those below)::
 
-    base         constants, geometry, state, errors, registry, values, provenance, jit
+    base         constants, geometry, state, errors, registry, values, provenance, jit,
+                 files
     physics      the MuJoCo scene, simulator, kicker
     skills       motion, ball handling, the defenders' targets
     game         plans, the attack, defenses, rules, the episode
@@ -26,7 +27,10 @@ import sys
 from pathlib import Path
 
 PACKAGE = Path(__file__).resolve().parents[1] / "fkmujoco"
-BASE = {"constants", "geometry", "state", "errors", "registry", "values", "provenance", "jit"}
+BASE = {
+    "constants", "geometry", "state", "errors", "registry", "values", "provenance", "jit",
+    "files",
+}  # fmt: skip
 CORE = ("physics", "skills", "game", "learning", "experiments")
 ALLOWED = {
     "base": {"base"},

@@ -79,6 +79,7 @@ def run(args: argparse.Namespace) -> int:
         source="sim", defense=defense, policy="gp-ucb", runs=1, kicks=args.kicks,
         seed=args.seed, out=str(out), record=str(out / "experiment.rrd"),
         record_episodes=str(out / "episodes"), truth=str(truth) if truth else None,
+        allow_dirty=True,  # the demo is not a study: it runs from any checkout (and says which)
     )  # fmt: skip
     if out.exists() and not out.is_dir():
         raise UserError(f"--out {str(out)!r} is a file, not a folder")

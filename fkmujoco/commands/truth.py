@@ -48,5 +48,8 @@ def run(args: argparse.Namespace) -> int:
         for p, r in summary["goal_rate_per_plan"].items():
             share = summary["optimal_plan_share"][p]
             print(f"  {p}: goal rate {r:.2f}, best at {100 * share:.0f}% of the spots")
-        print(f"wrote {out}/map.csv, map_fine.csv, empirical.csv, kicks.csv, summary.json")
+        if summary["maps_written"]:
+            print(f"wrote {out}/map.csv, map_fine.csv, empirical.csv, kicks.csv, summary.json")
+        else:
+            print(f"nothing new to play: {out}/ is as it was (no file written)")
     return 0

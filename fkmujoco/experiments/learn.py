@@ -36,10 +36,13 @@ from fkmujoco.experiments.runner import Backend, LocalBackend
 from fkmujoco.experiments.store import (
     FolderLock,
     Table,
+    check_clean_tree,
     check_config,
     prepare_folder,
+    record_of,
     write_config,
 )
+from fkmujoco.files import write_atomic
 from fkmujoco.geometry import forward_left_grid
 from fkmujoco.learning.gp_bank import (
     DEFAULT_PRIOR_MEAN,
@@ -61,7 +64,6 @@ from fkmujoco.learning.policies import (
 from fkmujoco.learning.reward_map import RewardMap, load_reward_map
 from fkmujoco.learning.sources import SurrogateSource
 from fkmujoco.learning.synthetic import synthetic_map
-from fkmujoco.provenance import environment
 
 
 # ---------------------------------------------------------------- building the run
@@ -266,19 +268,31 @@ def run_learning(
     """Play every missing kick of the experiment; write its store if ``config.out``.
 
     ``backend`` runs the runs in parallel (default: local processes when
-    ``config.workers > 1`` and there is more than one run)."""
+    ``config.workers > 1`` and there is more than one run). Everything is checked
+    before anything is written: the options, the git tree when the run records
+    anything (``config.allow_dirty``), the saved records (each kick once, in order, of
+    this experiment) and an existing ``--record`` file (:func:`recording_wanted`). A
+    run with nothing to play changes no file; its recording, if asked for, is written
+    only when the file does not hold every kick yet."""
     from threadpoolctl import threadpool_limits
 
     from fkmujoco.experiments.progress import progress_bar
 
+    if not isinstance(config, LearnConfig):
+        raise UserError(f"run_learning needs a LearnConfig, not {config!r}")
     cfg = config
     cfg.validate()
     built = build(cfg)
     conf = describe(cfg, built)
+    writes = bool(cfg.out or cfg.record or cfg.record_episodes)
+    outputs = [cfg.out] if cfg.out else []
+    changes = check_clean_tree(cfg.allow_dirty, outputs, "a learning experiment") if writes else []
     out = prepare_folder(cfg.out) if cfg.out else None
     lock = FolderLock(out) if out is not None else None
     if lock is not None:
         lock.__enter__()
+    total = cfg.runs * cfg.kicks
+    log = None
     try:
         history: dict[int, list[KickRecord]] = {}
         table = None
@@ -286,20 +300,29 @@ def run_learning(
             run_json, records = out / "run.json", out / "records.csv"
             if records.exists() and not run_json.exists():
                 raise UserError(f"--out {str(out)!r} holds records.csv but no run.json")
-            saved = check_config(run_json, {**conf, "environment": environment()})
-            history = load_records(records) if saved is not None else {}
-            write_config(run_json, {**conf, "environment": environment()})
+            record = {**conf, "environment": record_of(changes)}
+            saved = check_config(run_json, record)
             table = record_table(records)
-            table.open(rec.as_dict() for r in sorted(history) for rec in history[r])
-        log = None
-        if cfg.record:
+            rows = table.read() if saved is not None else []
+            check_records(table, rows, cfg.runs, cfg.kicks, built.plans)
+            for rec in rows:
+                history.setdefault(rec.run, []).append(rec)
+            if saved is None or len(rows) < total:
+                write_config(run_json, record)
+        had = sum(len(v) for v in history.values())
+        held = recording_held(cfg, conf, had, total) if cfg.record else None
+        if held is not None:
             from fkmujoco.experiments.learn_log import ExperimentLog
 
-            log = ExperimentLog(cfg.record, cfg.policy, cfg.defense, built, FIELDS[cfg.field])
-            for rec in history.get(0, ()):
-                log.replay(rec)
-        had = sum(len(v) for v in history.values())
-        total = cfg.runs * cfg.kicks
+            log = ExperimentLog(
+                cfg.record, cfg.policy, cfg.defense, built, FIELDS[cfg.field], study=conf,
+                floor=held,
+            )  # fmt: skip
+            for r in sorted(history):  # the saved kicks first: the file holds every kick
+                for rec in history[r]:
+                    log(rec)
+        if table is not None and had < total:
+            table.open(rec.as_dict() for r in sorted(history) for rec in history[r])
         bar = progress_bar(total, f"learn {cfg.policy}", "kick", progress, had)
 
         def on_kick(rec: KickRecord) -> None:
@@ -335,13 +358,91 @@ def run_learning(
         result = {**conf, **exp.summary()}
         if log is not None:
             log.finish(result)
+            log = None
         if out is not None:
-            (out / "results.json").write_text(json.dumps(result, indent=2) + "\n")
+            write_atomic(out / "results.json", json.dumps(result, indent=2) + "\n", if_changed=True)
             write_per_kick(out / "per_kick.csv", result)
     finally:
+        if log is not None:  # interrupted: keep what it holds if that is no less than before
+            log.abort()
         if lock is not None:
             lock.__exit__(None, None, None)
     return LearnResult(cfg, result, exp, out, total - had)
+
+
+def check_records(
+    table: Table, rows: list[KickRecord], runs: int, kicks: int, plans: tuple[str, ...]
+) -> None:
+    """Every saved kick is one of this experiment's, once and in order: run and kick
+    within the options, each run's kicks 0, 1, 2, ... (a duplicate, a conflicting or a
+    missing row would make the resumed policy learn from the wrong history), its plan
+    one of the experiment's. A UserError naming the file and the row."""
+    nxt: dict[int, int] = {}
+    for line, rec in zip(table.lines, rows, strict=True):
+        where = f"{table.path}:{line}"
+        if not 0 <= rec.run < runs:
+            raise UserError(f"{where}: run {rec.run} is outside the experiment's {runs} runs")
+        if rec.plan not in plans:
+            raise UserError(f"{where}: plan {rec.plan!r} is not one of {', '.join(plans)}")
+        expected = nxt.get(rec.run, 0)
+        if rec.kick != expected:
+            what = "a duplicate or conflicting row" if rec.kick < expected else "a gap"
+            raise UserError(
+                f"{where}: run {rec.run} kick {rec.kick} where kick {expected} is due ({what})"
+            )
+        if rec.kick >= kicks:
+            raise UserError(f"{where}: kick {rec.kick} is beyond the experiment's {kicks} kicks")
+        nxt[rec.run] = expected + 1
+
+
+def recording_held(cfg: LearnConfig, conf: dict[str, Any], saved: int, total: int) -> int | None:
+    """The kicks the experiment's recording ``cfg.record`` holds now (0 for no file)
+    when this run is to write it, None when not; checked before any kick. Written
+    always when the file does not exist; not when it is this experiment's and holds
+    every kick already (a run with nothing to play changes no file); else rebuilt
+    whole, saved kicks first, and renamed over the old one at the end. A file that is
+    not this experiment's recording, or holds more kicks than this run writes (a
+    recording is never rewritten smaller), is refused unless ``cfg.force``.
+
+    Rebuilt rather than appended to: an .rrd of rerun-sdk 0.41 ends in a footer and is
+    checked by its CRC, so that two files joined end to end do not read (measured:
+    "CRC check failed"); parts would make one experiment several files to open."""
+    from fkmujoco.recording.reader import read_recording
+
+    path = Path(cfg.record)  # type: ignore[arg-type]
+    if not path.exists():
+        return 0
+    flag = f"--record {str(path)!r}"
+    try:
+        rec = read_recording(path)
+    except UserError as exc:
+        if cfg.force:
+            return 0
+        raise UserError(f"{flag} exists and is not a recording this run can extend ({exc}); "
+                        "give --force to replace it, or another file") from None  # fmt: skip
+    info = rec.info
+    if "study" in info:
+        ours = info["study"] == json.loads(json.dumps(conf))
+    else:  # written before recordings kept their experiment's record
+        ours = [info.get("policy"), info.get("defense"), info.get("plans")] == [
+            cfg.policy, cfg.defense or "", list(conf["plans"])
+        ]  # fmt: skip
+    held = int((rec.document.get("summary") or {}).get("kicks") or 0)
+    if not cfg.force:
+        if rec.kind != "experiment" or not ours:
+            what = f"{info.get('policy', '?')} vs {info.get('defense') or '?'}"
+            raise UserError(
+                f"{flag} holds another recording ({rec.kind} {what}); give --force to "
+                "replace it, or another file"
+            )
+        if held > total:
+            raise UserError(
+                f"{flag} holds {held} kicks and this run would write {total}: a recording "
+                "is never rewritten smaller; give --force, or another file"
+            )
+    if ours and saved == total and held == total:
+        return None
+    return 0 if cfg.force else held
 
 
 def _run_serial(cfg, built: Built, history, on_kick) -> Experiment:
@@ -362,14 +463,18 @@ def _run_serial(cfg, built: Built, history, on_kick) -> Experiment:
 
 # ---------------------------------------------------------------- outputs
 def write_per_kick(path: Path, result: dict[str, Any]) -> None:
+    """``per_kick.csv``: the curves per kick; written atomically, and not at all when
+    the file holds them already."""
     import csv
+    import io
 
     cols = [k for k in result if k.endswith(("_mean", "_ci95")) and isinstance(result[k], list)]
-    with open(path, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(["kick", *cols])
-        for i in range(result["kicks"]):
-            w.writerow([i + 1, *("" if result[c][i] is None else result[c][i] for c in cols)])
+    buf = io.StringIO(newline="")
+    w = csv.writer(buf)
+    w.writerow(["kick", *cols])
+    for i in range(result["kicks"]):
+        w.writerow([i + 1, *("" if result[c][i] is None else result[c][i] for c in cols)])
+    write_atomic(path, buf.getvalue(), if_changed=True)
 
 
 def table_text(result: dict[str, Any]) -> str:

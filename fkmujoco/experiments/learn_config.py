@@ -31,6 +31,7 @@ from fkmujoco.experiments.config import (
     option,
 )
 from fkmujoco.experiments.runner import MAX_WORKERS, address_option, backend_option, check_address
+from fkmujoco.files import check_writable_folder
 from fkmujoco.game.defenses.registry import DEFENSES
 from fkmujoco.learning.registry import POLICIES
 
@@ -152,8 +153,13 @@ class LearnConfig(Config):
         "exists)", record=None,
     )  # fmt: skip
     record: str | None = option(
-        None, PATH, "write the experiment as a Rerun recording (.rrd)", "FILE", record=None
-    )
+        None, PATH, "write the experiment as a Rerun recording (.rrd): every kick of the "
+        "store, rebuilt whole when it grows, never rewritten smaller", "FILE", record=None,
+    )  # fmt: skip
+    force: bool = option(
+        False, SWITCH, "replace a --record file that holds another experiment or more kicks",
+        record=None,
+    )  # fmt: skip
     record_episodes: str | None = option(
         None,
         PATH,
@@ -167,6 +173,10 @@ class LearnConfig(Config):
     )  # fmt: skip
     backend: str = backend_option("the runs (with --workers > 1 or on a cluster)")
     address: str | None = address_option()
+    allow_dirty: bool = option(
+        False, SWITCH, "with --out or --record: start even if tracked files of the git "
+        "checkout differ from its commit (run.json then names them)", record=None,
+    )  # fmt: skip
     sim: Mapping[str, Any] = option(
         {},
         TABLE,
@@ -199,6 +209,7 @@ class LearnConfig(Config):
                 raise UserError(f"--record {self.record!r} is a folder, not a file")
             if not Path(self.record).resolve().parent.is_dir():
                 raise UserError(f"folder for --record {self.record!r} does not exist")
+            check_writable_folder(Path(self.record).resolve().parent, f"--record {self.record!r}")
         if self.source == "sim":
             _check_sim_options(self.sim)
 

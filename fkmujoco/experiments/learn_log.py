@@ -23,13 +23,24 @@ class ExperimentLog:
     """Streams kicks (and run 0's GP maps after each kick) into an experiment .rrd."""
 
     def __init__(
-        self, path: str, policy: str, defense: str | None, built: Any, field: FieldGeometry
+        self,
+        path: str,
+        policy: str,
+        defense: str | None,
+        built: Any,
+        field: FieldGeometry,
+        study: dict[str, Any] | None = None,
+        floor: int = 0,
     ):
         from fkmujoco.recording.experiment import ExperimentRecorder
 
         self.grid = image_grid(field=field, rules=RULES)
         self.plans = list(built.plans)
         self.policy = built.factory()
+        self.logged = 0
+        self.floor = floor
+        """Kicks the file at ``path`` holds now: an interrupted log replaces it only if
+        it holds no fewer (a recording is never rewritten smaller)."""
         self.rec = ExperimentRecorder(
             path,
             policy=policy,
@@ -38,14 +49,13 @@ class ExperimentLog:
             grid_x=self.grid.xs,
             grid_y=self.grid.ys,
             field=field,
+            study=study,
         )
 
-    def replay(self, rec: KickRecord) -> None:
-        """A saved kick of run 0 (a resume): taught to the policy, not logged again."""
-        if rec.run == 0:
-            self.policy.update((rec.x, rec.y), rec.plan, rec.reward)
-
     def __call__(self, rec: KickRecord) -> None:
+        """One kick, played now or saved by an earlier run (a resume logs every saved
+        kick first, so that the rebuilt file holds every kick of the experiment)."""
+        self.logged += 1
         self.rec.log_kick(rec.kick, rec.run, (rec.x, rec.y), rec.plan, rec.reward, rec.regret)
         if rec.run != 0:
             return
@@ -64,8 +74,18 @@ class ExperimentLog:
         self.rec.log_gp_maps(rec.kick, means, sigmas)
 
     def finish(self, result: dict[str, Any]) -> None:
+        """The regret curve, then the file in its place."""
         if result.get("regret_mean") and result["regret_mean"][0] is not None:
             self.rec.log_regret_curve(
                 result["policy"], result["regret_mean"], result["regret_ci95"]
             )
         self.rec.close()
+
+    def abort(self) -> None:
+        """An interrupted run: the file holds every kick logged so far (saved ones
+        first), so it replaces the old one if that held no more kicks; else the old one
+        stays."""
+        if self.logged >= self.floor:
+            self.rec.close()
+        else:
+            self.rec.discard()

@@ -12,10 +12,15 @@ and a table that grows one finished result per line (``kicks.csv``,
   line without its newline, or one that does not parse) and naming any other
   damage;
 * appends each result and flushes it at once, so that a killed process loses
-  no finished result (the file is first rewritten clean, so that a torn line
-  is never followed by good ones);
+  no finished result (a table with a torn line, or in an older layout, is first
+  rewritten clean, atomically, so that a torn line is never followed by good ones; a
+  clean one is only appended to);
+* writes a configuration or summary whole (:func:`fkmujoco.files.write_atomic`),
+  and not at all when it would not change;
 * locks the folder, so that a second run into it at the same time is refused
-  instead of playing every kick twice.
+  instead of playing every kick twice;
+* refuses to start a study from a git checkout whose tracked files differ from the
+  commit (:func:`check_clean_tree`), unless told to.
 """
 
 from __future__ import annotations
@@ -30,6 +35,7 @@ from pathlib import Path
 from typing import IO, Any
 
 from fkmujoco.errors import UserError
+from fkmujoco.files import atomic_open, fsync_folder, remove_stale_temporaries, write_atomic
 
 IGNORED = ("environment",)
 """Configuration keys that record where a result was made, not what it is."""
@@ -88,11 +94,10 @@ def check_config(
     return old
 
 
-def write_config(path: Path, config: Mapping[str, Any]) -> None:
-    """Write a configuration file whole (a temporary file, then a rename)."""
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(dict(config), indent=2) + "\n")
-    tmp.replace(path)
+def write_config(path: Path, config: Mapping[str, Any], *, if_changed: bool = False) -> bool:
+    """Write a configuration (or summary) file whole (:func:`~fkmujoco.files.write_atomic`);
+    with ``if_changed``, not at all when it holds these bytes already. True if written."""
+    return write_atomic(path, json.dumps(dict(config), indent=2) + "\n", if_changed=if_changed)
 
 
 class Table:
@@ -116,9 +121,15 @@ class Table:
         self.parse = parse
         self._fh: IO[str] | None = None
         self._writer: Any = None
+        self._clean = False
+        """Whether the file, as last read, is whole and in this layout (then ``open``
+        appends to it instead of rewriting it)."""
+        self.lines: list[int] = []
+        """The file's line number of each row the last ``read`` returned (for messages)."""
 
     def read(self) -> list:
         """Every finished result; a torn last line is dropped, other damage named."""
+        self._clean, self.lines = False, []
         if not self.path.exists():
             return []
         try:
@@ -136,43 +147,60 @@ class Table:
             raise UserError(f"{self.path}: not a table of this version (header differs)")
         body = lines[1:]
         out = []
+        clean = header == self.fields
         for i, cells in enumerate(body):
             last = i == len(body) - 1
             if last and torn_tail:
+                clean = False
                 break  # the interruption stopped inside this line
             try:
                 if len(cells) != len(header):
                     raise ValueError("wrong number of cells")
                 row = dict.fromkeys(self.fields, "") | dict(zip(header, cells, strict=True))
                 out.append(self.parse(row))
+                self.lines.append(i + 2)
             except (KeyError, TypeError, ValueError):
                 if last:
+                    clean = False
                     break
                 raise UserError(f"{self.path}:{i + 2} is not a result row") from None
+        self._clean = clean
         return out
 
     def open(self, rows: Iterable[Mapping[str, Any]]) -> None:
-        """Rewrite the table clean with ``rows`` (those read back), then append."""
-        tmp = self.path.with_name(self.path.name + ".tmp")
-        with open(tmp, "w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(self.fields)
-            for row in rows:
-                w.writerow([cell(row[f]) for f in self.fields])
-        tmp.replace(self.path)
+        """Make the table ready to append to: a file that ``read`` found whole and in
+        this layout is appended to as it is; any other (torn, of an older layout,
+        missing) is first rewritten clean with ``rows`` (those ``read`` returned),
+        atomically. Call it only when there is something to append: a run that adds
+        nothing leaves the file alone."""
+        if not (self._clean and self.path.is_file()):
+            with atomic_open(self.path, "w", newline="") as fh:
+                w = csv.writer(fh)
+                w.writerow(self.fields)
+                for row in rows:
+                    w.writerow([cell(row[f]) for f in self.fields])
+            self._clean = True
         self._fh = open(self.path, "a", newline="")
         self._writer = csv.writer(self._fh)
 
     def append(self, row: Mapping[str, Any]) -> None:
-        """Write one result and flush it, so that a killed process keeps it."""
+        """Write one result and flush it, so that a killed process keeps it (not
+        fsynced row by row: a row costs microseconds for the surrogate learner; a power
+        cut may tear the last rows, which reading drops)."""
         assert self._writer is not None and self._fh is not None, "open() the table first"
         self._writer.writerow([cell(row[f]) for f in self.fields])
         self._fh.flush()
 
     def close(self) -> None:
+        """Flush and fsync what was appended, and close the file."""
         if self._fh is not None:
-            self._fh.close()
-            self._fh = self._writer = None
+            try:
+                self._fh.flush()
+                os.fsync(self._fh.fileno())
+            finally:
+                self._fh.close()
+                self._fh = self._writer = None
+            fsync_folder(self.path.parent)
 
 
 class FolderLock:
@@ -205,6 +233,7 @@ class FolderLock:
         os.ftruncate(fd, 0)
         os.write(fd, f"{os.getpid()}\n".encode())
         self._fd = fd
+        remove_stale_temporaries(self.folder)  # a killed writer's; none can be at work now
         return self
 
     def __exit__(self, *exc: object) -> None:
@@ -224,3 +253,83 @@ def prepare_folder(folder: str | Path, flag: str = "--out") -> Path:
     except OSError as exc:
         raise UserError(f"{flag} {str(out)!r}: cannot create it ({exc.strerror})") from None
     return out
+
+
+# ---------------------------------------------------------------- the git tree
+ALLOW_DIRTY_VARIABLE = "FKMUJOCO_ALLOW_DIRTY"
+"""``FKMUJOCO_ALLOW_DIRTY=1`` in the environment is ``--allow-dirty`` for every study
+(the test suite sets it: its studies are throwaway, and a checkout being edited is
+dirty by definition)."""
+SHOWN_CHANGES = 50
+"""Changed files a record lists at most (the count is always recorded)."""
+
+
+def _checkout_root() -> Path | None:
+    """The top folder of the git checkout the package's source is in (None: none)."""
+    import subprocess
+
+    from fkmujoco import provenance
+
+    try:
+        top = subprocess.run(
+            ["git", "rev-parse", "--show-toplevel"],
+            cwd=Path(provenance.__file__).resolve().parent,
+            capture_output=True, text=True, timeout=10,
+        )  # fmt: skip
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return Path(top.stdout.strip()) if top.returncode == 0 else None
+
+
+def check_clean_tree(
+    allow_dirty: bool, outputs: Sequence[str | Path] = (), what: str = "a study"
+) -> list[str]:
+    """Refuse to start ``what`` from a git checkout whose tracked files differ from the
+    commit (:func:`fkmujoco.provenance.tracked_changes`: modified, deleted or staged;
+    untracked files do not count), unless ``allow_dirty`` (``--allow-dirty``, or
+    ``FKMUJOCO_ALLOW_DIRTY=1``). Files inside ``outputs`` (the study's own folder) do
+    not count: they are its results, and what in them decides kicks (the options, a
+    plans file's definitions) is checked against the folder's record anyway; so a
+    committed study interrupted and resumed is not refused for its own new rows.
+
+    Returns every changed tracked file (outputs too), for the record (:func:`record_of`);
+    [] for a clean tree and outside a checkout (an installed wheel: there is no commit
+    to differ from, and nothing to refuse)."""
+    from fkmujoco.provenance import tracked_changes
+
+    changes = tracked_changes()
+    if not changes:
+        return []
+    root = _checkout_root()
+    inside = [Path(o).resolve() for o in outputs if o is not None]
+
+    def is_output(name: str) -> bool:
+        if root is None:
+            return False
+        p = (root / name).resolve()
+        return any(p == o or o in p.parents for o in inside)
+
+    code = [c for c in changes if not is_output(c)]
+    allowed = allow_dirty or os.environ.get(ALLOW_DIRTY_VARIABLE) == "1"
+    if code and not allowed:
+        shown = ", ".join(code[:3]) + (f" and {len(code) - 3} more" if len(code) > 3 else "")
+        raise UserError(
+            f"the git checkout has uncommitted changes to tracked files ({shown}): commit "
+            f"them before {what}, or give --allow-dirty to run anyway (the record then "
+            "names the changed files)"
+        )
+    return changes
+
+
+def record_of(changes: Sequence[str]) -> dict[str, Any]:
+    """What a result records of the code that made it: the environment
+    (:func:`fkmujoco.provenance.environment`: versions, CPU, commit, ``+dirty``) and,
+    for a dirty tree, which tracked files differed (``changes``, at most
+    :data:`SHOWN_CHANGES` of them, and ``changed_files``, how many)."""
+    from fkmujoco.provenance import environment
+
+    env: dict[str, Any] = dict(environment())
+    if changes:
+        env["changed_files"] = len(changes)
+        env["changes"] = list(changes[:SHOWN_CHANGES])
+    return env

@@ -9,16 +9,23 @@ options, resumes where it stopped without repeating one. The map
 (``map.csv``, the learner's ``x,y,plan,reward`` format) is the GP posterior
 mean at the grid points; ``map_fine.csv`` the same on a 0.1 m grid for
 figures; ``empirical.csv`` the raw goal rate per (spot, plan) with its count.
+
+The folder is checked before a kick is added (:mod:`fkmujoco.experiments.truth_folder`:
+kicks without their ``truth.json``, of another plan definition or seed, duplicated or
+conflicting are refused), every file but the append-only table is written atomically
+(:mod:`fkmujoco.files`), and a run that has nothing to play changes no file.
 """
 
 from __future__ import annotations
 
 import csv
+import json
 import os
 import signal
 import time
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -27,16 +34,28 @@ from fkmujoco.experiments.grids import FINE_STEP, image_grid
 from fkmujoco.experiments.progress import progress_bar
 from fkmujoco.experiments.runner import Backend, LocalBackend, default_workers, make_backend
 from fkmujoco.experiments.store import (
+    IGNORED,
     FolderLock,
     Table,
-    check_config,
+    check_clean_tree,
     prepare_folder,
+    record_of,
     write_config,
 )
 from fkmujoco.experiments.truth_config import TruthConfig
+from fkmujoco.experiments.truth_folder import (
+    check_record,
+    check_recorded_before_hashes,
+    check_rows,
+    kick_key,
+    kick_seed,
+)
+from fkmujoco.files import atomic_open
 from fkmujoco.game.pass_scores import HEURISTIC
 from fkmujoco.learning.reward_map import RewardMap
-from fkmujoco.provenance import environment
+
+if TYPE_CHECKING:
+    from fkmujoco.game.plans import Plan
 
 KICK_FIELDS = (
     "plan",
@@ -58,11 +77,6 @@ KICK_FIELDS = (
 )
 LEGACY_KICK_FIELDS = tuple(f for f in KICK_FIELDS if f != "phase")
 """The table before it had ``phase`` (runs/paper/): still read, with ``phase`` empty."""
-
-
-def kick_seed(base: int, plan_index: int, spot_index: int, rep: int) -> int:
-    """One seed per kick, fixed by its place in the study (so resuming repeats nothing)."""
-    return int(np.random.SeedSequence([base, plan_index, spot_index, rep]).generate_state(1)[0])
 
 
 # ------------------------------------------------------------------ workers
@@ -92,25 +106,31 @@ def init_worker(
 
 def play_kick(task: tuple[str, float, float, int, int]) -> dict:
     """One study kick, (plan, x, y, rep, seed), as its row of the kick table."""
+    return kick_result(task, **_WORKER)
+
+
+def kick_result(
+    task: tuple[str, float, float, int, int],
+    defense: str,
+    plans: list[Plan],
+    sim: object,
+    record_dir: str | None = None,
+    pass_score: str = HEURISTIC,
+) -> dict:
+    """The kick ``task`` played on ``sim`` as a study worker plays it: its table row
+    (and its recording in ``record_dir`` for a first repetition)."""
     from fkmujoco.game.episode import run_episode
 
     plan, x, y, rep, seed = task
-    record = _WORKER["record_dir"] is not None and rep == 0
+    record = record_dir is not None and rep == 0
     res = run_episode(
-        plan,
-        _WORKER["defense"],
-        (x, y),
-        seed,
-        plans=_WORKER["plans"],
-        sim=_WORKER["sim"],
-        record=record,
-        pass_score=_WORKER["pass_score"],
-    )
+        plan, defense, (x, y), seed, plans=plans, sim=sim, record=record, pass_score=pass_score
+    )  # fmt: skip
     if record:
         from fkmujoco.recording.episode import write_episode_recording
 
-        name = f"{_WORKER['defense']}_{plan}_{x:.2f}_{y:.2f}.rrd"
-        write_episode_recording(res.trace, Path(_WORKER["record_dir"]) / name)
+        name = f"{defense}_{plan}_{x:.2f}_{y:.2f}.rrd"
+        write_episode_recording(res.trace, Path(record_dir) / name)  # type: ignore[arg-type]
     return kick_row(plan, x, y, rep, seed, res.info)
 
 
@@ -140,11 +160,6 @@ def kick_row(plan: str, x: float, y: float, rep: int, seed: int, r: dict) -> dic
 
 
 # ------------------------------------------------------------------ table
-def kick_key(plan: str, x: float, y: float, rep: int) -> tuple[str, float, float, int]:
-    """A kick's place in a study, (plan, x, y, rep), as the resumed table is matched."""
-    return (plan, round(float(x), 6), round(float(y), 6), int(rep))
-
-
 def _parse_kick(row: dict) -> dict:
     if row["wall_seconds"] == "":
         raise ValueError("no wall time: the row was cut short")
@@ -164,11 +179,48 @@ def read_kicks(path: str | Path) -> list[dict]:
 
 
 # ------------------------------------------------------------------ study
-def study_config(cfg: TruthConfig, plans: Sequence[str]) -> dict:
+def study_config(
+    cfg: TruthConfig, plans: Sequence[str | Plan], changes: Sequence[str] = ()
+) -> dict:
     """What ``truth.json`` holds: the options that decide the kicks (the config's
-    record, :meth:`~fkmujoco.experiments.config.Config.describe`), the plan ids and the
-    environment."""
-    return {**cfg.describe(plans=list(plans)), "environment": environment()}
+    record, :meth:`~fkmujoco.experiments.config.Config.describe`), the plan ids, the
+    hash of each plan's definition (:meth:`~fkmujoco.game.plans.Plan.digest`) and the
+    environment (with the changed files of a dirty checkout, ``changes``). ``plans``
+    are the study's plans, or their ids in ``cfg.plans_file``."""
+    from fkmujoco.game.plans import get_plan, load_plans
+
+    if any(isinstance(p, str) for p in plans):
+        known = load_plans(cfg.plans_file)
+        plans = [get_plan(known, p) if isinstance(p, str) else p for p in plans]
+    chosen: list[Plan] = list(plans)  # type: ignore[arg-type]
+    return {
+        **cfg.describe(
+            plans=[p.id for p in chosen], plan_hashes={p.id: p.digest() for p in chosen}
+        ),
+        "environment": record_of(changes),
+    }
+
+
+def _options(record: dict | None) -> dict | None:
+    """A record without what says where it was made (to tell whether it changed)."""
+    return None if record is None else {k: v for k, v in record.items() if k not in IGNORED}
+
+
+def _current_summary(out: Path, rows: Sequence[dict], plans: Sequence[str]) -> dict | None:
+    """The folder's summary.json when it and the maps are of exactly these kicks (then
+    a run with nothing to play rewrites nothing); None when they must be made again
+    (missing, of fewer kicks: a run stopped between its last kick and its maps)."""
+    try:
+        summary = json.loads((out / "summary.json").read_text())
+    except (OSError, ValueError):
+        return None
+    if not isinstance(summary, dict):
+        return None
+    if summary.get("kicks") != len(rows) or summary.get("plans") != list(plans):
+        return None
+    if not all((out / name).is_file() for name in ("map.csv", "map_fine.csv", "empirical.csv")):
+        return None
+    return summary
 
 
 def run_truth(
@@ -183,11 +235,15 @@ def run_truth(
 
     ``workers`` (default ``cfg.workers``, else every core) and ``backend`` (default:
     the one ``cfg.backend`` names) say where the kicks run. Everything is checked
-    before anything is written; the folder is locked for the run; a folder written
-    with other options is refused (more kicks per plan are more repetitions of the
-    same seeded kicks, so they may grow)."""
+    before anything is written: the options, the git tree (``cfg.allow_dirty``), the
+    folder (:mod:`fkmujoco.experiments.truth_folder`: a folder holding another study,
+    or kicks that are not this study's, is refused; more kicks per plan grow it). The
+    folder is locked for the run. A run with nothing to play writes nothing (the
+    returned summary says ``maps_written`` False)."""
     from fkmujoco.game.plans import load_plans
 
+    if not isinstance(cfg, TruthConfig):
+        raise UserError(f"run_truth needs a TruthConfig, not {cfg!r}")
     cfg.validate()
     out_dir = out_dir if out_dir is not None else cfg.out
     if out_dir is None:
@@ -195,16 +251,18 @@ def run_truth(
     workers = workers if workers is not None else cfg.workers
     if workers is not None:
         LocalBackend(workers)  # the same check of --workers for every backend
-    plans = [p.id for p in load_plans(cfg.plans_file)]
+    plan_set = load_plans(cfg.plans_file)
+    plans = [p.id for p in plan_set]
     spots = cfg.spots()
+    changes = check_clean_tree(cfg.allow_dirty, [out_dir], "a truth study")
     out = prepare_folder(out_dir)
+    t0 = time.perf_counter()
     with FolderLock(out):
         conf_path = out / "truth.json"
-        conf = study_config(cfg, plans)
-        check_config(conf_path, conf, growable=("kicks_per_plan",))
-        write_config(conf_path, conf)
         table = kick_table(out / "kicks.csv")
         done = table.read()
+        saved, record = check_record(conf_path, study_config(cfg, plan_set, changes), table, done)
+        check_rows(table, done, cfg.seed, plans, spots, cfg.reps())
         have = {kick_key(r["plan"], r["x"], r["y"], r["rep"]) for r in done}
         tasks = [
             (p, float(s[0]), float(s[1]), rep, kick_seed(cfg.seed, pi, si, rep))
@@ -213,41 +271,69 @@ def run_truth(
             for si, s in enumerate(spots)
             if kick_key(p, s[0], s[1], rep) not in have
         ]
-        t0 = time.perf_counter()
-        table.open(done)  # drop a torn line before appending
-        try:
-            if tasks:
-                if cfg.record_dir:
-                    Path(cfg.record_dir).mkdir(parents=True, exist_ok=True)
-                made = backend is None  # made here: its workers end with the sweep
-                runner = backend or make_backend(
-                    cfg.backend, workers or default_workers(), cfg.address
-                )
-                bar = progress_bar(
-                    len(have) + len(tasks), f"truth {cfg.defense}", "kick", progress, len(have)
-                )
-                try:
-                    init_args = (cfg.defense, cfg.plans_file, cfg.record_dir, cfg.pass_score)
-                    for row in runner.run(init_worker, init_args, play_kick, tasks):
-                        table.append(row)
-                        bar.update(1)
-                finally:
-                    bar.close()
-                    if made:
-                        runner.close()
-        finally:
-            table.close()
-        rows = table.read()
+        if saved is not None and "plan_hashes" not in saved:
+            if tasks:  # kicks would be added: the plans must be those of the kicks there
+                from fkmujoco.physics.simulator import Simulator
+
+                sim = Simulator()
+
+                def again(task: tuple) -> dict:
+                    return kick_result(task, cfg.defense, plan_set, sim, None, cfg.pass_score)
+
+                check_recorded_before_hashes(conf_path, table, done, plans, again)
+            else:  # a finished study recorded before hashes: read as it is
+                record = {k: v for k, v in record.items() if k != "plan_hashes"}
+        if tasks or _options(record) != _options(saved):
+            write_config(conf_path, record)
+        rows = done
+        if tasks:
+            rows = _play(cfg, tasks, table, done, len(have), workers, progress, backend)
+        summary = None if tasks else _current_summary(out, rows, plans)
+        if summary is not None:
+            return {**summary, "new_kicks": 0, "wall_seconds": time.perf_counter() - t0,
+                    "maps_written": False}  # fmt: skip
         summary = write_maps(rows, plans, spots, out)
         summary.update(
             defense=cfg.defense,
             kicks=len(rows),
             new_kicks=len(tasks),
             wall_seconds=time.perf_counter() - t0,
-            environment=environment(),
+            environment=record_of(changes),
         )
         write_config(out / "summary.json", summary)
-    return summary
+    return {**summary, "maps_written": True}
+
+
+def _play(
+    cfg: TruthConfig,
+    tasks: list[tuple],
+    table: Table,
+    done: list[dict],
+    had: int,
+    workers: int | None,
+    progress: bool,
+    backend: Backend | None,
+) -> list[dict]:
+    """Play ``tasks`` into ``table`` (each row flushed as it comes); every row after."""
+    table.open(done)  # a torn line is dropped before appending
+    try:
+        if cfg.record_dir:
+            Path(cfg.record_dir).mkdir(parents=True, exist_ok=True)
+        made = backend is None  # made here: its workers end with the sweep
+        runner = backend or make_backend(cfg.backend, workers or default_workers(), cfg.address)
+        bar = progress_bar(had + len(tasks), f"truth {cfg.defense}", "kick", progress, had)
+        try:
+            init_args = (cfg.defense, cfg.plans_file, cfg.record_dir, cfg.pass_score)
+            for row in runner.run(init_worker, init_args, play_kick, tasks):
+                table.append(row)
+                bar.update(1)
+        finally:
+            bar.close()
+            if made:
+                runner.close()
+    finally:
+        table.close()
+    return table.read()
 
 
 # ------------------------------------------------------------------ maps
@@ -313,7 +399,7 @@ def write_maps(rows: Sequence[dict], plans: Sequence[str], spots: np.ndarray, ou
             gp_grid[:, j] = rate[:, j]
     for name, pts, vals in (("map.csv", spots, gp_grid), ("map_fine.csv", fine, gp_fine)):
         RewardMap(pts, tuple(plans), vals, str(out / name)).to_csv(out / name, ".3f", ".4f")
-    with open(out / "empirical.csv", "w", newline="") as fh:
+    with atomic_open(out / "empirical.csv", "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["x", "y", "plan", "goals", "kicks", "rate"])
         for i, s in enumerate(spots):

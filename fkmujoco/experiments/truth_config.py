@@ -80,6 +80,10 @@ class TruthConfig(Config):
     address: str | None = address_option()
     out: str | None = option(None, PATH, "output folder (default runs/truth-D)", "DIR", record=None)
     json: bool = option(False, SWITCH, "print the summary as JSON", record=None)
+    allow_dirty: bool = option(
+        False, SWITCH, "start even if tracked files of the git checkout differ from its "
+        "commit (truth.json then names them)", record=None,
+    )  # fmt: skip
 
     def check(self) -> None:
         """The rules between options (each was checked alone before)."""

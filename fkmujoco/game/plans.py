@@ -95,6 +95,24 @@ class Plan:
     """(RECEIVERS, 2), for a ball with y >= 0."""
     targets: np.ndarray
 
+    def digest(self) -> str:
+        """``sha256:`` and the hex digest of the plan's definition, what decides its
+        kicks: the canonical JSON of its id and its receivers' setup and target points
+        (floats by value, so ``3`` and ``3.0`` are one point; the name and description
+        do not count). A truth study records it per plan (``truth.json``'s
+        ``plan_hashes``), so that a plan edited under a study is caught, not mixed in."""
+        import hashlib
+        import json
+
+        points = [
+            {"setup": [float(v) for v in s], "target": [float(v) for v in t]}
+            for s, t in zip(np.asarray(self.setups), np.asarray(self.targets), strict=True)
+        ]
+        text = json.dumps(
+            {"id": self.id, "receivers": points}, sort_keys=True, separators=(",", ":")
+        )
+        return "sha256:" + hashlib.sha256(text.encode()).hexdigest()
+
     def for_ball(self, ball_xy: np.ndarray, field: FieldGeometry = FIELD_2015) -> ConcretePlan:
         """Mirror for y < 0 and repair points that the ball position makes illegal."""
         b = np.asarray(ball_xy, dtype=float)[:2]

@@ -138,8 +138,12 @@ class RewardMap:
     def to_csv(
         self, path: str | Path, point_format: str = ".6g", value_format: str = ".6g"
     ) -> None:
-        """The map in its CSV format (the one writer of it); formats of x, y and rbar."""
-        with open(path, "w", newline="") as fh:
+        """The map in its CSV format (the one writer of it); formats of x, y and rbar.
+        Written atomically (:func:`fkmujoco.files.atomic_open`): a reader or a crash
+        sees the old map or the new one, never part of one."""
+        from fkmujoco.files import atomic_open
+
+        with atomic_open(path, "w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow(REQUIRED_COLUMNS)
             for (x, y), row in zip(self.points, self.values, strict=True):

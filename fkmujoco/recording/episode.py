@@ -39,6 +39,7 @@ from fkmujoco.constants import (
     FieldGeometry,
 )
 from fkmujoco.errors import UserError
+from fkmujoco.files import atomic_path
 from fkmujoco.provenance import environment
 from fkmujoco.recording import layout as L
 from fkmujoco.recording.field import field_archetypes, rgba8
@@ -106,12 +107,11 @@ def info_document(kind: str, payload: dict) -> str:
 def open_recording(
     path: str | Path, application_id: str, blueprint: rrb.Blueprint | PrebuiltBlueprint
 ):
-    """A stream saving to ``path``; a bad path is the user's error, not a traceback."""
+    """A stream saving to ``path``; a bad path is the user's error, not a traceback.
+    The callers write to a temporary ``path`` renamed into place when the stream is
+    finished (:func:`fkmujoco.files.atomic_path`)."""
     path = Path(path)
-    if not path.parent.exists():
-        raise UserError(f"cannot write recording {path}: folder {path.parent} does not exist")
-    if path.is_dir():
-        raise UserError(f"cannot write recording {path}: it is a folder")
+    _check_target(path)
     rec = rr.RecordingStream(application_id, recording_id=uuid.uuid4())
     # wall-clock timelines would only clutter the time panel: sim_time/frame/kick say it all
     rec.set_log_tick_enabled(False)
@@ -119,6 +119,13 @@ def open_recording(
     rec.save(path, default_blueprint=blueprint)
     rec.send_property(L.ENVIRONMENT_PROPERTY, environment_values())
     return rec
+
+
+def _check_target(path: Path) -> None:
+    if not path.parent.exists():
+        raise UserError(f"cannot write recording {path}: folder {path.parent} does not exist")
+    if path.is_dir():
+        raise UserError(f"cannot write recording {path}: it is a folder")
 
 
 @functools.cache
@@ -622,11 +629,25 @@ def write_episode_recording(
     """Write a finished episode to ``path`` (a ``.rrd`` file), with its default blueprint.
 
     Returns once the file is complete (footer written), so it can be opened
-    or read back immediately. ``blueprint`` replaces the default layout
-    (:func:`episode_blueprint`).
+    or read back immediately. Written to a temporary file renamed into place
+    (:func:`fkmujoco.files.atomic_path`, not fsynced: see there), so that a killed
+    process leaves the old file or none, never a file without its footer.
+    ``blueprint`` replaces the default layout (:func:`episode_blueprint`).
     """
     if len(trace.t) == 0:
         raise UserError(f"cannot write recording {path}: the episode has no frames")
+    _check_target(Path(path))
+    with atomic_path(path, durable=False) as tmp:
+        _write_episode(trace, tmp, field, application_id, blueprint)
+
+
+def _write_episode(
+    trace: EpisodeTrace,
+    path: Path,
+    field: FieldGeometry,
+    application_id: str,
+    blueprint: rrb.Blueprint | None,
+) -> None:
     rec = open_recording(path, application_id, prebuilt_blueprint(blueprint or episode_blueprint()))
     try:
         info = trace.info

@@ -10,8 +10,10 @@ from __future__ import annotations
 
 import colorsys
 from collections import Counter, defaultdict
+from collections.abc import Mapping
 from pathlib import Path
 from types import TracebackType
+from typing import Any
 
 import numpy as np
 import rerun as rr
@@ -19,6 +21,8 @@ import rerun.blueprint as rrb
 
 from fkmujoco.constants import FIELD_2015, FieldGeometry
 from fkmujoco.errors import UserError
+from fkmujoco.files import discard as discard_file
+from fkmujoco.files import replace_with, temporary_name
 from fkmujoco.recording import layout as L
 from fkmujoco.recording.episode import info_document, open_recording, to_jsonable, up_to_cursor
 from fkmujoco.recording.field import log_field
@@ -98,10 +102,16 @@ class ExperimentRecorder:
         mean_range: tuple[float, float] = (0.0, 1.0),
         sigma_range: tuple[float, float] | None = None,
         application_id: str = "fkmujoco",
+        study: Mapping[str, Any] | None = None,
     ) -> None:
         if not plans:
             raise UserError("an experiment recording needs at least one plan")
         self.path = Path(path)
+        self.study = None if study is None else dict(study)
+        """The experiment's record (``run.json``'s options), kept in the info document so
+        that a later run can tell its own recording from another's."""
+        # written beside the file and renamed over it by close(): whole or not at all
+        self._tmp = temporary_name(self.path)
         self.policy, self.defense, self.plans = policy, defense, list(plans)
         self.grid_x = np.asarray(grid_x, dtype=float)
         self.grid_y = np.asarray(grid_y, dtype=float)
@@ -116,7 +126,11 @@ class ExperimentRecorder:
         self._curves: dict[str, dict] = {}
         self._maps_logged = 0
         self._closed = False
-        self._rec = open_recording(self.path, application_id, experiment_blueprint(self.plans))
+        if not self.path.parent.is_dir():
+            raise UserError(
+                f"cannot write recording {self.path}: folder {self.path.parent} does not exist"
+            )
+        self._rec = open_recording(self._tmp, application_id, experiment_blueprint(self.plans))
         self._rec.send_recording_name(f"experiment {policy} vs {defense}")
         self._rec.log(L.WORLD, rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
         log_field(self._rec, field, L.FIELD)
@@ -132,6 +146,7 @@ class ExperimentRecorder:
             "grid_y": self.grid_y.tolist(),
             "field": self.field.name,
             "gp_image_rows": "row 0 is the largest grid_y (field map orientation)",
+            **({} if self.study is None else {"study": self.study}),
         }
 
     def summary(self) -> dict:
@@ -268,13 +283,30 @@ class ExperimentRecorder:
 
     # -- finishing -----------------------------------------------------------------------
     def close(self) -> None:
-        """Write the final summary and the file's footer; safe to call twice."""
+        """Write the final summary and the file's footer, then put the file in its place
+        (a temporary file until now: a run killed before this leaves the old file as it
+        was); safe to call twice."""
         if self._closed:
             return
         self._closed = True
-        self._write_info()
-        self._rec.flush()
-        self._rec.disconnect()
+        try:
+            self._write_info()
+            self._rec.flush()
+            self._rec.disconnect()
+            replace_with(self._tmp, self.path)
+        except BaseException:
+            discard_file(self._tmp)
+            raise
+
+    def discard(self) -> None:
+        """Stop writing and leave the file at ``path`` as it was (an aborted recording)."""
+        if self._closed:
+            return
+        self._closed = True
+        try:
+            self._rec.disconnect()
+        finally:
+            discard_file(self._tmp)
 
     def __enter__(self) -> ExperimentRecorder:
         return self
@@ -285,4 +317,7 @@ class ExperimentRecorder:
         exc: BaseException | None,
         tb: TracebackType | None,
     ) -> None:
-        self.close()
+        if exc_type is None:
+            self.close()
+        else:
+            self.discard()

@@ -1,0 +1,195 @@
+"""A truth study's folder, checked before a kick is added to it or a map made from it.
+
+A folder is one study: ``truth.json`` says which (every option that decides a kick,
+the seed, the plan ids and, per plan, the hash of its definition,
+:meth:`~fkmujoco.game.plans.Plan.digest`), and ``kicks.csv`` holds its kicks, each
+fixed by its place in the study (:func:`kick_seed`). What is refused, each with one
+line naming the file and the row (issue 27, item 2):
+
+* kicks without their study: rows in ``kicks.csv`` and no ``truth.json`` (the kicks of
+  a Time study, seed 0, would otherwise become an Angle study's, seed 99);
+* another plan definition: a plan whose points differ from the hash recorded (an
+  edited target would mix two plans under one id);
+* rows that are not the study's: a plan, spot or repetition outside it, or a seed that
+  is not the one its place in the study gives (another ``--seed``);
+* duplicate rows (the same kick twice) and conflicting ones (the same kick with two
+  results): the map would count them twice.
+
+``--kicks-per-plan`` may grow: more repetitions of the same seeded kicks, and
+``truth.json`` then lists the earlier values in ``grown_from``. It may not shrink: the
+map is made from every kick in the table, so a smaller number would be recorded while
+more kicks are used; a smaller study goes in another folder.
+
+Studies recorded before plan hashes existed (``truth.json`` without
+``plan_hashes``, as every study committed before 2026-12-24) are read, resumed and
+replayed as before. Their hashes are filled in only when the study grows, and only
+after the first kick of each plan has been played again and came out identical with
+the plans as they are now (:func:`check_recorded_before_hashes`): that is the only
+evidence that the current definitions are the ones the kicks were played with. A
+finished study is left as it is.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from fkmujoco.errors import UserError
+from fkmujoco.experiments.store import Table, check_config, warn
+
+REPRODUCED = ("reward", "outcome", "kick_time", "end_time", "receiver", "violations")
+"""The kick table's fields a kick played again must reproduce exactly (as replay's)."""
+GROWABLE = ("kicks_per_plan", "plan_hashes", "grown_from")
+"""truth.json's entries checked here rather than by the store's equality check."""
+
+
+def kick_seed(base: int, plan_index: int, spot_index: int, rep: int) -> int:
+    """One seed per kick, fixed by its place in the study (so resuming repeats nothing)."""
+    return int(np.random.SeedSequence([base, plan_index, spot_index, rep]).generate_state(1)[0])
+
+
+def kick_key(plan: str, x: float, y: float, rep: int) -> tuple[str, float, float, int]:
+    """A kick's place in a study, (plan, x, y, rep), as the resumed table is matched."""
+    return (plan, round(float(x), 6), round(float(y), 6), int(rep))
+
+
+def _kick(row: dict) -> str:
+    return f"{row['plan']} at ({row['x']:g}, {row['y']:g}) repetition {row['rep']}"
+
+
+def _text(value: object) -> str:
+    """A value as the kick table writes it (None as an empty cell)."""
+    return "" if value is None else str(value)
+
+
+def check_record(
+    path: Path, record: dict[str, Any], table: Table, rows: Sequence[dict]
+) -> tuple[dict[str, Any] | None, dict[str, Any]]:
+    """(the saved ``truth.json`` or None, the record to keep) for a study about to be
+    run with ``record`` (its options, plan ids and hashes), whose table ``rows`` are
+    those ``table`` read. A UserError naming the file and the row when the folder holds
+    another study (see the module)."""
+    saved = check_config(path, record, growable=GROWABLE)
+    if saved is None:
+        if rows:
+            raise UserError(
+                f"{table.path}:{table.lines[0]}: kicks without their study: {path} is "
+                "missing, so which defense, seed and plans played them is unknown; "
+                f"restore {path.name} or use another --out"
+            )
+        return None, record
+    keep = dict(record)
+    old_n, new_n = saved.get("kicks_per_plan"), record["kicks_per_plan"]
+    if isinstance(old_n, int) and new_n < old_n:
+        raise UserError(
+            f"{path} records --kicks-per-plan {old_n}: {new_n} would record fewer kicks "
+            f"than the map is made from; give {old_n} or more (more grows the study), or "
+            "another --out"
+        )
+    grown = list(saved.get("grown_from") or [])
+    if isinstance(old_n, int) and new_n > old_n:
+        grown.append(old_n)
+    if grown:
+        keep["grown_from"] = grown
+    old_hashes = saved.get("plan_hashes")
+    if isinstance(old_hashes, dict):
+        for plan, digest in record["plan_hashes"].items():
+            if old_hashes.get(plan) == digest:
+                continue
+            line = next(
+                (n for n, r in zip(table.lines, rows, strict=True) if r["plan"] == plan), None
+            )
+            played = f"{table.path}:{line} and the other kicks of {plan}" if line else "its kicks"
+            source = record.get("plans_file") or "the default plan set"
+            raise UserError(
+                f"{source}: plan {plan} is not the one {path} was made with (definition "
+                f"{str(old_hashes.get(plan))[:19]}, now {digest[:19]}); {played} were played "
+                "with the old one: restore it, or use another --out"
+            )
+    return saved, keep
+
+
+def check_rows(
+    table: Table,
+    rows: Sequence[dict],
+    seed: int,
+    plans: Sequence[str],
+    spots: np.ndarray,
+    reps: int,
+) -> None:
+    """Every row is a kick of this study, once: its plan, spot and repetition in the
+    study, its seed the one its place gives, no kick twice (see the module)."""
+    spot_index = {(round(float(s[0]), 6), round(float(s[1]), 6)): i for i, s in enumerate(spots)}
+    plan_index = {p: i for i, p in enumerate(plans)}
+    seen: dict[tuple, tuple[int, dict]] = {}
+    for line, r in zip(table.lines, rows, strict=True):
+        where = f"{table.path}:{line}"
+        pi = plan_index.get(r["plan"])
+        if pi is None:
+            raise UserError(
+                f"{where}: plan {r['plan']!r} is not one of the study's ({', '.join(plans)})"
+            )
+        si = spot_index.get((round(r["x"], 6), round(r["y"], 6)))
+        if si is None:
+            raise UserError(f"{where}: ({r['x']:g}, {r['y']:g}) is not a spot of the study's grid")
+        if not 0 <= r["rep"] < reps:
+            raise UserError(
+                f"{where}: repetition {r['rep']} is outside the study's {reps} per spot and plan"
+            )
+        expected = kick_seed(seed, pi, si, r["rep"])
+        if str(r["seed"]) != str(expected):
+            raise UserError(
+                f"{where}: seed {r['seed']} is not the study's for {_kick(r)} ({expected}): "
+                "a kick of another study (another --seed?)"
+            )
+        key = kick_key(r["plan"], r["x"], r["y"], r["rep"])
+        if key in seen:
+            first_line, first = seen[key]
+            differ = [f for f in REPRODUCED if _text(first[f]) != _text(r[f])]
+            how = (
+                f"with another result ({differ[0]} {first[differ[0]]!r} there, "
+                f"{r[differ[0]]!r} here)"
+                if differ
+                else "(a duplicate row)"
+            )
+            raise UserError(f"{where}: {_kick(r)} is at line {first_line} already {how}")
+        seen[key] = (line, r)
+
+
+def check_recorded_before_hashes(
+    path: Path,
+    table: Table,
+    rows: Sequence[dict],
+    plans: Sequence[str],
+    play: Callable[[tuple], dict],
+) -> None:
+    """For a study whose ``truth.json`` has no plan hashes, about to grow: play the
+    first kick of each plan again (``play`` takes the truth worker's task and returns
+    its row) and refuse, naming the row, when one comes out differently. Then the
+    plans as they are now are those the kicks were played with (and the physics is the
+    same), and their hashes may be recorded."""
+    first: dict[str, tuple[int, dict]] = {}
+    for line, r in zip(table.lines, rows, strict=True):
+        first.setdefault(r["plan"], (line, r))
+    todo = [p for p in plans if p in first]
+    if not todo:
+        return
+    warn(
+        f"{path} records no plan hashes (written before they were): playing the first "
+        f"kick of each of its {len(todo)} plans again before adding kicks to it"
+    )
+    for plan in todo:
+        line, r = first[plan]
+        new = play((plan, r["x"], r["y"], r["rep"], int(r["seed"])))
+        differ = [f for f in REPRODUCED if _text(new[f]) != _text(r[f])]
+        if differ:
+            f = differ[0]
+            raise UserError(
+                f"{table.path}:{line}: {_kick(r)} comes out differently now ({f} "
+                f"{r[f]!r} in the table, {_text(new[f])!r} now): the plans or the physics "
+                f"changed since the study, which {path.name} cannot tell (no plan hashes); "
+                "new kicks would be mixed with old ones, so use another --out"
+            )
