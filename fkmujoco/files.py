@@ -148,6 +148,16 @@ def write_atomic(path: str | Path, data: str | bytes, *, if_changed: bool = Fals
     return True
 
 
+def save_figure(fig: object, path: str | Path, **savefig: object) -> Path:
+    """``fig.savefig(path, **savefig)`` (a matplotlib figure), atomically; the format is
+    the file's suffix (png without one), as matplotlib would choose it."""
+    target = Path(path)
+    savefig.setdefault("format", target.suffix[1:] or "png")
+    with atomic_path(target) as tmp:
+        fig.savefig(tmp, **savefig)  # type: ignore[attr-defined]
+    return target
+
+
 def remove_stale_temporaries(folder: str | Path) -> list[Path]:
     """Remove the temporary files a killed writer left in ``folder`` (only names that
     :func:`temporary_name` makes); call it only while holding the folder's lock, when
@@ -171,17 +181,9 @@ def check_writable_folder(folder: str | Path, what: str) -> None:
     f = Path(folder)
     if not f.is_dir():
         raise UserError(f"folder {str(f)!r} for {what} does not exist")
+    # access(2) answers for this process's user, and with EROFS on a read-only mount
     if not os.access(f, os.W_OK | os.X_OK):
         raise UserError(f"folder {str(f)!r} for {what} is not writable")
-    # os.access says yes to root on a read-only mount; a real file says what is so
-    try:
-        probe = temporary_name(f / "probe")
-        fd = os.open(probe, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
-    except OSError as exc:
-        raise UserError(f"folder {str(f)!r} for {what} is not writable ({exc.strerror})") from None
-    os.close(fd)
-    with contextlib.suppress(OSError):
-        probe.unlink()
 
 
 def check_output_file(path: str | Path, flag: str, *, force: bool = False) -> Path:

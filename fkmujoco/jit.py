@@ -176,10 +176,34 @@ def kernel(fn: Callable | None = None, /, **options: Any) -> Any:
         if numba.config.DISABLE_JIT:
             return f
         dispatcher = Kernel(py_func=f, locals={}, targetoptions={"nopython": True, **options})
-        dispatcher.enable_caching()
+        try:
+            dispatcher.enable_caching()
+        except RuntimeError as exc:  # numba found no folder it may write its cache to
+            if "cannot cache function" not in str(exc):
+                raise
+            _warn_no_cache(f)
         return dispatcher
 
     return wrap if fn is None else wrap(fn)
+
+
+NO_CACHE_WARNING = (
+    "fkmujoco: warning: no writable folder for the numba kernels' cache (beside the "
+    "package, nor NUMBA_CACHE_DIR or the user's cache): they compile at every start, "
+    "tens of seconds; set NUMBA_CACHE_DIR to a writable folder to keep them"
+)
+
+
+@functools.cache
+def _warn_no_cache_once() -> None:
+    print(NO_CACHE_WARNING, file=sys.stderr, flush=True)
+
+
+def _warn_no_cache(f: Callable) -> None:
+    """A read-only install, every cache unwritable: the kernel runs uncached (numba
+    compiles it in memory), with one warning per process instead of numba's
+    ``cannot cache function`` traceback at import."""
+    _warn_no_cache_once()
 
 
 COMPILE_NOTICE = (

@@ -20,7 +20,7 @@ def test_committed_scene_matches_builder(model):
     # fkmujoco/models/ssl_field.xml is what `fkmujoco scene --out` writes; keep it in step
     # (compared compiled, so that a PyMJCF formatting change does not matter)
     saved = mujoco.MjModel.from_xml_path(str(SCENE_XML))
-    hint = "regenerate: fkmujoco scene --out fkmujoco/models/ssl_field.xml"
+    hint = "regenerate: fkmujoco scene --force --out fkmujoco/models/ssl_field.xml"
     for attr in ("nbody", "ngeom", "nsite", "nu", "nq", "nsensor", "npair"):
         assert getattr(saved, attr) == getattr(model, attr), (attr, hint)
     for attr in (

@@ -10,6 +10,10 @@ import time
 from fkmujoco.errors import UserError
 from fkmujoco.values import number_arg, whole_arg
 
+MIN_SECONDS = 0.5
+"""s of simulation per physics run at least: the benchmark's warm-up length (30 control
+frames); a shorter run times too little to say anything, and one shorter than a frame
+(1/60 s) has no frame to time at all (``--seconds 1e-300`` divided by zero)."""
 PARTS = ("physics", "episode", "learner", "recording", "ssl")
 EPISODE_CASES = (
     ("fk1", "time", (3.0, 2.0)),
@@ -87,8 +91,8 @@ def run(args: argparse.Namespace) -> int:
     for p in parts:
         if p not in PARTS:
             raise UserError(f"unknown benchmark {p!r} (choose from {', '.join(PARTS)})")
-    if not args.seconds > 0:
-        raise UserError(f"--seconds {args.seconds} must be > 0")
+    if not args.seconds >= MIN_SECONDS:
+        raise UserError(f"--seconds {args.seconds} must be >= {MIN_SECONDS}")
     if args.episodes < 1:
         raise UserError(f"--episodes {args.episodes} must be >= 1")
     out: dict = {}

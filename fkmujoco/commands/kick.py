@@ -5,9 +5,8 @@ from __future__ import annotations
 import argparse
 import json
 import re
-from pathlib import Path
 
-from fkmujoco.errors import UserError
+from fkmujoco.files import check_output_file
 from fkmujoco.game.defenses.registry import DEFENSES
 from fkmujoco.game.pass_scores import PASS_SCORES
 from fkmujoco.game.plan_sets import PLAN_SETS
@@ -35,6 +34,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help=f"plan set ({', '.join(PLAN_SETS)}) or plan file (TOML); default: the draft set",
     )  # fmt: skip
     p.add_argument("--record", metavar="FILE.rrd", help="write the episode as a Rerun recording")
+    p.add_argument("--force", action="store_true", help="replace the --record file if it exists")
     p.add_argument(
         "--pass-score",
         metavar="NAME",
@@ -62,10 +62,8 @@ def run(args: argparse.Namespace) -> int:
     from fkmujoco.game.episode import run_episode
     from fkmujoco.game.plans import load_plans
 
-    if args.record and Path(args.record).is_dir():
-        raise UserError(f"--record {args.record!r} is a folder, not a file")
-    if args.record and not Path(args.record).resolve().parent.is_dir():
-        raise UserError(f"folder for --record {args.record!r} does not exist")
+    if args.record:  # before the kick is played: a refused file costs nothing
+        check_output_file(args.record, "--record", force=args.force)
     plans = load_plans(args.plans)
     result = run_episode(
         args.plan,
@@ -81,7 +79,7 @@ def run(args: argparse.Namespace) -> int:
     if args.record:
         from fkmujoco.recording.episode import write_episode_recording
 
-        write_episode_recording(result.trace, args.record)
+        write_episode_recording(result.trace, args.record, durable=True)
     info = result.info
     if args.json:
         print(json.dumps(info))

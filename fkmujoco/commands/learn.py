@@ -49,6 +49,8 @@ def run(args: argparse.Namespace) -> int:
         print(text)
     else:
         print(table_text(res.result))
-        if res.out is not None:
+        if res.out is not None and res.new_kicks:
             print(f"wrote {res.out}/results.json, per_kick.csv, records.csv", file=sys.stderr)
+        elif res.out is not None:
+            print(f"nothing new to play: {res.out}/ holds every kick", file=sys.stderr)
     return 0

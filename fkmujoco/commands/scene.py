@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 from fkmujoco.constants import FIELDS
 from fkmujoco.errors import UserError
+from fkmujoco.files import check_output_file, write_atomic
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -18,6 +18,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "(python -m mujoco.viewer --mjcf FILE.xml).",
     )
     p.add_argument("--out", required=True, metavar="FILE.xml", help="where to write the MJCF")
+    p.add_argument("--force", action="store_true", help="replace the --out file if it exists")
     p.add_argument(
         "--field",
         default="2015",
@@ -31,11 +32,7 @@ def run(args: argparse.Namespace) -> int:
 
     if args.field not in FIELDS:
         raise UserError(f"unknown field {args.field!r} (choose from {', '.join(FIELDS)})")
-    out = Path(args.out)
-    if out.is_dir():
-        raise UserError(f"--out {str(out)!r} is a folder, not a file")
-    if not out.parent.is_dir():
-        raise UserError(f"folder {str(out.parent)!r} for --out does not exist")
-    out.write_text(scene_xml(SceneOptions(field=FIELDS[args.field])))
+    out = check_output_file(args.out, "--out", force=args.force)
+    write_atomic(out, scene_xml(SceneOptions(field=FIELDS[args.field])))
     print(f"wrote {out}")
     return 0

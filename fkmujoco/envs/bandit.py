@@ -29,6 +29,7 @@ from fkmujoco.envs.options import (
     QuadrantSpots,
     check_count,
     check_defense,
+    check_reset_options,
     resolve_plans,
 )
 from fkmujoco.errors import UserError
@@ -82,6 +83,7 @@ class FreeKickBanditEnv(gym.Env):
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict]:
+        check_reset_options("fkmujoco/FreeKickBandit-v0", options)
         super().reset(seed=seed)
         if self._sim is None:
             from fkmujoco.physics.simulator import Simulator

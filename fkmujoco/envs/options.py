@@ -7,7 +7,7 @@ Every bad value is refused with a :class:`~fkmujoco.errors.UserError` that names
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -66,6 +66,21 @@ def check_range(name: str, value: object) -> tuple[float, float]:
     if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
         raise UserError(f"{name} {value!r} must be two finite numbers, low < high")
     return lo, hi
+
+
+def check_reset_options(env: str, options: object) -> None:
+    """``reset(options=...)``: neither environment takes any (its defense, plans, spots
+    and ball are fixed at ``gymnasium.make``); a value given is refused, naming it,
+    rather than silently ignored while ``make`` refuses the same value."""
+    if options is None:
+        return
+    if not isinstance(options, Mapping):
+        raise UserError(f"{env}.reset: options {options!r} must be a dict or None")
+    for key, value in options.items():
+        raise UserError(
+            f"{env}.reset: unknown option {key!r} = {value!r} (reset takes none: give the "
+            "configuration to gymnasium.make)"
+        )
 
 
 def check_count(name: str, value: object) -> int:

@@ -56,6 +56,7 @@ from fkmujoco.envs.options import (
     QUADRANT_Y,
     QuadrantSpots,
     check_defense,
+    check_reset_options,
     resolve_plans,
 )
 from fkmujoco.errors import UserError
@@ -179,6 +180,7 @@ class SSLFreeKickEnv(gym.Env):
         from fkmujoco.skills.motion import MotionController, MotionPlan
         from fkmujoco.state import Commands
 
+        check_reset_options("fkmujoco/SSLFreeKick-v0", options)
         super().reset(seed=seed)
         rng = self.np_random
         if self._sim is None:  # compiled once per env: the costly part of a reset

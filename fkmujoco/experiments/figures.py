@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from fkmujoco.constants import FIELD_2015, FieldGeometry
+from fkmujoco.files import save_figure
 
 PLAN_COLOURS = ("#e41a1c", "#377eb8", "#4daf4a", "#984ea3", "#ff7f00", "#a6cee3", "#f781bf")
 
@@ -101,8 +102,7 @@ def figure5(
     )
     fig.suptitle("Optimal free-kick plan by ball position (intensity = sqrt(expected reward))")
     fig.tight_layout(rect=(0, 0.12, 1, 0.95))
-    path = Path(out)
-    fig.savefig(path, dpi=120)
+    path = save_figure(fig, out, dpi=120)
     plt.close(fig)
     return path
 
@@ -136,8 +136,7 @@ def figure6(results: Mapping[str, Mapping], out: str | Path, title: str = "") ->
     if title:
         fig.suptitle(title)
     fig.tight_layout()
-    path = Path(out)
-    fig.savefig(path, dpi=120)
+    path = save_figure(fig, out, dpi=120)
     plt.close(fig)
     return path
 

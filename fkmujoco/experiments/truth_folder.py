@@ -23,10 +23,11 @@ more kicks are used; a smaller study goes in another folder.
 Studies recorded before plan hashes existed (``truth.json`` without
 ``plan_hashes``, as every study committed before 2026-12-24) are read, resumed and
 replayed as before. Their hashes are filled in only when the study grows, and only
-after the first kick of each plan has been played again and came out identical with
+after the first, middle and last kick of each plan have been played again and came
+out identical with
 the plans as they are now (:func:`check_recorded_before_hashes`): that is the only
-evidence that the current definitions are the ones the kicks were played with. A
-finished study is left as it is.
+evidence there is that the current definitions are the ones the kicks were played
+with. A finished study is left as it is.
 """
 
 from __future__ import annotations
@@ -167,23 +168,28 @@ def check_recorded_before_hashes(
     play: Callable[[tuple], dict],
 ) -> None:
     """For a study whose ``truth.json`` has no plan hashes, about to grow: play the
-    first kick of each plan again (``play`` takes the truth worker's task and returns
-    its row) and refuse, naming the row, when one comes out differently. Then the
-    plans as they are now are those the kicks were played with (and the physics is the
-    same), and their hashes may be recorded."""
-    first: dict[str, tuple[int, dict]] = {}
+    first, middle and last kick of each plan in the table again (``play`` takes the
+    truth worker's task and returns its row) and refuse, naming the row, when one comes
+    out differently. Then the plans as they are now play the study's kicks as they were
+    played (the physics too), and their hashes may be recorded. It is evidence, not
+    proof: an edit to a point that none of those kicks depends on (a receiver the ball
+    never goes near) is not seen; that is what the recorded hashes are for."""
+    by_plan: dict[str, list[tuple[int, dict]]] = {}
     for line, r in zip(table.lines, rows, strict=True):
-        first.setdefault(r["plan"], (line, r))
-    todo = [p for p in plans if p in first]
-    if not todo:
+        by_plan.setdefault(r["plan"], []).append((line, r))
+    chosen = []
+    for plan in plans:
+        kicks = by_plan.get(plan, [])
+        picks = sorted({0, len(kicks) // 2, len(kicks) - 1}) if kicks else []
+        chosen += [kicks[i] for i in picks]
+    if not chosen:
         return
     warn(
-        f"{path} records no plan hashes (written before they were): playing the first "
-        f"kick of each of its {len(todo)} plans again before adding kicks to it"
+        f"{path} records no plan hashes (written before they were): playing {len(chosen)} "
+        "of its kicks again (the first, middle and last of each plan) before adding kicks"
     )
-    for plan in todo:
-        line, r = first[plan]
-        new = play((plan, r["x"], r["y"], r["rep"], int(r["seed"])))
+    for line, r in chosen:
+        new = play((r["plan"], r["x"], r["y"], r["rep"], int(r["seed"])))
         differ = [f for f in REPRODUCED if _text(new[f]) != _text(r[f])]
         if differ:
             f = differ[0]

@@ -22,6 +22,7 @@ import numpy as np
 
 from fkmujoco.constants import KickerCalibration
 from fkmujoco.errors import UserError
+from fkmujoco.files import write_atomic
 
 SCHEMA = 1
 TABLES = ("speeds", "plain", "dribbling")
@@ -99,8 +100,6 @@ def write_kicker_calibration(
             else {k: [round(float(x), 5) for x in v] for k, v in residuals.items()},
         },
     }
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(data, indent=2) + "\n")
-    tmp.replace(path)
+    write_atomic(path, json.dumps(data, indent=2) + "\n")
     kicker_calibration.cache_clear()
     return path

@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from fkmujoco.errors import UserError
+from fkmujoco.files import save_figure
 
 
 def write_physics_plots(series: dict[str, np.ndarray], folder: str | Path) -> list[Path]:
@@ -39,7 +40,7 @@ def write_physics_plots(series: dict[str, np.ndarray], folder: str | Path) -> li
         ax.legend()
         fig.tight_layout()
         p = out / "ball_speed_profile.png"
-        fig.savefig(p, dpi=110)
+        save_figure(fig, p, dpi=110)
         plt.close(fig)
         written.append(p)
     if "kick_plain" in series:
@@ -61,7 +62,7 @@ def write_physics_plots(series: dict[str, np.ndarray], folder: str | Path) -> li
         ax.legend()
         fig.tight_layout()
         p = out / "kick_calibration.png"
-        fig.savefig(p, dpi=110)
+        save_figure(fig, p, dpi=110)
         plt.close(fig)
         written.append(p)
     return written

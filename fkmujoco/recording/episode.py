@@ -625,19 +625,21 @@ def write_episode_recording(
     field: FieldGeometry = FIELD_2015,
     application_id: str = "fkmujoco",
     blueprint: rrb.Blueprint | None = None,
+    durable: bool = False,
 ) -> None:
     """Write a finished episode to ``path`` (a ``.rrd`` file), with its default blueprint.
 
     Returns once the file is complete (footer written), so it can be opened
     or read back immediately. Written to a temporary file renamed into place
-    (:func:`fkmujoco.files.atomic_path`, not fsynced: see there), so that a killed
-    process leaves the old file or none, never a file without its footer.
-    ``blueprint`` replaces the default layout (:func:`episode_blueprint`).
+    (:func:`fkmujoco.files.atomic_path`; fsynced only if ``durable``: a study's
+    recordings, one per kick, are not, see there), so that a killed process leaves
+    the old file or none, never a file without its footer. ``blueprint`` replaces the
+    default layout (:func:`episode_blueprint`).
     """
     if len(trace.t) == 0:
         raise UserError(f"cannot write recording {path}: the episode has no frames")
     _check_target(Path(path))
-    with atomic_path(path, durable=False) as tmp:
+    with atomic_path(path, durable=durable) as tmp:
         _write_episode(trace, tmp, field, application_id, blueprint)
 
 

@@ -148,6 +148,8 @@ def _load_chunks(path: Path) -> tuple[list, str | None]:
         raise UserError(f"no such recording: {path}")
     if path.is_dir():
         raise UserError(f"{path} is a folder, not a recording")
+    if not path.is_file():  # a FIFO or a device would be read forever
+        raise UserError(f"{path} is not a regular file, so not a recording")
     from rerun.chunk import RrdReader
 
     with warnings.catch_warnings(record=True) as caught:
