@@ -136,8 +136,10 @@ def test_the_hash_is_of_the_points_and_id_only(plans):
 @pytest.mark.parametrize(
     "edit, needle",
     [
-        ("duplicate", r"kicks\.csv:6: fk5 at \(3, 2\) repetition 0 is at line 5 already \(a duplicate row\)"),
-        ("conflict", r"kicks\.csv:6: fk5 at \(3, 2\) repetition 0 is at line 5 already with another result \(reward"),
+        ("duplicate", r"kicks\.csv:6: fk5 at \(3, 2\) repetition 0 is at line 5 already "
+                      r"\(a duplicate row\)"),
+        ("conflict", r"kicks\.csv:6: fk5 at \(3, 2\) repetition 0 is at line 5 already with "
+                     r"another result \(reward"),
         ("seed", r"kicks\.csv:5: seed 12345 is not the study's for fk5 at \(3, 2\) repetition 0"),
         ("plan", r"kicks\.csv:5: plan 'fk9' is not one of the study's \(fk1, fk5\)"),
         ("spot", r"kicks\.csv:5: \(3\.5, 2\) is not a spot of the study's grid"),
