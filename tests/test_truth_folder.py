@@ -248,10 +248,11 @@ def test_a_study_recorded_before_hashes_with_a_plan_edited_since_is_refused(plan
     edited = tmp_path / "plans.toml"
     text = plans.read_text()
     fk1 = text[: text.index('id = "fk5"')]
-    moved = fk1.replace("target = [3.4, 1.6]", "target = [3.0, 1.9]").replace(
-        "target = [3.2, 0.9]", "target = [2.8, 1.3]"
-    ).replace("target = [2.7, 0.1]", "target = [2.3, 0.5]").replace(
-        "target = [2.6, 2.3]", "target = [2.2, 2.1]"
+    moved = (
+        fk1.replace("target = [3.4, 1.6]", "target = [3.0, 1.9]")
+        .replace("target = [3.2, 0.9]", "target = [2.8, 1.3]")
+        .replace("target = [2.7, 0.1]", "target = [2.3, 0.5]")
+        .replace("target = [2.6, 2.3]", "target = [2.2, 2.1]")
     )  # every receiver's target of fk1 moved: the pass goes elsewhere
     edited.write_text(text.replace(fk1, moved))
     truth = json.loads((out / "truth.json").read_text())

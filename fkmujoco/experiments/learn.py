@@ -401,8 +401,9 @@ def recording_held(cfg: LearnConfig, conf: dict[str, Any], saved: int, total: in
     always when the file does not exist; not when it is this experiment's and holds
     every kick already (a run with nothing to play changes no file); else rebuilt
     whole, saved kicks first, and renamed over the old one at the end. A file that is
-    not this experiment's recording, or holds more kicks than this run writes (a
-    recording is never rewritten smaller), is refused unless ``cfg.force``.
+    not this experiment's recording (of other options than these, the number of runs
+    and kicks aside), or holds more kicks than this run writes (a recording is never
+    rewritten smaller), is refused unless ``cfg.force``.
 
     Rebuilt rather than appended to: an .rrd of rerun-sdk 0.41 ends in a footer and is
     checked by its CRC, so that two files joined end to end do not read (measured:
@@ -421,8 +422,12 @@ def recording_held(cfg: LearnConfig, conf: dict[str, Any], saved: int, total: in
         raise UserError(f"{flag} exists and is not a recording this run can extend ({exc}); "
                         "give --force to replace it, or another file") from None  # fmt: skip
     info = rec.info
-    if "study" in info:
-        ours = info["study"] == json.loads(json.dumps(conf))
+
+    def options(study: dict) -> dict:  # the experiment but its size (runs, kicks)
+        return {k: v for k, v in study.items() if k not in ("runs", "kicks")}
+
+    if isinstance(info.get("study"), dict):
+        ours = options(info["study"]) == options(json.loads(json.dumps(conf)))
     else:  # written before recordings kept their experiment's record
         ours = [info.get("policy"), info.get("defense"), info.get("plans")] == [
             cfg.policy, cfg.defense or "", list(conf["plans"])
