@@ -36,6 +36,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument(
+        "--out", metavar="FILE.json",
+        help="also write that JSON object, with the environment that measured it, to FILE "
+        "(atomically; checked before anything is measured)",
+    )  # fmt: skip
+    p.add_argument("--force", action="store_true", help="replace the --out file if it exists")
+    p.add_argument(
         "--only", action="append", metavar="PART", help=f"run only these: {', '.join(PARTS)}"
     )
     p.add_argument("--seconds", type=number_arg, default=5.0, help="sim seconds per physics run")
@@ -95,6 +101,10 @@ def run(args: argparse.Namespace) -> int:
         raise UserError(f"--seconds {args.seconds} must be >= {MIN_SECONDS}")
     if args.episodes < 1:
         raise UserError(f"--episodes {args.episodes} must be >= 1")
+    if args.out:
+        from fkmujoco.files import check_output_file
+
+        check_output_file(args.out, "--out", force=args.force)
     out: dict = {}
     trace = None
     if "physics" in parts:
@@ -156,9 +166,15 @@ def run(args: argparse.Namespace) -> int:
         out["ssl"] = bench_ssl()
         if not args.json:
             print(format_ssl(out["ssl"]))
-    if args.json:
+    if args.json or args.out:
         from fkmujoco.provenance import environment
 
         out["environment"] = environment()  # which MuJoCo, numpy, numba and CPU made these
-        print(json.dumps(out, indent=2, default=float))
+        text = json.dumps(out, indent=2, default=float)
+        if args.json:
+            print(text)
+        if args.out:
+            from fkmujoco.files import write_atomic
+
+            write_atomic(args.out, text + "\n")
     return 0
