@@ -8,10 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from fkmujoco.experiments.transects import setup_snapshot
 from fkmujoco.game.attack import RECEIVERS
 from fkmujoco.game.defenses import PHI_MAX, RoleDefense, goalie_reach_angle, rank_threats
 from fkmujoco.game.plans import default_plans
+from fkmujoco.game.static_decisions import setup_snapshot
 from fkmujoco.geometry import forward_left_grid
 
 AIM_ERROR = math.radians(1.0)
