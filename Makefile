@@ -32,7 +32,7 @@ slow: $(STAMP)
 	$(BIN)/python -m pytest -q -m slow
 
 lint: $(STAMP)
-	$(BIN)/ruff check fkmujoco tests && $(BIN)/ruff format --check fkmujoco tests
+	$(BIN)/ruff check fkmujoco studies tests && $(BIN)/ruff format --check fkmujoco studies tests
 
 bench: $(STAMP)
 	$(BIN)/fkmujoco bench

@@ -1,4 +1,5 @@
-"""The calibrated kicker's truth maps beside the heuristic kicker's (runs/paper), per defense.
+"""Two kickers' truth maps side by side: the calibrated kicker's (runs/calibrated) beside
+the heuristic kicker's (runs/paper), per defense.
 
 Written 2026-12-17 before the calibrated maps existed; it measures the game only (no
 learner): the goal rate and the phase that failed, the maps' plan contrast (best-plan
@@ -8,29 +9,34 @@ independent halves of the kicks, and between grid neighbours 0.5 m apart), and h
 often the same seeded kick ends the same in both games. With a ``controls.json`` in
 ``runs/calibrated/controls`` it adds the learners' criterion beside the study's.
 
-    .venv/bin/python runs/calibrated/compare.py      (from the repository root)
+    python -m studies.compare_kickers
 
 Writes runs/calibrated/compare.json and prints Markdown tables. The same measures of
 another pair of studies (added 2026-12-17 07:15 UTC, before the principled set's
 calibrated maps existed; the draft set's output is unchanged):
 
-    .venv/bin/python runs/calibrated/compare.py CALIBRATED_ROOT HEURISTIC_ROOT
+    python -m studies.compare_kickers CALIBRATED_ROOT HEURISTIC_ROOT
 
 e.g. ``runs/calibrated/plans-principled runs/plans-principled``; it writes
 ``CALIBRATED_ROOT/compare.json``, and uses the defenses whose maps both roots have.
 """
 
+import argparse
 import json
-import sys
 from collections import Counter
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 
+from fkmujoco.errors import UserError
 from fkmujoco.experiments.truth import read_kicks
+from studies._cli import REPO, run_study, study_parser, write_result
 
-HERE = Path(__file__).parent
-BASE = HERE.parent / "paper"
+HERE = REPO / "runs" / "calibrated"
+"""The calibrated kicker's study."""
+BASE = REPO / "runs" / "paper"
+"""The heuristic kicker's study."""
 DEFENSES = ("time", "angle", "combined", "none")
 PHASES = ("none", "pass", "reception", "shot", "goalie")
 
@@ -143,9 +149,26 @@ def learners(here=HERE, base=BASE):
     return out
 
 
-def main(argv=None):
-    argv = sys.argv[1:] if argv is None else argv
-    here, base_root = (Path(argv[0]), Path(argv[1])) if len(argv) == 2 else (HERE, BASE)
+def build_parser() -> argparse.ArgumentParser:
+    p = study_parser("studies.compare_kickers", __doc__)
+    p.add_argument(
+        "roots",
+        metavar="CALIBRATED_ROOT HEURISTIC_ROOT",
+        nargs="*",
+        help=f"the two studies (default: {HERE.relative_to(REPO)} {BASE.relative_to(REPO)})",
+    )
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m studies.compare_kickers [CALIBRATED_ROOT HEURISTIC_ROOT]``."""
+    return run_study(build_parser(), _run, argv)
+
+
+def _run(a: argparse.Namespace) -> None:
+    if len(a.roots) not in (0, 2):
+        raise UserError(f"give both roots or neither, not {' '.join(a.roots)!r}")
+    here, base_root = (Path(a.roots[0]), Path(a.roots[1])) if a.roots else (HERE, BASE)
     out = {}
     for d in DEFENSES:
         f = here / f"truth-{d}" / "kicks.csv"
@@ -158,7 +181,7 @@ def main(argv=None):
             "paired": paired(base, cal),
         }
     out["learners"] = learners(here, base_root)
-    (here / "compare.json").write_text(json.dumps(out, indent=1) + "\n")
+    write_result(here / "compare.json", json.dumps(out, indent=1) + "\n")
     print(
         "| defense | kicker | goal rate | failed: pass / reception / shot / goalie | "
         "best-plan mean | lead (median) | best-fixed regret | regions | rough: same / nb |"
@@ -181,4 +204,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

@@ -23,22 +23,33 @@ spots and, for the same plan, the same outcome (common random numbers, see
 Per learner and defense: the regret at kick 1, the mean regret at kicks 16-25, and
 their ratio with a paired 95 % bootstrap interval (runs resampled, both numbers of a
 run kept together).
+
+    python -m studies.controls [--root runs/paper] [--out runs/diagnostics] [--workers N]
+
+The same controls on another study's maps (the calibrated kicker's, say) name its
+root, leave out the variants (``--no-variants``: they were played by another kicker)
+and may take the synthetic maps' regret arrays from another study's cache
+(``--synthetic-cache``: they depend only on the grid and the plan ids).
 """
 
 from __future__ import annotations
 
+import argparse
 import json
+import shutil
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import numpy as np
 
 from fkmujoco.constants import FIELD_2015, RULES
+from fkmujoco.errors import UserError
 from fkmujoco.learning.library_prior import BayesMapLearner, LibraryPriorGPUCB
 from fkmujoco.learning.loop import GridSpots, run_experiment
 from fkmujoco.learning.policies import Policy, make_policy
 from fkmujoco.learning.reward_map import RewardMap, load_reward_map
 from fkmujoco.learning.sources import SurrogateSource
+from studies._cli import REPO, names, run_study, shown, study_parser, whole, write_result
 
 DEFENSES = ("time", "angle", "combined")
 LIBRARY = ("time", "angle", "combined", "none")
@@ -46,7 +57,12 @@ LIBRARY = ("time", "angle", "combined", "none")
 VARIANTS = tuple(f"{d}-shotblock" for d in DEFENSES)
 """The shot-blocking variants (docs/defense-audit.md, change 4): more known opponents
 for the leave-one-out library, never the defense a control runs against."""
-VARIANTS_ROOT = "runs/variants"
+VARIANTS_ROOT = REPO / "runs" / "variants"
+"""Where the variants' truth maps are (runs/variants/README.md)."""
+ROOT = REPO / "runs" / "paper"
+"""The study whose truth maps the controls run on."""
+OUT = REPO / "runs" / "diagnostics"
+FIGURE = REPO / "docs" / "img" / "controls.png"
 RUNS = 100
 """Runs per learner and map: the study's surrogate runs (experiments/reproduce.py)."""
 KICKS = 40
@@ -92,7 +108,7 @@ def variant_maps(variants_root: str | Path | None) -> dict[str, RewardMap]:
         return {}
     if not all(have):
         missing = [n for n, h in zip(VARIANTS, have, strict=True) if not h]
-        raise ValueError(f"variant maps missing under {variants_root}: {', '.join(missing)}")
+        raise UserError(f"variant maps missing under {variants_root}: {', '.join(missing)}")
     return load_maps(variants_root, VARIANTS)
 
 
@@ -263,13 +279,11 @@ def _maps_and_truths(
     variants' when they exist), and every map a control runs on (the defenses' and the
     synthetic ones)."""
     if not set(DEFENSES) <= set(library) <= set(LIBRARY):
-        raise ValueError(
-            f"library {tuple(library)} must hold {DEFENSES} and no more than {LIBRARY}"
-        )
+        raise UserError(f"library {tuple(library)} must hold {DEFENSES} and no more than {LIBRARY}")
     maps = {**load_maps(root, library), **variant_maps(variants_root)}
     for n, m in maps.items():
         if set(m.plans) != set(maps["time"].plans):
-            raise ValueError(f"the map of {n} has plans {', '.join(m.plans)}, not the study's")
+            raise UserError(f"the map of {n} has plans {', '.join(m.plans)}, not the study's")
     truths = {d: maps[d] for d in DEFENSES}
     pts, plans = maps["time"].points, maps["time"].plans
     for c in CONTRASTS:
@@ -288,7 +302,7 @@ def _job(args: tuple) -> str:
 
 
 def run_controls(
-    root: str | Path = "runs/paper", out: str | Path = "runs/diagnostics",
+    root: str | Path = ROOT, out: str | Path = OUT,
     runs: int = RUNS, kicks: int = KICKS, replicates: int = NOISE_FLOOR_REPLICATES,
     workers: int = 1, variants_root: str | Path | None = VARIANTS_ROOT,
     library: Sequence[str] = LIBRARY,
@@ -322,7 +336,7 @@ def run_controls(
             "first": "kick 1", "late": "kicks 16-25", "bootstrap": BOOTSTRAP,
             "library": [d for d in LIBRARY if d in library], "bayes_library": list(DEFENSES),
             "library_variants": variants,
-            "variants_root": None if not variants else str(variants_root),
+            "variants_root": None if not variants else shown(variants_root),
             "synthetic_mean": SYNTHETIC_MEAN, "synthetic_width": SYNTHETIC_WIDTH,
         },
         "defenses": {}, "positive_control": {},
@@ -340,8 +354,26 @@ def run_controls(
             result["positive_control"][key[1:]] = entry
     o = Path(out)
     o.mkdir(parents=True, exist_ok=True)
-    (o / "controls.json").write_text(json.dumps(result, indent=1) + "\n")
+    write_result(o / "controls.json", json.dumps(result, indent=1) + "\n")
     return result
+
+
+def reuse_synthetic(cache_from: str | Path, out: str | Path) -> list[Path]:
+    """Copy the synthetic maps' cached regret arrays (``c0.*_*.npy``) from another
+    study's ``controls-cache`` into ``out/controls-cache``, those not there yet: they
+    depend only on the grid and the plan ids, so a study with the same grid and plans
+    has the same arrays, and computing them again would only cost time."""
+    src = Path(cache_from)
+    if not src.is_dir():
+        raise UserError(f"--synthetic-cache {str(src)!r} is not a folder")
+    cache = Path(out) / "controls-cache"
+    cache.mkdir(parents=True, exist_ok=True)
+    copied = []
+    for f in sorted(src.glob("c0.*_*.npy")):
+        if not (cache / f.name).exists():
+            shutil.copy2(f, cache / f.name)
+            copied.append(cache / f.name)
+    return copied
 
 
 def plot_controls(result: dict, path: str | Path) -> None:
@@ -391,21 +423,52 @@ def plot_controls(result: dict, path: str | Path) -> None:
     plt.close(fig)
 
 
-def main() -> None:
-    """``python -m fkmujoco.experiments.controls [ROOT OUT FIGURE WORKERS RUNS KICKS]``."""
-    import sys
+def build_parser() -> argparse.ArgumentParser:
+    p = study_parser("studies.controls", __doc__)
+    p.add_argument("--root", default=str(ROOT), help="the study whose truth-*/ maps are used")
+    p.add_argument("--out", default=str(OUT), help="controls.json and controls-cache/ go here")
+    p.add_argument("--figure", default=str(FIGURE), help="the figure (PNG)")
+    p.add_argument("--workers", type=whole(1), default=1, help="processes")
+    p.add_argument("--runs", type=whole(2), default=RUNS, help="runs per learner and map")
+    p.add_argument("--kicks", type=whole(LATE.stop), default=KICKS, help="kicks per run")
+    p.add_argument(
+        "--library",
+        type=names,
+        default=LIBRARY,
+        help="the known opponents' maps under ROOT, comma-separated: the three defenses, "
+        "and 'none' (the goalie-only map)",
+    )
+    v = p.add_mutually_exclusive_group()
+    v.add_argument(
+        "--variants", default=str(VARIANTS_ROOT), help="the shot-blocking variants' maps"
+    )
+    v.add_argument(
+        "--no-variants", action="store_true", help="leave the variants out of the library"
+    )
+    p.add_argument(
+        "--synthetic-cache",
+        metavar="DIR",
+        help="another study's controls-cache/ whose synthetic maps' arrays are copied",
+    )
+    return p
 
-    a = sys.argv[1:]
-    root = a[0] if a else "runs/paper"
-    out = a[1] if len(a) > 1 else "runs/diagnostics"
-    fig = a[2] if len(a) > 2 else "docs/img/controls.png"
-    workers = int(a[3]) if len(a) > 3 else 1
-    runs = int(a[4]) if len(a) > 4 else RUNS
-    kicks = int(a[5]) if len(a) > 5 else KICKS
-    res = run_controls(root, out, runs=runs, kicks=kicks, workers=workers)
-    plot_controls(res, fig)
+
+def _run(a: argparse.Namespace) -> None:
+    if a.synthetic_cache is not None:
+        reuse_synthetic(a.synthetic_cache, a.out)
+    variants = None if a.no_variants else a.variants
+    res = run_controls(
+        a.root, a.out, runs=a.runs, kicks=a.kicks, workers=a.workers,
+        variants_root=variants, library=a.library,
+    )  # fmt: skip
+    plot_controls(res, a.figure)
     print(json.dumps({d: e["learners"] for d, e in res["defenses"].items()}, indent=1))
 
 
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m studies.controls``: every control, its JSON and its figure."""
+    return run_study(build_parser(), _run, argv)
+
+
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

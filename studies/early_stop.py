@@ -6,7 +6,7 @@ The full run reports ``reward_full``, a goal at any time in the window unless
 the referee had already stopped play (ball out, violation), i.e. ignoring our
 own end-of-play model (defender possession). Any disagreement is listed.
 
-    python -m fkmujoco.experiments.early_stop --episodes 300 --out runs/paper/early_stop.json
+    python -m studies.early_stop --episodes 300 --out runs/paper/early_stop.json
 """
 
 from __future__ import annotations
@@ -15,12 +15,13 @@ import argparse
 import json
 import os
 import time
+from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor
-from pathlib import Path
 
 import numpy as np
 
 from fkmujoco.geometry import forward_left_grid
+from studies._cli import run_study, study_parser, whole, write_result
 
 DEFENSES = ("time", "angle", "combined", "none")
 
@@ -47,6 +48,9 @@ def _pair(task: tuple[str, str, float, float, int]) -> dict:
 
 
 def check_early_stop(episodes: int = 300, seed: int = 7, workers: int | None = None) -> dict:
+    """``episodes`` free kicks (a plan and a grid spot drawn from ``seed``, the defenses in
+    turn, the k-th kick's seed k), each played stopped and in full, and every
+    disagreement."""
     rng = np.random.default_rng(seed)
     spots = forward_left_grid()
     plans = [f"fk{i}" for i in range(1, 7)]
@@ -74,17 +78,19 @@ def check_early_stop(episodes: int = 300, seed: int = 7, workers: int | None = N
     }
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--episodes", type=int, default=300)
-    ap.add_argument("--seed", type=int, default=7)
-    ap.add_argument("--workers", type=int, default=None)
+def build_parser() -> argparse.ArgumentParser:
+    ap = study_parser("studies.early_stop", __doc__)
+    ap.add_argument("--episodes", type=whole(1), default=300, help="paired episodes")
+    ap.add_argument("--seed", type=whole(0), default=7, help="draws the kicks' plans and spots")
+    ap.add_argument("--workers", type=whole(1), default=None, help="processes (default: cores)")
     ap.add_argument("--out", default=None, help="write the JSON report here")
-    a = ap.parse_args()
+    return ap
+
+
+def _run(a: argparse.Namespace) -> None:
     r = check_early_stop(a.episodes, a.seed, a.workers)
-    text = json.dumps(r, indent=1)
     if a.out:
-        Path(a.out).write_text(text + "\n")
+        write_result(a.out, json.dumps(r, indent=1) + "\n")
     print(
         f"{r['episodes']} episodes: {r['disagreements']} where stopping early changed the "
         f"reward; {r['goals']} goals; mean end {r['mean_early_end']:.1f} s (stopped) vs "
@@ -92,5 +98,10 @@ def main() -> None:
     )
 
 
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m studies.early_stop``: the paired episodes and their disagreements."""
+    return run_study(build_parser(), _run, argv)
+
+
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

@@ -1,11 +1,11 @@
 """The project's GP-UCB, unchanged, on the principled set's truth maps (surrogate source,
-grid spots: the controls' protocol, experiments/controls.py), beside random and
+grid spots: the controls' protocol, studies/controls.py), beside random and
 best-fixed, and the draft set's numbers from runs/paper/controls/controls.json.
 
 Written 2026-12-17 before it was run; nothing in it is a parameter of the learner (the
-controls' runs, kicks, seed and windows). Run from the repository root:
+controls' runs, kicks, seed and windows):
 
-    .venv/bin/python runs/plans-principled/learn_surrogate.py [ROOT]
+    python -m studies.learn_surrogate [ROOT]
 
 Writes runs/plans-principled/learning.json (the cached regret arrays in
 runs/plans-principled/controls-cache/) and prints a Markdown table. With ROOT (added
@@ -13,15 +13,21 @@ runs/plans-principled/controls-cache/) and prints a Markdown table. With ROOT (a
 for the truth maps in ROOT, written to ROOT/learning.json and ROOT/controls-cache/.
 """
 
+import argparse
 import json
-import sys
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 
-from fkmujoco.experiments.controls import DEFENSES, learners, load_maps, ratio_ci, regret_runs
+from fkmujoco.errors import UserError
+from studies._cli import REPO, run_study, study_parser, write_result
+from studies.controls import DEFENSES, learners, load_maps, ratio_ci, regret_runs
 
-HERE = Path(__file__).parent
+HERE = REPO / "runs" / "plans-principled"
+"""The principled plan set's study."""
+DRAFT = REPO / "runs" / "paper" / "controls" / "controls.json"
+"""The draft set's controls, whose ratios are printed beside."""
 NAMES = ("gp-ucb", "random", "best-fixed")
 
 
@@ -33,10 +39,26 @@ def window(reg: np.ndarray) -> dict:
             "ratio16_20_over_1_3": round(late / f, 3)}  # fmt: skip
 
 
-def main() -> None:
-    root = Path(sys.argv[1]) if len(sys.argv) > 1 else HERE
+def build_parser() -> argparse.ArgumentParser:
+    p = study_parser("studies.learn_surrogate", __doc__)
+    p.add_argument("root", metavar="ROOT", nargs="?", default=str(HERE),
+                   help="the study whose truth-*/ maps the learners run on")  # fmt: skip
+    p.add_argument("--draft", metavar="JSON", default=str(DRAFT),
+                   help="the controls.json whose ratios are printed beside")  # fmt: skip
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m studies.learn_surrogate [ROOT]``: ROOT/learning.json and a table."""
+    return run_study(build_parser(), _run, argv)
+
+
+def _run(a: argparse.Namespace) -> None:
+    if not Path(a.draft).is_file():
+        raise UserError(f"--draft {a.draft!r}: no such controls.json")
+    draft = json.loads(Path(a.draft).read_text())
+    root = Path(a.root)
     maps = load_maps(root, DEFENSES)
-    draft = json.loads((HERE.parent / "paper" / "controls" / "controls.json").read_text())
     out: dict = {}
     print("| defense | learner | principled: 1-3 -> 16-20 | 16-25 / 1 [95 %] | draft: 16-25 / 1 |")
     print("|---|---|---|---|---|")
@@ -56,8 +78,8 @@ def main() -> None:
                 f"{r['ratio']:.2f} [{r['ratio_ci95'][0]:.2f}, {r['ratio_ci95'][1]:.2f}] | "
                 f"{dr['ratio']:.2f} [{dr['ratio_ci95'][0]:.2f}, {dr['ratio_ci95'][1]:.2f}] |"
             )
-    (root / "learning.json").write_text(json.dumps(out, indent=1) + "\n")
+    write_result(root / "learning.json", json.dumps(out, indent=1) + "\n")
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

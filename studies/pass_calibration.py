@@ -30,13 +30,16 @@ a score that predicts the goal is the faithful choice. It is measured, not tuned
   the AUC of the model and the heuristic on the fine transect's kicks (the heuristic
   kicker's own choices, a sample the model was not fitted to).
 
-``python -m fkmujoco.experiments.pass_calibration run OUT [WORKERS]`` plays the sample
+``python -m studies.pass_calibration run OUT [--workers N]`` plays the sample
 (resumable, kick by kick); ``... fit OUT [MODEL.json]`` fits and writes the model
 (by default ``fkmujoco/data/pass_score.json``, the ``calibrated`` score).
+:func:`score_calibration` measures, on any transect table, how well the score the
+kicker committed to predicts the outcome.
 """
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
 import os
@@ -53,9 +56,13 @@ from fkmujoco.game.pass_score_models import SplineLogisticPassScore, bspline_bas
 from fkmujoco.game.pass_scores import CALIBRATED_PATH, TIME_CLIP, TIME_TERMS
 from fkmujoco.geometry import is_legal_free_kick_spot
 from fkmujoco.provenance import environment
+from studies._cli import REPO, run_study, shown, study_parser, whole, write_result
+from studies.stats import auc_ci, mean_ci
+from studies.transects import read_transect_kicks
 
 PLAN_FILES = (None, "runs/plans-principled/plans.toml")
-"""The draft six (the package's) and the principled six (issue 16, item 3)."""
+"""The draft six (the package's) and the principled six (issue 16, item 3), as
+``calibration.json`` records them: a file relative to the repository root."""
 DEFENSES = ("time", "angle", "combined")
 KICKS_PER_CELL = 100
 """Kicks per (plan, defense): 3600 in all, about 20 minutes on two cores; with a goal
@@ -113,10 +120,15 @@ def tasks(plans: Sequence[tuple[str | None, str]], seed: int = SEED) -> list[tup
     return out
 
 
-def all_plans() -> list[tuple[str | None, str]]:
+def plan_set(plan_file: str | None) -> list:
+    """The plans of one of ``PLAN_FILES`` (None: the package's)."""
     from fkmujoco.game.plans import load_plans
 
-    return [(pf, p.id) for pf in PLAN_FILES for p in load_plans(pf)]
+    return load_plans(None if plan_file is None else REPO / plan_file)
+
+
+def all_plans() -> list[tuple[str | None, str]]:
+    return [(pf, p.id) for pf in PLAN_FILES for p in plan_set(pf)]
 
 
 _WORKER: dict = {}
@@ -125,10 +137,9 @@ _WORKER: dict = {}
 def init_worker() -> None:
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    from fkmujoco.game.plans import load_plans
     from fkmujoco.physics.simulator import Simulator
 
-    _WORKER.update(sim=Simulator(), plans={pf: load_plans(pf) for pf in PLAN_FILES})
+    _WORKER.update(sim=Simulator(), plans={pf: plan_set(pf) for pf in PLAN_FILES})
 
 
 def play(task: tuple) -> dict:
@@ -354,12 +365,14 @@ def effects(model: SplineLogisticPassScore, terms: dict[str, np.ndarray]) -> dic
     return out
 
 
-HOLDOUT = "runs/diagnostics/transect-fine/kicks.csv"
+HOLDOUT = REPO / "runs" / "diagnostics" / "transect-fine" / "kicks.csv"
 """The fine transect's kicks: the heuristic kicker's own passes, not in the sample."""
 
 
 def fit(
-    out_dir: str | Path, model_path: str | Path = CALIBRATED_PATH, holdout: str | None = HOLDOUT
+    out_dir: str | Path,
+    model_path: str | Path = CALIBRATED_PATH,
+    holdout: str | Path | None = HOLDOUT,
 ) -> dict:
     """Fit the model to the sample in ``out_dir``, check it, write ``model_path``."""
     out = Path(out_dir)
@@ -371,7 +384,7 @@ def fit(
     model = fit_model(terms, y, ev["c"])
     report = {
         "model": model.as_json(),
-        "sample": {**design(), "folder": str(out), "kicks_played": len(rows)},
+        "sample": {**design(), "folder": shown(out), "kicks_played": len(rows)},
         "fit": ev,
         "effects": effects(model, terms),
         "shares": {
@@ -382,35 +395,121 @@ def fit(
         "environment": environment(),
     }
     if holdout is not None and Path(holdout).exists():
-        from fkmujoco.experiments.transects import read_transect_kicks
-
         held = read_transect_kicks(Path(holdout))
-        report["holdout"] = {"table": str(holdout), **check_on(held, model)}
-    Path(model_path).write_text(json.dumps(report, indent=2) + "\n")
+        report["holdout"] = {"table": shown(holdout), **check_on(held, model)}
+    write_result(model_path, json.dumps(report, indent=2) + "\n")
     return report
 
 
-def main(argv: Sequence[str] | None = None) -> None:
-    """``run OUT [WORKERS]`` or ``fit OUT [MODEL.json]`` (see the module docstring)."""
-    args = list(sys.argv[1:] if argv is None else argv)
-    try:
-        if len(args) in (2, 3) and args[0] == "run":
-            try:
-                workers = int(args[2]) if len(args) == 3 else 1
-            except ValueError:
-                raise UserError(f"WORKERS {args[2]!r} is not a whole number") from None
-            print(run(args[1], workers))
-        elif len(args) in (2, 3) and args[0] == "fit":
-            rep = fit(args[1], *(args[2:] or [CALIBRATED_PATH]))
-            print(json.dumps({k: rep.get(k) for k in ("fit", "effects", "holdout")}, indent=2))
-        else:
-            raise SystemExit(
-                "usage: python -m fkmujoco.experiments.pass_calibration run OUT [WORKERS] | "
-                "fit OUT [MODEL.json]"
-            )
-    except UserError as e:
-        raise SystemExit(f"pass_calibration: {e}") from None
+CALIBRATION_BINS = 5
+"""Quantile bins of the committed pass score in :func:`score_calibration`."""
+
+
+def _factors(r: dict) -> dict[str, float]:
+    """The pass score's four factors (receiver_choice's formula) from a row's terms. An
+    empty margin was infinite: +inf (no defender near the path) if the score is positive,
+    -inf (the ball never arrives) if it is 0."""
+    from fkmujoco.game.receiver_choice import ANGLE_HALF, SHOT_SCALE, TIME_SCALE, _sigmoid
+
+    def sig(v: str) -> float:
+        if v == "":
+            return 1.0 if float(r["pass_score"]) > 0 else 0.0
+        return float(_sigmoid(np.array(float(v) / TIME_SCALE)))
+
+    a = float(r["pass_open_angle"])
+    return {
+        "lane": sig(r["pass_lane"]),
+        "slack": sig(r["pass_slack"]),
+        "angle": a / (a + ANGLE_HALF),
+        "shot": math.exp(-float(r["pass_shot_distance"]) / SHOT_SCALE),
+    }
+
+
+def score_calibration(rows: Sequence[dict]) -> dict:
+    """How well the committed pass's score predicts the kick's outcome, over the rows of a
+    transect table that log it (a pass was committed): the ``pass_calibration`` of a
+    transect report (:mod:`studies.transect_report`). A calibrated score makes an argmax's
+    switches smooth in reward (both options equally good where they swap); an uninformative
+    one makes them coin flips. Reports the score's ROC AUC for a goal and for the pass
+    phase succeeding (``phase`` not ``pass``), each factor's AUC for a goal, and the goal
+    rate in ``CALIBRATION_BINS`` quantile bins of the score; also ``score - runner_up``
+    (how close the choice was) against the goal rate."""
+    got = [r for r in rows if r.get("pass_score", "") not in ("", None)]
+    if not got:
+        return {"kicks": 0}
+    y = np.array([int(r["reward"]) for r in got])
+    passed = np.array([int(r["phase"] != "pass") for r in got])
+    s = np.array([float(r["pass_score"]) for r in got])
+    fac = [_factors(r) for r in got]
+    out: dict = {
+        "kicks": len(got),
+        "goal_rate": round(float(y.mean()), 4),
+        "score_auc_goal": auc_ci(y, s),
+        "score_auc_pass": auc_ci(passed, s),
+        "factor_auc_goal": {k: auc_ci(y, np.array([f[k] for f in fac])) for k in fac[0]},
+        "bins": [],
+    }
+    edges = np.quantile(s, np.linspace(0, 1, CALIBRATION_BINS + 1))
+    which = np.clip(np.searchsorted(edges, s, side="right") - 1, 0, CALIBRATION_BINS - 1)
+    for b in range(CALIBRATION_BINS):
+        sel = which == b
+        if sel.any():
+            m, h = mean_ci(y[sel].tolist())
+            out["bins"].append({"score_from": round(float(edges[b]), 4),
+                                "score_to": round(float(edges[b + 1]), 4),
+                                "mean_score": round(float(s[sel].mean()), 4), "n": int(sel.sum()),
+                                "goal_rate": round(m, 4), "ci95": round(h, 4)})  # fmt: skip
+    ru = np.array(
+        [np.nan if r["pass_runner_up"] == "" else float(r["pass_runner_up"]) for r in got]
+    )
+    close = np.isfinite(ru)
+    if close.any():
+        gap = s[close] - ru[close]
+        out["gap_auc_goal"] = auc_ci(y[close], gap)
+        out["gap_median"] = round(float(np.median(gap)), 4)
+        out["kept_below_runner_up"] = round(float(np.mean(gap < 0)), 4)
+    return out
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = study_parser("studies.pass_calibration", __doc__)
+    sub = p.add_subparsers(dest="step", metavar="STEP", required=True)
+    r = sub.add_parser("run", help="play the sample's missing kicks into OUT/kicks.csv")
+    r.add_argument("out", metavar="OUT", help="the sample's folder (resumed)")
+    r.add_argument("--workers", type=whole(1), default=1, help="processes")
+    r.add_argument(
+        "--limit",
+        metavar="N",
+        type=whole(1),
+        default=None,
+        help="play only the design's first N kicks (a quick check)",
+    )
+    f = sub.add_parser("fit", help="fit the model to OUT's kicks and write it")
+    f.add_argument("out", metavar="OUT", help="the sample's folder")
+    f.add_argument(
+        "model", metavar="MODEL", nargs="?", default=str(CALIBRATED_PATH),
+        help="where the model goes (the calibrated score's file)",
+    )  # fmt: skip
+    f.add_argument(
+        "--holdout", metavar="CSV", default=str(HOLDOUT),
+        help="a transect table the model is checked on (skipped if it does not exist)",
+    )  # fmt: skip
+    f.add_argument("--no-holdout", action="store_true", help="check on no other kicks")
+    return p
+
+
+def _run(a: argparse.Namespace) -> None:
+    if a.step == "run":
+        print(run(a.out, a.workers, a.limit))
+        return
+    rep = fit(a.out, a.model, None if a.no_holdout else a.holdout)
+    print(json.dumps({k: rep.get(k) for k in ("fit", "effects", "holdout")}, indent=2))
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m studies.pass_calibration run|fit``."""
+    return run_study(build_parser(), _run, argv)
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

@@ -3,11 +3,17 @@ sensitivity studies, the early-stop check, the figures and ``summary.json``.
 
 The truth maps and the simulated GP-UCB runs are made by the ``truth`` and
 ``learn`` commands before this step (see the script). The controls
-(:mod:`fkmujoco.experiments.controls`) run on this study's maps into ``controls/``
+(:mod:`studies.controls`) run on this study's maps into ``controls/``
 and are summarised in ``summary.json`` under ``controls``. Here every other
 learner runs on the surrogate source (Bernoulli draws from the true map of the
 defense, the same seeded draws for every policy), which is what makes a
 13-policy x 3-defense comparison affordable.
+
+    python -m studies.reproduce [--root runs/paper] [--started UNIX_TIME]
+
+Every step is kept where it is made (each learner's folder, the controls' cache,
+``early_stop.json``), so a run after an interruption continues, and a run on a
+finished study only rebuilds its tables, figures and ``summary.json``.
 """
 
 from __future__ import annotations
@@ -15,12 +21,14 @@ from __future__ import annotations
 import argparse
 import json
 import time
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 
 from fkmujoco.learning.policies import POLICIES
 from fkmujoco.provenance import environment
+from studies._cli import REPO, run_study, study_parser, whole, write_result
 
 DEFENSES = ("time", "angle", "combined")
 TABLE_KICKS = (5, 10, 20, 40)
@@ -31,7 +39,7 @@ LENGTH_SCALES = (0.5, 1.0, 2.0)
 SPOTS = "continuous"
 """The paper's protocol (issue 16, item 4): ball positions drawn at random from the
 quadrant (the truth grid's hull), the true map interpolated where the kick is; the
-controls keep the 32 grid points (exact regret, experiments/controls.py)."""
+controls keep the 32 grid points (exact regret, studies/controls.py)."""
 OTHER = {"time": "angle", "angle": "combined", "combined": "time"}
 """Informative prior of a defense: the true map of another defense (a team's
 map from a previous opponent)."""
@@ -103,9 +111,9 @@ def controls_summary(controls: dict) -> dict:
     }
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--root", default="runs/paper")
+def build_parser() -> argparse.ArgumentParser:
+    ap = study_parser("studies.reproduce", __doc__)
+    ap.add_argument("--root", default=str(REPO / "runs" / "paper"), help="the study's folder")
     ap.add_argument("--started", type=float, default=None, help="unix time the study began")
     ap.add_argument("--skip-early-stop", action="store_true")
     ap.add_argument(
@@ -114,14 +122,26 @@ def main(argv: list[str] | None = None) -> int:
         help="leave out the beta, length-scale and prior studies (sensitivity_table.md)",
     )
     ap.add_argument("--no-progress", action="store_true", help="no progress bar")
-    ap.add_argument("--surrogate-runs", type=int, default=SURROGATE_RUNS)
+    ap.add_argument(
+        "--surrogate-runs", type=whole(2), default=SURROGATE_RUNS, help="runs per learner"
+    )
     ap.add_argument(
         "--study-wall",
         type=float,
         default=None,
         help="wall seconds of the whole study to report (when only the tables are rebuilt)",
     )
-    a = ap.parse_args(argv)
+    return ap
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m studies.reproduce``: the study's last step (see the module docstring)."""
+    return run_study(build_parser(), reproduce, argv)
+
+
+def reproduce(a: argparse.Namespace) -> int:
+    """The learners, controls, figures, tables and ``summary.json`` of the study in
+    ``a.root`` (the parsed command line)."""
     root = Path(a.root)
     t0 = time.time()
     runs = a.surrogate_runs
@@ -131,7 +151,7 @@ def main(argv: list[str] | None = None) -> int:
 
     # the controls of issue 16 on this study's maps first (cached per learner under
     # controls/, their controls.json written as soon as they are done)
-    from fkmujoco.experiments.controls import plot_controls, run_controls
+    from studies.controls import plot_controls, run_controls
 
     controls = run_controls(root, root / "controls", runs=runs, workers=2)
     (root / "figures").mkdir(exist_ok=True)
@@ -228,7 +248,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     # tables
     table = regret_table({d: {k: v for k, v in policies_by_defense[d].items()} for d in DEFENSES})
-    (root / "regret_table.md").write_text(table + "\n")
+    write_result(root / "regret_table.md", table + "\n")
     sens_rows = {
         d: {
             f"{kind} {label}": r
@@ -239,7 +259,7 @@ def main(argv: list[str] | None = None) -> int:
         if sensitivity[d]
     }
     if sens_rows:
-        (root / "sensitivity_table.md").write_text(regret_table(sens_rows) + "\n")
+        write_result(root / "sensitivity_table.md", regret_table(sens_rows) + "\n")
     # best plan differs between defenses
     best = {d: np.argmax(read_map(root / f"truth-{d}" / "map.csv")[1], axis=1) for d in DEFENSES}
     differ = {
@@ -250,17 +270,17 @@ def main(argv: list[str] | None = None) -> int:
     summary["best_plan_differs"] = differ
     summary["controls"] = controls_summary(controls)
     if not a.skip_early_stop and not (root / "early_stop.json").exists():
-        from fkmujoco.experiments.early_stop import check_early_stop
+        from studies.early_stop import check_early_stop
 
         es = check_early_stop(300)
-        (root / "early_stop.json").write_text(json.dumps(es, indent=1) + "\n")
+        write_result(root / "early_stop.json", json.dumps(es, indent=1) + "\n")
     if (root / "early_stop.json").exists():
         es = json.loads((root / "early_stop.json").read_text())
         summary["early_stop"] = {k: es[k] for k in ("episodes", "disagreements", "goals")}
     summary["wall_seconds"] = (
         a.study_wall if a.study_wall is not None else time.time() - (a.started or t0)
     )
-    (root / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
+    write_result(root / "summary.json", json.dumps(summary, indent=1) + "\n")
     print(table)
     tables = "regret_table.md" + ("" if a.skip_sensitivity else ", sensitivity_table.md")
     print(f"wrote {root}/summary.json, {tables}, figures/")

@@ -33,3 +33,17 @@ def two_plans_file(tmp_path_factory):
     path = tmp_path_factory.mktemp("plans") / "two.toml"
     path.write_text(TWO_PLANS)
     return path
+
+
+@pytest.fixture
+def one_line_error(capsys):
+    """Call a study's ``main(argv)`` that must refuse its input: exit status 2 and one
+    line on stderr (no traceback), which is returned."""
+
+    def call(main, argv):
+        status = main(argv)
+        err = capsys.readouterr().err
+        assert status == 2 and err.count("\n") == 1 and "Traceback" not in err, err
+        return err
+
+    return call

@@ -1,9 +1,8 @@
-"""Figures 5 and 6 and the regret table from study outputs."""
+"""Figures 5 and 6 from study outputs (the regret table: tests/test_studies_reproduce.py)."""
 
 import numpy as np
 
 from fkmujoco.experiments.figures import figure5, figure6, optimal_action_image, read_map
-from fkmujoco.experiments.reproduce import regret_table
 
 
 def test_optimal_action_image_colours_the_best_plan_by_sqrt_reward():
@@ -15,7 +14,7 @@ def test_optimal_action_image_colours_the_best_plan_by_sqrt_reward():
     assert img[0, 1].max() > 0.6
 
 
-def test_figures_and_table_from_results(tmp_path):
+def test_figures_from_results(tmp_path):
     m = tmp_path / "map.csv"
     m.write_text("x,y,plan,reward\n1,1,fk1,0.2\n1,1,fk2,0.7\n1.5,1,fk1,0.6\n1.5,1,fk2,0.1\n")
     pts, vals, plans = read_map(m)
@@ -27,5 +26,3 @@ def test_figures_and_table_from_results(tmp_path):
     } | {"policy": "gp-ucb", "runs": 3}
     p6 = figure6({"time": result}, tmp_path / "f6.png")
     assert p5.stat().st_size > 10_000 and p6.stat().st_size > 10_000
-    table = regret_table({"time": {"gp-ucb": result}})
-    assert table.splitlines()[2].startswith("| gp-ucb | 0.300 ± 0.300 |")  # kick 5

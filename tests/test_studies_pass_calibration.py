@@ -1,17 +1,22 @@
-"""The pass-score calibration: its sample's design, the fit, and its entry point."""
+"""The pass-score calibration (studies/pass_calibration.py): its sample's design, the fit,
+the committed score's calibration on transect kicks, and its entry point."""
 
 import csv
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from fkmujoco.errors import UserError
-from fkmujoco.experiments import pass_calibration as pc
 from fkmujoco.game.pass_score_models import SplineLogisticPassScore
+from fkmujoco.game.pass_scores import CALIBRATED_PATH
 from fkmujoco.geometry import is_legal_free_kick_spot
+from studies import pass_calibration as pc
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_spots_are_legal_in_the_quadrant_and_fixed_by_their_index():
@@ -110,10 +115,82 @@ def test_run_plays_uniform_kicks_and_resumes(tmp_path):
     assert [r["k"] for r in pc.table(out).read()] == [0, 1, 2]
 
 
-def test_entry_point_errors_in_one_line(tmp_path):
+def test_entry_point_errors_in_one_line(tmp_path, one_line_error):
     r = subprocess.run(
-        [sys.executable, "-m", "fkmujoco.experiments.pass_calibration", "run", str(tmp_path), "x"],
-        capture_output=True, text=True,
+        [sys.executable, "-m", "studies.pass_calibration", "run", str(tmp_path), "--workers", "x"],
+        cwd=ROOT, capture_output=True, text=True,
     )  # fmt: skip
-    assert r.returncode != 0 and r.stderr.strip().count("\n") == 0
-    assert "WORKERS 'x'" in r.stderr
+    assert r.returncode == 2 and r.stderr.strip().count("\n") == 0
+    assert "--workers: 'x' is not a whole number" in r.stderr
+    assert "STEP" in one_line_error(pc.main, [])
+    _write_table(tmp_path / "kicks.csv", _synthetic_rows(50))
+    assert "too few" in one_line_error(pc.main, ["fit", str(tmp_path), str(tmp_path / "m.json")])
+    assert not (tmp_path / "m.json").exists()
+
+
+def test_the_entry_point_plays_the_samples_first_kicks(tmp_path):
+    out = tmp_path / "sample"
+    cmd = [sys.executable, "-m", "studies.pass_calibration", "run", str(out), "--limit", "2"]
+    done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    rows = pc.table(out).read()
+    committed = pc.table(ROOT / "runs/calibrated/sample").read()[:2]
+    # the design's first two kicks: the committed sample's cells, spots and seeds
+    keys = ("defense", "plan", "k", "x", "y", "seed")
+    assert [[r[k] for k in keys] for r in rows] == [[r[k] for k in keys] for r in committed]
+    conf = json.loads((out / "calibration.json").read_text())
+    assert {k: conf[k] for k in pc.design()} == pc.design()
+
+
+def test_the_committed_model_is_refitted_from_the_committed_sample(tmp_path):
+    """``fit runs/calibrated/sample``, into another file: the cross-validation and the model
+    of fkmujoco/data/pass_score.json (to the solver's tolerance: another CPU's BLAS may
+    differ in the last digits)."""
+    model = tmp_path / "model.json"
+    cmd = [sys.executable, "-m", "studies.pass_calibration", "fit", "runs/calibrated/sample",
+           str(model), "--no-holdout"]  # fmt: skip
+    done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    new, old = json.loads(model.read_text()), json.loads(Path(CALIBRATED_PATH).read_text())
+    assert new["sample"] == old["sample"]  # the folder named as the committed one names it
+    assert new["fit"]["c"] == old["fit"]["c"] and new["fit"]["kicks"] == old["fit"]["kicks"]
+    for name, loss in old["fit"]["cv_log_loss"].items():
+        assert new["fit"]["cv_log_loss"][name] == pytest.approx(loss, abs=1e-6)
+    assert new["model"]["intercept"] == pytest.approx(old["model"]["intercept"], abs=1e-6)
+    np.testing.assert_allclose(new["model"]["coef"], old["model"]["coef"], atol=1e-5)
+    assert "holdout" not in new
+
+
+def test_pass_calibration_sees_an_informative_and_an_uninformative_score():
+    from studies.pass_calibration import CALIBRATION_BINS, score_calibration
+
+    rng = np.random.default_rng(0)
+
+    def rows(informative: bool) -> list[dict]:
+        out = []
+        for _ in range(400):
+            s = rng.uniform(0.1, 0.6)
+            goal = rng.random() < (s if informative else 0.35)
+            out.append({"reward": int(goal), "phase": "none" if goal else "pass",
+                        "pass_score": str(s), "pass_runner_up": str(s - 0.05),
+                        "pass_lane": "0.1", "pass_slack": "0.2", "pass_open_angle": "0.2",
+                        "pass_shot_distance": "2.0"})  # fmt: skip
+        return out
+
+    good, flat = score_calibration(rows(True)), score_calibration(rows(False))
+    assert good["score_auc_goal"]["ci95"][0] > 0.6
+    assert flat["score_auc_goal"]["ci95"][0] < 0.5 < flat["score_auc_goal"]["ci95"][1]
+    rates = [b["goal_rate"] for b in good["bins"]]
+    assert len(rates) == CALIBRATION_BINS and rates[-1] > rates[0]
+    assert score_calibration([{"pass_score": ""}]) == {"kicks": 0}
+
+
+def test_roc_auc_is_sklearns():
+    from sklearn.metrics import roc_auc_score
+
+    from studies.stats import roc_auc
+
+    rng = np.random.default_rng(1)
+    y = rng.integers(0, 2, 300)
+    s = np.round(rng.normal(size=300) + 0.5 * y, 1)  # rounded: ties too
+    assert roc_auc(y, s) == pytest.approx(roc_auc_score(y, s), abs=1e-12)

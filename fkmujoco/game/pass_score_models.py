@@ -57,7 +57,7 @@ class SplineLogisticPassScore:
     """P(goal | the pass's terms) = sigmoid(intercept + sum_f spline_f(term_f)): an
     additive logistic model, one cubic B-spline per term (``knots[f]``, the weights
     ``coef[f]``), the time margins clipped to +-``clip`` s first; 0 for a point the pass
-    cannot reach. Fitted by :mod:`fkmujoco.experiments.pass_calibration` (scikit-learn's
+    cannot reach. Fitted by the repository's ``studies/pass_calibration.py`` (scikit-learn's
     ``SplineTransformer`` and ``LogisticRegression``); each term's effect is smooth, so
     the argmax moves gradually with the play, and the value is a goal probability that
     can be checked against kicks."""
@@ -125,8 +125,8 @@ class SplineLogisticPassScore:
             )
         except FileNotFoundError as exc:
             raise UserError(
-                f"no calibrated pass score at {p}: run "
-                "python -m fkmujoco.experiments.pass_calibration"
+                f"no calibrated pass score at {p}: fit one with "
+                "python -m studies.pass_calibration fit (in the repository)"
             ) from exc
         except (KeyError, TypeError, ValueError) as exc:
             raise UserError(f"{p}: not a pass score model ({exc!r})") from exc

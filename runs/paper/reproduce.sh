@@ -17,4 +17,4 @@ done
 for d in time angle combined; do
   $F truth --config runs/variants/truth-$d-shotblock.toml --no-progress
 done
-.venv/bin/python -m fkmujoco.experiments.reproduce --started "$t0"
+.venv/bin/python -m studies.reproduce --started "$t0"
