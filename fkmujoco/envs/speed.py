@@ -12,11 +12,11 @@ wall time beside it.
 
 from __future__ import annotations
 
+import argparse
 import json
-import sys
 import time
 from collections import defaultdict
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any
 
 
@@ -104,7 +104,29 @@ def measure_ssl_speed(
     }
 
 
+def _steps(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"{n} must be >= 1")
+    return n
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m fkmujoco.envs.speed [STEPS]``: the speed without the timers, then with
+    the breakdown (the timers cost a little), each as JSON."""
+    p = argparse.ArgumentParser(
+        prog="python -m fkmujoco.envs.speed", description=__doc__.splitlines()[0]
+    )
+    p.add_argument("steps", metavar="STEPS", nargs="?", type=_steps, default=3000,
+                   help="random-agent steps per measurement (default 3000)")  # fmt: skip
+    a = p.parse_args(argv)
+    print(json.dumps(measure_ssl_speed(a.steps, breakdown=False), indent=2))
+    print(json.dumps(measure_ssl_speed(a.steps), indent=2))
+    return 0
+
+
 if __name__ == "__main__":
-    n = int(sys.argv[1]) if len(sys.argv) > 1 else 3000
-    print(json.dumps(measure_ssl_speed(n, breakdown=False), indent=2))
-    print(json.dumps(measure_ssl_speed(n), indent=2))
+    raise SystemExit(main())

@@ -8,9 +8,11 @@ contact load is that of a game, not of an empty field.
 
 from __future__ import annotations
 
+import argparse
 import os
 import statistics
 import time
+from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor
 
 import mujoco
@@ -144,5 +146,19 @@ def format_physics(r: dict) -> str:
     )
 
 
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m fkmujoco.physics.bench``: what ``fkmujoco bench --only physics`` prints."""
+    p = argparse.ArgumentParser(
+        prog="python -m fkmujoco.physics.bench", description=__doc__.splitlines()[0]
+    )
+    p.add_argument("--seconds", type=float, default=5.0, help="sim seconds per run")
+    p.add_argument("--repeats", type=int, default=5, help="runs per figure (median)")
+    a = p.parse_args(argv)
+    if not a.seconds > 0 or a.repeats < 1:
+        p.error(f"--seconds {a.seconds} must be > 0 and --repeats {a.repeats} >= 1")
+    print(format_physics(bench_physics(a.seconds, a.repeats)))
+    return 0
+
+
 if __name__ == "__main__":
-    print(format_physics(bench_physics()))
+    raise SystemExit(main())

@@ -7,10 +7,12 @@ why the writer uses ``send_columns``. Run: ``python -m fkmujoco.recording.bench`
 
 from __future__ import annotations
 
+import argparse
 import statistics
 import tempfile
 import time
 import uuid
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -86,10 +88,20 @@ def measure_recording_overhead(trace: EpisodeTrace, repeats: int = 5) -> dict:
     }
 
 
-def main() -> None:
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m fkmujoco.recording.bench``: the writer against the per-frame reference
+    on a synthetic episode, and the overhead against the budget."""
+    p = argparse.ArgumentParser(
+        prog="python -m fkmujoco.recording.bench", description=__doc__.splitlines()[0]
+    )
+    p.add_argument("--frames", type=int, default=600, help="frames of the synthetic episode")
+    p.add_argument("--repeats", type=int, default=5, help="timed writes of each (median)")
+    a = p.parse_args(argv)
+    if a.frames < 2 or a.repeats < 1:
+        p.error(f"--frames {a.frames} must be >= 2 and --repeats {a.repeats} >= 1")
     from fkmujoco.recording.synthetic import synthetic_trace
 
-    r = measure_recording_overhead(synthetic_trace(600))
+    r = measure_recording_overhead(synthetic_trace(a.frames), a.repeats)
     print(f"episode recording, {r['frames']} frames ({r['file_bytes'] / 1e3:.0f} kB):")
     print(f"  write_episode_recording (send_columns): {1e3 * r['send_columns_s']:.1f} ms")
     print(f"  per-frame rr.log reference (subset):    {1e3 * r['per_frame_log_s']:.1f} ms")
@@ -99,7 +111,8 @@ def main() -> None:
         f"{100 * r['overhead_fraction']:.1f} % (budget {100 * BUDGET:.0f} %): "
         + ("within budget" if r["within_budget"] else "OVER budget")
     )
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

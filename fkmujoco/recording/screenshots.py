@@ -114,7 +114,9 @@ def _connect(client_class, port: int, timeout: float = 60.0):
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(
+        prog="python -m fkmujoco.recording.screenshots", description=__doc__.splitlines()[0]
+    )
     p.add_argument("rrd")
     p.add_argument("prefix")
     p.add_argument("times", nargs="+", type=float, help="moments: seconds, or steps of --timeline")
