@@ -25,21 +25,24 @@ $(STAMP): pyproject.toml uv.lock bootstrap.lock
 run: $(STAMP)
 	$(BIN)/fkmujoco demo
 
-test: $(STAMP)
+# the linters first (CI runs `make test` through .ci/run, so CI lints too)
+test: lint
 	$(BIN)/python -m pytest -q
 
 slow: $(STAMP)
 	$(BIN)/python -m pytest -q -m slow
 
+# the package, the tests, and the studies once they have a folder
+LINTED := fkmujoco tests $(wildcard studies)
 lint: $(STAMP)
-	$(BIN)/ruff check fkmujoco studies tests && $(BIN)/ruff format --check fkmujoco studies tests
+	$(BIN)/ruff check $(LINTED) && $(BIN)/ruff format --check $(LINTED)
 
 bench: $(STAMP)
 	$(BIN)/fkmujoco bench
 
 # Refresh the lock: the newest releases that pyproject.toml's ranges admit,
 # and the uv that installs them. Review `git diff uv.lock`, run `make test`,
-# and rerun or replay the study (docs/reproduction.md) before committing.
+# and rerun or replay the study (docs/reports/reproduction.md) before committing.
 upgrade: $(STAMP)
 	$(BIN)/uv lock --upgrade
 	$(BIN)/uv export -q --no-hashes --all-extras --format requirements-txt | grep -E '^uv==' \
