@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -29,15 +30,21 @@ class StudyParser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
+class _DefaultsHelp(argparse.ArgumentDefaultsHelpFormatter):
+    """Each option's default in its help, unless there is none to show (None, a flag)."""
+
+    def _get_help_string(self, action: argparse.Action) -> str | None:
+        if action.default in (None, False):
+            return action.help
+        return super()._get_help_string(action)
+
+
 def study_parser(module: str, doc: str | None) -> StudyParser:
     """The parser of ``python -m MODULE``, its description the module docstring's
-    first paragraph."""
+    first paragraph (reST roles dropped)."""
     first = (doc or "").strip().split("\n\n")[0]
-    return StudyParser(
-        prog=f"python -m {module}",
-        description=" ".join(first.split()),
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
-    )
+    text = re.sub(r":\w+:`~?([^`]+)`", r"\1", " ".join(first.split())).replace("``", "")
+    return StudyParser(prog=f"python -m {module}", description=text, formatter_class=_DefaultsHelp)
 
 
 def run_study(

@@ -474,7 +474,8 @@ def score_calibration(rows: Sequence[dict]) -> dict:
 def build_parser() -> argparse.ArgumentParser:
     p = study_parser("studies.pass_calibration", __doc__)
     sub = p.add_subparsers(dest="step", metavar="STEP", required=True)
-    r = sub.add_parser("run", help="play the sample's missing kicks into OUT/kicks.csv")
+    fmt = {"formatter_class": p.formatter_class}
+    r = sub.add_parser("run", help="play the sample's missing kicks into OUT/kicks.csv", **fmt)
     r.add_argument("out", metavar="OUT", help="the sample's folder (resumed)")
     r.add_argument("--workers", type=whole(1), default=1, help="processes")
     r.add_argument(
@@ -484,7 +485,7 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         help="play only the design's first N kicks (a quick check)",
     )
-    f = sub.add_parser("fit", help="fit the model to OUT's kicks and write it")
+    f = sub.add_parser("fit", help="fit the model to OUT's kicks and write it", **fmt)
     f.add_argument("out", metavar="OUT", help="the sample's folder")
     f.add_argument(
         "model", metavar="MODEL", nargs="?", default=str(CALIBRATED_PATH),
