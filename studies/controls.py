@@ -55,7 +55,7 @@ DEFENSES = ("time", "angle", "combined")
 LIBRARY = ("time", "angle", "combined", "none")
 """The known opponents' maps: the three defenses and the goalie-only one (runs/paper)."""
 VARIANTS = tuple(f"{d}-shotblock" for d in DEFENSES)
-"""The shot-blocking variants (docs/defense-audit.md, change 4): more known opponents
+"""The shot-blocking variants (docs/reports/defense-audit.md, change 4): more known opponents
 for the leave-one-out library, never the defense a control runs against."""
 VARIANTS_ROOT = REPO / "runs" / "variants"
 """Where the variants' truth maps are (runs/variants/README.md)."""

@@ -1,6 +1,6 @@
 """The pass score fitted to outcomes: a randomized sample of kicks, and a logistic model.
 
-The fine transect (docs/diagnostics.md) found that the heuristic pass score barely
+The fine transect (docs/reports/diagnostics.md) found that the heuristic pass score barely
 ranks passes by their outcome (ROC AUC 0.53 for a goal), and that where it switches
 between receivers of near-equal score their goal rates differ by 0.12-0.43. The
 paper's text leaves the score open ("passes to the best potential target robot"), so

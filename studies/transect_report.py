@@ -164,7 +164,7 @@ def shared_point_identity(rows: Sequence[dict]) -> dict:
     line with the same seed: per (defense, plan, point) the repetitions played on more
     than one line and how many of them came out the same episode (``IDENTITY_FIELDS``).
     On one machine every one must; across CPUs the chaotic kick may not
-    (docs/reproduction.md)."""
+    (docs/reports/reproduction.md)."""
     by: dict[tuple, dict[str, list[dict]]] = {}
     for r in rows:
         pt = (r["defense"], r["plan"], round(float(r["x"]), 6), round(float(r["y"]), 6))
@@ -395,7 +395,7 @@ def receiver_split(rows: Sequence[dict]) -> dict:
     """The goal rate at each point split by the receiver the kicker chose, per (defense,
     plan, line). Where the choice varies between seeds at one point, a receiver scoring
     clearly more than the other says the pass score misranks them there: the switch of
-    an argmax changes the reward only if its score is not calibrated (docs/diagnostics.md).
+    an argmax changes the reward only if its score is not calibrated (docs/reports/diagnostics.md).
     Receivers chosen in fewer than ``MIN_SPLIT`` kicks of a point are left out."""
     out: dict = {}
     for (d, p, line), by_pos in sorted(_groups(rows).items()):

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The whole study behind docs/reproduction.md. Every step is resumable: run the
+# The whole study behind docs/reports/reproduction.md. Every step is resumable: run the
 # script again after an interruption and it continues where it stopped.
 #   bash runs/paper/reproduce.sh            (45-55 min on this 2-core machine on 2026-12-13, at the sizes set in the configs)
 set -euo pipefail
