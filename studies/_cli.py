@@ -18,6 +18,8 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from fkmujoco.errors import UserError
+from fkmujoco.values import argument
+from fkmujoco.values import whole as whole_number
 
 REPO = Path(__file__).resolve().parents[1]
 """The repository this studies/ folder belongs to."""
@@ -69,33 +71,9 @@ def run_study(
 
 
 def whole(lo: int = 0) -> Callable[[str], int]:
-    """An argparse type: a whole number at least ``lo``, or a one-line error naming it."""
-
-    def parse(text: str) -> int:
-        try:
-            value = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-        if value < lo:
-            raise argparse.ArgumentTypeError(f"{value} must be >= {lo}")
-        return value
-
-    parse.__name__ = "whole number"
-    return parse
-
-
-def library_type(parse: Callable[[str], object]) -> Callable[[str], object]:
-    """A library function that checks a value (``pass_score_name``, say) as an argparse
-    type: its ``UserError`` becomes the one-line usage error."""
-
-    def typed(text: str) -> object:
-        try:
-            return parse(text)
-        except UserError as exc:
-            raise argparse.ArgumentTypeError(str(exc)) from None
-
-    typed.__name__ = getattr(parse, "__name__", "value")
-    return typed
+    """An argparse type: a whole number at least ``lo`` (the library's one number parser,
+    :func:`fkmujoco.values.whole`), or a one-line error naming it."""
+    return argument(whole_number, at_least=lo)
 
 
 def names(text: str) -> tuple[str, ...]:

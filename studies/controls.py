@@ -198,10 +198,10 @@ def noise_floor(
 ) -> dict:  # fmt: skip
     """Regret against ``truth`` of the best plan of maps re-estimated from parametric
     bootstrap replicates of the study's kicks (goals ~ Binomial(n, rate) per spot and
-    plan, then the study's own GP map, :func:`fkmujoco.experiments.truth._gp_map`)."""
+    plan, then the study's own GP map, :func:`fkmujoco.experiments.truth.gp_map`)."""
     import csv
 
-    from fkmujoco.experiments.truth import _gp_map
+    from fkmujoco.experiments.truth import gp_map
 
     rows = list(csv.DictReader(open(Path(root) / f"truth-{defense}" / "empirical.csv")))
     pts = truth.points
@@ -218,7 +218,7 @@ def noise_floor(
     for _ in range(replicates):
         star = rng.binomial(n.astype(int), rate) / np.maximum(n, 1)
         est = np.column_stack(
-            [_gp_map(pts, star[:, j], n[:, j], pts) for j in range(len(truth.plans))]
+            [gp_map(pts, star[:, j], n[:, j], pts) for j in range(len(truth.plans))]
         )
         chosen = truth.values[np.arange(len(pts)), est.argmax(axis=1)]
         floors.append(float((best - chosen).mean()))

@@ -409,12 +409,12 @@ def _factors(r: dict) -> dict[str, float]:
     """The pass score's four factors (receiver_choice's formula) from a row's terms. An
     empty margin was infinite: +inf (no defender near the path) if the score is positive,
     -inf (the ball never arrives) if it is 0."""
-    from fkmujoco.game.receiver_choice import ANGLE_HALF, SHOT_SCALE, TIME_SCALE, _sigmoid
+    from fkmujoco.game.receiver_choice import ANGLE_HALF, SHOT_SCALE, TIME_SCALE, sigmoid
 
     def sig(v: str) -> float:
         if v == "":
             return 1.0 if float(r["pass_score"]) > 0 else 0.0
-        return float(_sigmoid(np.array(float(v) / TIME_SCALE)))
+        return float(sigmoid(np.array(float(v) / TIME_SCALE)))
 
     a = float(r["pass_open_angle"])
     return {

@@ -44,10 +44,11 @@ import numpy as np
 
 from fkmujoco.errors import UserError
 from fkmujoco.game.episode import PASS_TERMS
-from fkmujoco.game.pass_scores import HEURISTIC, pass_score_name
+from fkmujoco.game.pass_scores import HEURISTIC, PASS_SCORES
 from fkmujoco.game.static_decisions import replay_defense, settled_decision
 from fkmujoco.geometry import is_legal_free_kick_spot
-from studies._cli import library_type, run_study, study_parser, whole
+from fkmujoco.values import argument
+from studies._cli import run_study, study_parser, whole
 
 
 @dataclass(frozen=True)
@@ -268,7 +269,7 @@ def run_transects(
         raise UserError(f"reps {reps} must be >= 1")
     if workers < 1:
         raise UserError(f"workers {workers} must be >= 1")
-    pass_score = pass_score_name(pass_score)
+    pass_score = PASS_SCORES.key(pass_score)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     _check_kicker(out, pass_score)
@@ -338,7 +339,7 @@ def run_fine(
     table): its settled decisions every 0.05 m into ``out_dir/static.csv``, then its
     kicks (:func:`run_transects`)."""
     plans, defenses = ((cell[0],), (cell[1],)) if cell else (FINE_PLANS, FINE_DEFENSES)
-    pass_score = pass_score_name(pass_score)
+    pass_score = PASS_SCORES.key(pass_score)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     _check_kicker(out, pass_score)
@@ -358,13 +359,13 @@ def fine_line(name: str) -> Line:
 def fine_cell(text: str) -> tuple[str, str]:
     """``PLAN/DEFENSE`` (a plan of the draft set, a registered defense) for another cell of
     the fine transect, or a UserError naming it."""
-    from fkmujoco.game.defenses.registry import defense_name
+    from fkmujoco.game.defenses.registry import DEFENSES
     from fkmujoco.game.plans import default_plans, get_plan
 
     plan, sep, defense = str(text).partition("/")
     if not sep:
         raise UserError(f"fine transect cell {text!r} must be PLAN/DEFENSE, e.g. fk4/angle")
-    return get_plan(default_plans(), plan.strip()).id, defense_name(defense.strip())
+    return get_plan(default_plans(), plan.strip()).id, DEFENSES.key(defense.strip())
 
 
 def write_static(path: Path, rows: Sequence[dict]) -> None:
@@ -404,20 +405,20 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--cell",
         metavar="PLAN/DEFENSE",
-        type=library_type(fine_cell),
+        type=argument(fine_cell),
         help="another cell of the fine transect (needs --fine)",
     )
     p.add_argument(
         "--line",
         metavar="NAME",
-        type=library_type(fine_line),
+        type=argument(fine_line),
         help="another line of the fine transect (needs --fine): "
         + ", ".join(line.name for line in (*FINE_LINES, FINE_SECOND_AXIS)),
     )
     p.add_argument(
         "--pass-score",
         metavar="NAME",
-        type=library_type(pass_score_name),
+        type=argument(PASS_SCORES.key),
         default=HEURISTIC,
         help="the kicker's pass score (a registered name)",
     )

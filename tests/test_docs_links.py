@@ -18,16 +18,6 @@ MARKDOWN_LINK = re.compile(r"\]\(([^)\s]+)\)")
 DOCS_PATH = re.compile(r"(?<![\w/.])docs/[\w./-]+\.md")
 TEXT = (".md", ".py", ".toml", ".sh", ".cff")
 
-# Files that other branches are moving or rewriting at the same time (issue 26, item 1
-# and 2), whose docs/ paths they update there: checked once they have landed.
-IN_FLIGHT = {
-    "fkmujoco/experiments/controls.py",
-    "fkmujoco/experiments/pass_calibration.py",
-    "fkmujoco/experiments/transects.py",
-    "fkmujoco/game/defenses/registry.py",
-    "runs/paper/reproduce.sh",
-}
-
 
 def _tracked() -> list[Path]:
     out = subprocess.run(
@@ -63,8 +53,6 @@ def test_docs_paths_in_prose_and_code_resolve() -> None:
     broken, seen = [], 0
     for path in _tracked():
         rel = str(path.relative_to(ROOT))
-        if rel in IN_FLIGHT:
-            continue
         for n, line in _lines(path):
             for target in DOCS_PATH.findall(line):
                 seen += 1

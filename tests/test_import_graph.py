@@ -43,15 +43,6 @@ ALLOWED = {
     "main": {"cli"},
 }
 """Layer -> the layers its modules may import."""
-LEAVING = {
-    "fkmujoco.experiments.transects",
-    "fkmujoco.experiments.controls",
-    "fkmujoco.experiments.pass_calibration",
-    "fkmujoco.experiments.reproduce",
-    "fkmujoco.experiments.early_stop",
-}
-"""Study code on its way to ``studies/`` (issue 26, item 1): not held to the private-name
-rule while it is still here. Remove this set when the move lands."""
 PENDING_PRIVATE = {
     ("fkmujoco.game.defenses.roles", "fkmujoco.skills.defend", "_marker_target"),
     ("fkmujoco.game.defenses.reference", "fkmujoco.skills.defend", "_marker_target"),
@@ -229,8 +220,20 @@ def test_no_module_takes_another_modules_private_names():
     taken = {
         (m, target, name)
         for m in MODULES
-        if m not in LEAVING
         for target, name, _ in imports(m)
         if name.startswith("_") and not name.startswith("__") and owner(target) != m
     }
     assert taken == PENDING_PRIVATE
+
+
+def test_the_studies_take_no_private_names_of_the_library():
+    """The study code (``studies/``) uses the library as a user would: its public names."""
+    taken = [
+        f"{path.name}:{node.lineno} {node.module}.{a.name}"
+        for path in sorted((PACKAGE.parent / "studies").glob("*.py"))
+        for node in ast.walk(ast.parse(path.read_text()))
+        if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("fkmujoco")
+        for a in node.names
+        if a.name.startswith("_") and not a.name.startswith("__")
+    ]
+    assert taken == []

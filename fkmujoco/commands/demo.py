@@ -15,7 +15,7 @@ from importlib import resources
 from pathlib import Path
 
 from fkmujoco.errors import UserError
-from fkmujoco.game.defenses.registry import defense_name, describe_defenses
+from fkmujoco.game.defenses.registry import DEFENSES
 
 
 def shipped_truth_dir() -> Path:
@@ -55,7 +55,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "defense in the MuJoCo simulation, record every kick and the learner's GP maps as "
         "Rerun files, and print the summary and where the outputs are.",
     )
-    p.add_argument("--defense", default="combined", help=describe_defenses())
+    p.add_argument("--defense", default="combined", help=DEFENSES.describe())
     p.add_argument("--kicks", type=_whole, default=20, help="free kicks (default 20)")
     p.add_argument("--seed", type=_whole, default=0, help="seed, >= 0 (default 0)")
     p.add_argument(
@@ -73,7 +73,7 @@ def run(args: argparse.Namespace) -> int:
     if args.kicks < 1:
         raise UserError(f"--kicks {args.kicks} must be >= 1")
     out = Path(args.out)
-    defense = defense_name(args.defense)  # a known defense, or a UserError naming them
+    defense = DEFENSES.key(args.defense)  # a known defense, or a UserError naming them
     truth = shipped_truth(defense)
     cfg = LearnConfig(
         source="sim", defense=defense, policy="gp-ucb", runs=1, kicks=args.kicks,

@@ -15,7 +15,7 @@ import numpy as np
 from fkmujoco.constants import FIELD_2015
 from fkmujoco.errors import UserError
 from fkmujoco.experiments.truth import TruthConfig
-from fkmujoco.game.defenses import DEFENSE_NAMES
+from fkmujoco.game.defenses import DEFENSES
 from fkmujoco.game.plans import Plan, get_plan, load_plans
 from fkmujoco.geometry import free_kick_spot_problem
 
@@ -30,8 +30,8 @@ SPOT_DRAWS = 10_000
 
 def check_defense(defense: object) -> str:
     """The defense's name, or a UserError naming the bad one."""
-    if not isinstance(defense, str) or defense not in DEFENSE_NAMES:
-        raise UserError(f"unknown defense {defense!r} (choose from {', '.join(DEFENSE_NAMES)})")
+    if not isinstance(defense, str) or defense not in DEFENSES:
+        raise UserError(f"unknown defense {defense!r} (choose from {', '.join(DEFENSES)})")
     return defense
 
 

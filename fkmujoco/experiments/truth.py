@@ -278,9 +278,6 @@ def gp_map(spots: np.ndarray, mean: np.ndarray, count: np.ndarray, query: np.nda
     return np.clip(gp.predict(query) + prior, 0.0, 1.0)
 
 
-_gp_map = gp_map  # experiments/controls.py's name, until it moves to studies/ (issue 26)
-
-
 def fine_grid(step: float = FINE_STEP) -> np.ndarray:
     """The legal points of the fine grid, by x then y (the rows of ``map_fine.csv``)."""
     return image_grid(step).legal_points_x_major()

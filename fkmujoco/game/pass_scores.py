@@ -14,13 +14,13 @@ registry, ``PASS_SCORES`` (a :class:`fkmujoco.registry.Registry`, the built-ins 
 import path), and imports nothing heavy (help texts list the names). The built-ins:
 
 * ``heuristic``: the hand-made product of soft time margins and shot quality
-  (``receiver_choice``'s docstring). The default, and the game of every study up to
-  2026-12-17; the episode computes it inline (bit for bit as before) when no score is
+  (``receiver_choice``'s docstring). The default, and the game of every committed study
+  but the calibrated ones; the episode computes it inline (bit for bit as before) when no score is
   given.
 * ``calibrated``: an additive logistic model of the goal given the pass's terms
   (``SplineLogisticPassScore``), fitted to kicks whose pass was drawn at random
   (``fkmujoco/data/pass_score.json``, written by
-  :mod:`fkmujoco.experiments.pass_calibration`).
+  the repository's ``studies/pass_calibration.py``).
 * ``uniform``: every legal candidate equally likely, drawn once per episode: the
   exploring kicker of the calibration sample (not a player).
 
@@ -105,7 +105,3 @@ def as_pass_score(score: str | PassScore | None) -> PassScore | None:
             return None
         return make_pass_score(score)
     return PASS_SCORES.check(score)
-
-
-# The name under which the study modules being moved to studies/ (issue 26) still ask.
-pass_score_name = PASS_SCORES.key

@@ -332,9 +332,6 @@ def sigmoid(x: np.ndarray) -> np.ndarray:
     return 0.5 * (1.0 + np.tanh(0.5 * np.clip(x, -50, 50)))
 
 
-_sigmoid = sigmoid  # experiments/transects.py's name, until it moves to studies/ (issue 26)
-
-
 _CANDIDATES: dict[tuple, tuple | None] = {}
 
 

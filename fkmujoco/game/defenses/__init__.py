@@ -26,8 +26,7 @@ _EXPORTS = {
     ),
     "protocol": ("Defense",),
     "base": ("DefenseBase",),
-    "registry": ("DEFENSES", "DEFENSE_NAMES", "as_defense", "defense_name", "describe_defenses",
-                 "make_defense"),
+    "registry": ("DEFENSES", "as_defense", "make_defense"),
     "stability": ("KICKER_RADIUS", "ROLE_HYSTERESIS", "find_kicker"),
     "goalie": ("GoalieTarget",),
     "threats": (

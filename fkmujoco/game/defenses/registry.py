@@ -41,13 +41,6 @@ def as_defense(defense: str | Defense) -> Defense:
     return DEFENSES.resolve(defense)
 
 
-# The names under which commands/demo.py, envs/options.py and the study modules being
-# moved to studies/ (issue 26) still ask: the registry's own methods, not copies.
-defense_name = DEFENSES.key
-describe_defenses = DEFENSES.describe
-DEFENSE_NAMES = DEFENSES
-
-
 # ----------------------------------------------------------------------
 # the built-ins
 # ----------------------------------------------------------------------
@@ -57,7 +50,7 @@ for _m in ("time", "angle", "combined"):
 DEFENSES.register(
     "none", "fkmujoco.game.defenses.goalie_only:GoalieOnlyDefense", description="goalie only"
 )
-# variants for the library of known opponents (docs/defense-audit.md, change 4): the
+# variants for the library of known opponents (docs/reports/defense-audit.md, change 4): the
 # marking defenses with the shot-blocking variant's distances (not the paper's)
 for _m in ("time", "angle", "combined"):
     DEFENSES.register(
