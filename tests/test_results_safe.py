@@ -411,3 +411,48 @@ def test_bench_writes_its_result_with_the_environment_atomically(tmp_path):
     rc, printed, err = cli("bench", "--only", "learner", "--out", str(out))
     assert rc == 2 and printed == "" and "exists; give --force" in err  # refused before measuring
     assert out.read_bytes() == before
+
+
+@pytest.mark.slow
+def test_a_simulated_learn_run_interrupted_by_ctrl_c_resumes_into_one_recording(tmp_path):
+    """The issue's case end to end: `learn --source sim --record F.rrd --out D`
+    interrupted by a real SIGINT after two kicks, then run again: F.rrd holds every
+    kick, as the uninterrupted run's does, and the kicks are the same."""
+    import signal
+    import time
+
+    def args(folder: Path) -> list[str]:
+        return ["learn", "--source", "sim", "--defense", "none", "--runs", "1", "--kicks", "4",
+                "--seed", "1", "--out", str(folder), "--record", str(folder / "F.rrd"),
+                "--no-progress"]  # fmt: skip
+
+    whole, part = tmp_path / "whole", tmp_path / "part"
+    for folder in (whole, part):
+        folder.mkdir()
+    done = run_cli(*args(whole))
+    assert done.returncode == 0, done.stderr
+    child = subprocess.Popen(
+        [sys.executable, "-m", "fkmujoco", *args(part)],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    try:
+        deadline = time.monotonic() + 300
+        records = part / "records.csv"
+        while time.monotonic() < deadline and child.poll() is None:
+            if records.is_file() and len(records.read_text().splitlines()) >= 3:
+                break
+            time.sleep(0.05)
+        assert child.poll() is None, "finished before it could be interrupted"
+        child.send_signal(signal.SIGINT)
+        _, err = child.communicate(timeout=120)
+    finally:
+        if child.poll() is None:
+            child.kill()
+    assert child.returncode == 130, err
+    played = sum(len(v) for v in load_records(part / "records.csv").values())
+    assert 2 <= played < 4
+    assert _kicks(part / "F.rrd")[1] == played  # closed with what it played
+    again = run_cli(*args(part))
+    assert again.returncode == 0, again.stderr
+    assert _kicks(part / "F.rrd") == _kicks(whole / "F.rrd")
+    assert load_records(part / "records.csv") == load_records(whole / "records.csv")
