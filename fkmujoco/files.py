@@ -148,6 +148,51 @@ def write_atomic(path: str | Path, data: str | bytes, *, if_changed: bool = Fals
     return True
 
 
+class FileSet:
+    """Result files replaced together (:func:`atomic_files`): each is written to a
+    temporary path (:meth:`path`), and none is renamed into place until every one is
+    written, so that a write cut short (a full disk, ``ulimit -f``) leaves the old set
+    whole, not a new map beside an old summary."""
+
+    def __init__(self) -> None:
+        self._staged: list[tuple[Path, Path]] = []
+
+    def path(self, target: str | Path) -> Path:
+        """The temporary path to write ``target``'s new content to."""
+        tmp = temporary_name(Path(target))
+        self._staged.append((tmp, Path(target)))
+        return tmp
+
+    def commit(self) -> None:
+        """Every file fsynced, then all renamed into place in the order staged (a
+        rename needs no space: what can fail has failed before the first one)."""
+        for tmp, _ in self._staged:
+            _fsync_file(tmp)
+        for tmp, target in self._staged:
+            os.replace(tmp, target)
+        for folder in {target.parent for _, target in self._staged}:
+            fsync_folder(folder)
+        self._staged = []
+
+    def discard(self) -> None:
+        for tmp, _ in self._staged:
+            discard(tmp)
+        self._staged = []
+
+
+@contextlib.contextmanager
+def atomic_files() -> Iterator[FileSet]:
+    """A :class:`FileSet`: renamed into place together when the block ends, removed
+    if it raises."""
+    files = FileSet()
+    try:
+        yield files
+        files.commit()
+    except BaseException:
+        files.discard()
+        raise
+
+
 def save_figure(fig: object, path: str | Path, **savefig: object) -> Path:
     """``fig.savefig(path, **savefig)`` (a matplotlib figure), atomically; the format is
     the file's suffix (png without one), as matplotlib would choose it."""

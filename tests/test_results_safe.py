@@ -26,7 +26,7 @@ from fkmujoco.errors import UserError
 from fkmujoco.experiments.learn import LearnConfig, load_records, run_learning
 from fkmujoco.experiments.store import FolderLock, Table
 from fkmujoco.experiments.truth import TruthConfig, run_truth
-from fkmujoco.files import atomic_open, temporary_name, write_atomic
+from fkmujoco.files import atomic_files, atomic_open, temporary_name, write_atomic
 from fkmujoco.recording.reader import read_recording
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -69,6 +69,20 @@ def test_a_write_that_fails_leaves_the_old_file_and_no_temporary(tmp_path):
         raise RuntimeError("the disk filled up here")
     assert path.read_text() == '{"old": true}\n'
     assert [p.name for p in tmp_path.iterdir()] == ["results.json"]
+
+
+def test_files_replaced_together_are_all_old_or_all_new(tmp_path):
+    a, b = tmp_path / "map.csv", tmp_path / "summary.json"
+    a.write_text("old map\n"), b.write_text("old summary\n")
+    with pytest.raises(OSError), atomic_files() as files:
+        files.path(a).write_text("new map\n")
+        raise OSError(27, "File too large")  # writing the summary failed
+    assert (a.read_text(), b.read_text()) == ("old map\n", "old summary\n")
+    with atomic_files() as files:
+        files.path(a).write_text("new map\n")
+        files.path(b).write_text("new summary\n")
+    assert (a.read_text(), b.read_text()) == ("new map\n", "new summary\n")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["map.csv", "summary.json"]
 
 
 def test_a_write_of_the_same_bytes_leaves_the_file_alone(tmp_path):

@@ -310,8 +310,9 @@ def test_growing_a_study_against_a_file_size_limit_leaves_every_file_whole(
 ):
     """Issue: with `ulimit -f 20` while growing a finished study, map.csv and
     map_fine.csv were truncated in place, and summary.json and empirical.csv were left
-    from the old run. Now every result is the old one or the new one, whole, and the
-    next run (no limit) makes the study the uninterrupted run made."""
+    from the old run. Now the maps and the summary are the old set, whole (none is
+    renamed into place before all are written), every kick played is kept, and the next
+    run (no limit) makes the study the uninterrupted run made."""
     out = _copy(base, tmp_path)
     limit = (base / "map_fine.csv").stat().st_size - 1  # kicks and map.csv fit, not map_fine
     assert (base / "kicks.csv").stat().st_size * 3 < limit
@@ -319,9 +320,8 @@ def test_growing_a_study_against_a_file_size_limit_leaves_every_file_whole(
     cut = _truth_cli(plans, out, 4, limit)
     assert cut.returncode != 0
     assert json.loads((out / "summary.json").read_text()) == json.loads(old["summary.json"][0])
-    for name in ("map_fine.csv", "empirical.csv"):
-        assert (out / name).read_bytes() == old[name][0], name  # the old file, whole
-    assert (out / "map.csv").read_bytes() in (old["map.csv"][0], (grown / "map.csv").read_bytes())
+    for name in ("map.csv", "map_fine.csv", "empirical.csv"):  # the old set, whole:
+        assert (out / name).read_bytes() == old[name][0], name  # no new map by an old summary
     assert len(read_kicks(out / "kicks.csv")) == 8  # every kick it played is kept
     again = _truth_cli(plans, out, 4)
     assert again.returncode == 0, again.stderr

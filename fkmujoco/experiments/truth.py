@@ -23,7 +23,7 @@ import json
 import os
 import signal
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -50,7 +50,7 @@ from fkmujoco.experiments.truth_folder import (
     kick_key,
     kick_seed,
 )
-from fkmujoco.files import atomic_open
+from fkmujoco.files import atomic_files
 from fkmujoco.game.pass_scores import HEURISTIC
 from fkmujoco.learning.reward_map import RewardMap
 
@@ -292,15 +292,14 @@ def run_truth(
         if summary is not None:
             return {**summary, "new_kicks": 0, "wall_seconds": time.perf_counter() - t0,
                     "maps_written": False}  # fmt: skip
-        summary = write_maps(rows, plans, spots, out)
-        summary.update(
-            defense=cfg.defense,
-            kicks=len(rows),
-            new_kicks=len(tasks),
-            wall_seconds=time.perf_counter() - t0,
-            environment=record_of(changes),
-        )
-        write_config(out / "summary.json", summary)
+
+        def describe(maps: dict) -> dict:
+            return {
+                **maps, "defense": cfg.defense, "kicks": len(rows), "new_kicks": len(tasks),
+                "wall_seconds": time.perf_counter() - t0, "environment": record_of(changes),
+            }  # fmt: skip
+
+        summary = write_maps(rows, plans, spots, out, describe)
     return {**summary, "maps_written": True}
 
 
@@ -369,8 +368,17 @@ def fine_grid(step: float = FINE_STEP) -> np.ndarray:
     return image_grid(step).legal_points_x_major()
 
 
-def write_maps(rows: Sequence[dict], plans: Sequence[str], spots: np.ndarray, out: Path) -> dict:
-    """map.csv (GP at the grid), map_fine.csv, empirical.csv; returns a summary."""
+def write_maps(
+    rows: Sequence[dict],
+    plans: Sequence[str],
+    spots: np.ndarray,
+    out: Path,
+    describe: Callable[[dict], dict] | None = None,
+) -> dict:
+    """map.csv (GP at the grid), map_fine.csv, empirical.csv; returns a summary (with
+    ``describe``: what it makes of the maps' summary, written as summary.json too).
+    The files are replaced together (:func:`fkmujoco.files.atomic_files`): a write cut
+    short leaves the old set whole, the summary counting the kicks its maps are of."""
     idx = {(round(float(s[0]), 6), round(float(s[1]), 6)): i for i, s in enumerate(spots)}
     n_s, n_p = len(spots), len(plans)
     goals = np.zeros((n_s, n_p))
@@ -394,26 +402,9 @@ def write_maps(rows: Sequence[dict], plans: Sequence[str], spots: np.ndarray, ou
             gp_grid[:, j], gp_fine[:, j] = pred[:n_s], pred[n_s:]
         else:
             gp_grid[:, j] = rate[:, j]
-    for name, pts, vals in (("map.csv", spots, gp_grid), ("map_fine.csv", fine, gp_fine)):
-        RewardMap(pts, tuple(plans), vals, str(out / name)).to_csv(out / name, ".3f", ".4f")
-    with atomic_open(out / "empirical.csv", "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(["x", "y", "plan", "goals", "kicks", "rate"])
-        for i, s in enumerate(spots):
-            for j, p in enumerate(plans):
-                w.writerow(
-                    [
-                        f"{s[0]:.3f}",
-                        f"{s[1]:.3f}",
-                        p,
-                        int(goals[i, j]),
-                        int(count[i, j]),
-                        f"{rate[i, j]:.4f}",
-                    ]
-                )
     best = np.argmax(gp_grid, axis=1)
     best_emp = np.argmax(rate, axis=1)
-    return {
+    summary = {
         "plans": list(plans),
         "spots": len(spots),
         "goal_rate_per_plan": {
@@ -426,3 +417,20 @@ def write_maps(rows: Sequence[dict], plans: Sequence[str], spots: np.ndarray, ou
         "best_plan_goal_rate_mean": float(gp_grid.max(axis=1).mean()),
         "spots_best_plan_scores_majority": float(np.mean(rate.max(axis=1) >= 0.5)),
     }
+    with atomic_files() as files:
+        for name, pts, vals in (("map.csv", spots, gp_grid), ("map_fine.csv", fine, gp_fine)):
+            path = files.path(out / name)
+            RewardMap(pts, tuple(plans), vals, str(out / name)).to_csv(path, ".3f", ".4f")
+        with open(files.path(out / "empirical.csv"), "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(["x", "y", "plan", "goals", "kicks", "rate"])
+            for i, s in enumerate(spots):
+                for j, p in enumerate(plans):
+                    w.writerow(
+                        [f"{s[0]:.3f}", f"{s[1]:.3f}", p, int(goals[i, j]), int(count[i, j]),
+                         f"{rate[i, j]:.4f}"]
+                    )  # fmt: skip
+        if describe is not None:
+            summary = describe(summary)
+            files.path(out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    return summary
