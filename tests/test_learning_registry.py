@@ -40,7 +40,7 @@ def test_defaults_are_the_classes_own():
     assert policy_spec("linucb").beta_for(None) == P.DEFAULT_LINUCB_ALPHA
     assert policy_spec("gp-ucb").beta_for(0.3) == 0.3
     assert policy_spec("ucb1").beta_for(0.3) is None
-    assert [n for n in POLICIES if policy_spec(n).needs_truth] == ["best-fixed", "oracle"]
+    assert [n for n in POLICIES if policy_spec(n).needs_truth] == ["best-fixed", "oracle", "ideal"]
     assert "linucb: alpha, 1.0" in beta_help() and "gp-ucb: 1.0" in beta_help()
 
 

@@ -48,6 +48,33 @@ from fkmujoco.learning.reward_map import RewardMap
 
 DEFAULT_FLOOR = 0.05
 """Likelihood clip of a library map's rbar: the maps' binomial standard error (see above)."""
+RULES_OF_CHOICE = ("greedy", "thompson")
+"""How a learner over a posterior of maps picks a plan (:class:`PosteriorMapLearner`)."""
+
+
+class MapPosterior:
+    """The posterior over K hypotheses "the opponent's map is map k", from 0/1 rewards.
+
+    w_k ∝ pi_k prod_i p_k,i^r_i (1 - p_k,i)^(1 - r_i), with p_k,i hypothesis k's rbar of
+    the plan played at kick i clipped to [floor, 1 - floor]. One place for the
+    likelihood that :class:`LibraryPriorGPUCB`, :class:`BayesMapLearner` and
+    :class:`~fkmujoco.learning.ideal.IdealLearner` share."""
+
+    def __init__(self, prior_weights: np.ndarray, floor: float) -> None:
+        pw = np.asarray(prior_weights, dtype=float)
+        self.floor = floor
+        self._log_prior = np.log(pw / pw.sum())
+        self.log_likelihood_ = np.zeros(len(pw))
+        self.weights_ = np.exp(self._log_prior)
+
+    def update(self, rbar: np.ndarray, reward: int) -> None:
+        """Weigh in one reward; ``rbar`` (K,) is each hypothesis' rbar of the plan played."""
+        p = np.clip(rbar, self.floor, 1.0 - self.floor)
+        with np.errstate(divide="ignore"):  # floor 0: a hypothesis the reward rules out
+            self.log_likelihood_ = self.log_likelihood_ + np.log(p if reward else 1.0 - p)
+        post = self._log_prior + self.log_likelihood_
+        w = np.exp(post - post.max())
+        self.weights_ = w / w.sum()
 
 
 class LibraryPriorGPUCB(Policy):
@@ -85,9 +112,7 @@ class LibraryPriorGPUCB(Policy):
         self._cols = [[m.plan_index(p) for p in self.plans] for m in self.library]
         k = len(self.library)
         pw = np.full(k, 1.0 / k) if self.prior_weights is None else np.array(self.prior_weights)
-        self._log_prior = np.log(pw / pw.sum())
-        self.log_likelihood_ = np.zeros(k)
-        self.weights_ = np.exp(self._log_prior)
+        self.posterior_ = MapPosterior(pw, self.floor)
         self.history_: list[tuple[np.ndarray, int, int]] = []
         self._kernel = default_kernel(self.length_scale, self.amplitude)
         self._gps: list[GaussianProcessRegressor | None] = [None] * len(self.plans)
@@ -128,8 +153,7 @@ class LibraryPriorGPUCB(Policy):
     # ------------------------------------------------------------ the mixture
     def library_rbar(self, spot: np.ndarray) -> np.ndarray:
         """(K, P) rbar of every library map at one spot, in this policy's plan order."""
-        s = fold(spot)[0]
-        return np.array([m.rbar(s)[c] for m, c in zip(self.library, self._cols, strict=True)])
+        return library_rbar(self.library, self._cols, spot)
 
     def prior_mean(self, spots: np.ndarray) -> np.ndarray:
         """(M, P) mixture prior mean at ``spots`` with the current weights."""
@@ -139,12 +163,17 @@ class LibraryPriorGPUCB(Policy):
         )
         return np.tensordot(self.weights_, per_map, axes=1)
 
+    @property
+    def weights_(self) -> np.ndarray:
+        """The posterior weight of each library map."""
+        return self.posterior_.weights_
+
+    @property
+    def log_likelihood_(self) -> np.ndarray:
+        return self.posterior_.log_likelihood_
+
     def _update(self, spot: np.ndarray, j: int, reward: int) -> None:
-        p = np.clip(self.library_rbar(spot)[:, j], self.floor, 1.0 - self.floor)
-        self.log_likelihood_ = self.log_likelihood_ + np.log(p if reward else 1.0 - p)
-        post = self._log_prior + self.log_likelihood_
-        w = np.exp(post - post.max())
-        self.weights_ = w / w.sum()
+        self.posterior_.update(self.library_rbar(spot)[:, j], reward)
         self.history_.append((spot.copy(), j, reward))
         self._gps[j] = None  # this plan's data changed; the other plans' fits stay valid
 
@@ -190,12 +219,53 @@ class LibraryPriorGPUCB(Policy):
         return argmax_tie(mu + self.beta * sd, rng)
 
 
-class BayesMapLearner(Policy):
-    """The idealized bound: told that the opponent's map is one of ``library``, it keeps
-    the posterior over them (the same Bernoulli likelihood and floor as
-    :class:`LibraryPriorGPUCB`) and plays the plan of best posterior-mean rbar. No GP,
-    no exploration bonus: with the truth in the library this is what knowing the
-    opponents can give at most (less only by the few kicks it takes to tell them apart).
+class PosteriorMapLearner(Policy):
+    """A learner that knows the opponent's map is one of K hypotheses, keeps the
+    posterior over them (:class:`MapPosterior`) and plays, at each kick, either the plan
+    of highest posterior-mean rbar (``rule = "greedy"``) or the best plan of one
+    hypothesis drawn from the posterior (``"thompson"``). No GP, no exploration bonus.
+    A subclass says what the hypotheses' rbar is at a spot (:meth:`hypotheses`)."""
+
+    rule: str
+    posterior_: MapPosterior
+
+    def _start(self, k: int, floor: float, rule: str) -> None:
+        if rule not in RULES_OF_CHOICE:
+            raise UserError(f"rule {rule!r} must be one of {', '.join(RULES_OF_CHOICE)}")
+        if not 0 <= floor < 0.5:
+            raise UserError(f"likelihood floor {floor!r} must be in [0, 0.5)")
+        self.posterior_ = MapPosterior(np.full(k, 1.0 / k), floor)
+
+    def hypotheses(self, spot: np.ndarray) -> np.ndarray:
+        """(K, P) rbar of every plan under every hypothesis at one spot."""
+        raise NotImplementedError
+
+    @property
+    def weights_(self) -> np.ndarray:
+        return self.posterior_.weights_
+
+    def posterior_mean(self, spot: np.ndarray) -> np.ndarray:
+        """(P,) posterior expected rbar of every plan at one spot."""
+        return self.posterior_.weights_ @ self.hypotheses(spot)
+
+    def _update(self, spot: np.ndarray, j: int, reward: int) -> None:
+        self.posterior_.update(self.hypotheses(spot)[:, j], reward)
+
+    def _select(self, spot: np.ndarray, rng: np.random.Generator) -> int:
+        if self.rule == "thompson":
+            w = self.posterior_.weights_
+            k = int(rng.choice(len(w), p=w))
+            return argmax_tie(self.hypotheses(spot)[k], rng)
+        return argmax_tie(self.posterior_mean(spot), rng)
+
+
+class BayesMapLearner(PosteriorMapLearner):
+    """The Bayes learner over known maps: told that the opponent's map is one of
+    ``library``, it keeps the posterior over them (the same Bernoulli likelihood and
+    floor as :class:`LibraryPriorGPUCB`) and plays the plan of best posterior-mean rbar.
+    With the truth in the library this is what knowing the opponents can give at most
+    (less only by the few kicks it takes to tell them apart). It knows which plan is
+    which in every map; :class:`~fkmujoco.learning.ideal.IdealLearner` does not.
     """
 
     name = "bayes-maps"
@@ -206,28 +276,37 @@ class BayesMapLearner(Policy):
         library: Sequence[RewardMap],
         *,
         floor: float = DEFAULT_FLOOR,
+        rule: str = "greedy",
         field: FieldGeometry = FIELD_2015,
         rules: Rules = RULES,
     ) -> None:
         super().__init__(plans, field, rules)
         self.library = tuple(library)
         self.floor = floor
-        self._inner = LibraryPriorGPUCB(
-            plans, library, floor=floor, field=field, rules=rules
-        )  # its likelihood and weights, not its GPs
+        self.rule = rule
+        if not self.library:
+            raise UserError("the library of known maps is empty")
+        for m in self.library:
+            missing = [p for p in self.plans if p not in m.plans]
+            if missing:
+                raise UserError(f"library map {m.source} has no plan {', '.join(missing)}")
+        self._start(len(self.library), floor, rule)
+        self._cols = [[m.plan_index(p) for p in self.plans] for m in self.library]
 
     def get_params(self, deep: bool = True) -> dict:
         return {
             "plans": self.plans, "library": self.library, "floor": self.floor,
-            "field": self.field, "rules": self.rules,
+            "rule": self.rule, "field": self.field, "rules": self.rules,
         }  # fmt: skip
 
-    @property
-    def weights_(self) -> np.ndarray:
-        return self._inner.weights_
+    def hypotheses(self, spot: np.ndarray) -> np.ndarray:
+        return library_rbar(self.library, self._cols, spot)
 
-    def _update(self, spot: np.ndarray, j: int, reward: int) -> None:
-        self._inner._update(spot, j, reward)
 
-    def _select(self, spot: np.ndarray, rng: np.random.Generator) -> int:
-        return argmax_tie(self._inner.weights_ @ self._inner.library_rbar(spot), rng)
+def library_rbar(
+    library: Sequence[RewardMap], cols: Sequence[Sequence[int]], spot: np.ndarray
+) -> np.ndarray:
+    """(K, P) rbar of every library map at one spot (folded to y >= 0), each map's
+    columns ``cols[k]`` in the learner's plan order."""
+    s = fold(spot)[0]
+    return np.array([m.rbar(s)[c] for m, c in zip(library, cols, strict=True)])

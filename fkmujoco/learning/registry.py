@@ -250,3 +250,4 @@ for _name, _cls, _help, _library, _beta, _uses in (
     ("oracle", "Oracle", "best plan at each spot from the true map", "numpy", "", ""),
 ):  # fmt: skip
     register_policy(_name, _P + _cls, help=_help, library=_library, beta=_beta, uses_beta=_uses)
+register_policy("ideal", "fkmujoco.learning.ideal:IdealLearner", help="map known up to labels")
