@@ -30,8 +30,10 @@ committed before the first run of this module; nothing here is chosen from a reg
 
     nice -n 19 .venv/bin/python -m studies.positive_family [OUT] [WORKERS] [RUNS]
 
-Writes OUT/family.json and OUT/family.png (OUT: runs/paper/controls/positive-family);
-each (map, learner) is cached in OUT/cache/ as it finishes, so a stopped run resumes.
+Writes OUT/family.json, OUT/family.png and OUT/regret.npz (every (map, learner)'s
+(runs, kicks) regret array, compressed; OUT: runs/paper/controls/positive-family). Each
+(map, learner) is cached in OUT/cache/ as it finishes, so a stopped run resumes; the
+cache is packed into regret.npz at the end and removed.
 """
 
 from __future__ import annotations
@@ -58,9 +60,9 @@ FAMILIES = ("one", "two")
 N_PLANS = (2, 3, 6)
 LEADS = (0.2, 0.3, 0.4, 0.5, 0.6, 0.7)
 LEARNERS = ("gp-ucb", "random", "best-fixed", "ideal", "ideal-thompson")
-RUNS = 400
+RUNS = 800
 """From the precision target (docs/reproduction.md): the 95 % half-width of GP-UCB's
-window ratio at most 0.05, of its kicks 16-20 regret at most 0.015."""
+window ratio at most 0.03, of its kicks 16-20 regret at most 0.01."""
 KICKS = 20
 MEAN = SYNTHETIC_MEAN
 OUT = Path("runs/paper/controls/positive-family")
@@ -105,6 +107,14 @@ def _job(args: tuple) -> tuple[str, float]:
     return cache, time.process_time() - t0
 
 
+def packed(out: Path, stem: str, runs: int) -> bool:
+    """Whether regret.npz already holds this (map, learner) with at least ``runs`` runs."""
+    if not (out / "regret.npz").exists():
+        return False
+    with np.load(out / "regret.npz") as z:
+        return stem in z and z[stem].shape[0] >= runs
+
+
 def jobs(out: Path, runs: int) -> list[tuple]:
     """Every (map, learner) not yet cached with ``runs`` runs; GP-UCB first (the slow one)."""
     todo = []
@@ -113,6 +123,8 @@ def jobs(out: Path, runs: int) -> list[tuple]:
             for p in N_PLANS:
                 for c in LEADS:
                     f = out / "cache" / f"{key(family, p, c)}_{name}.npy"
+                    if packed(out, f.stem, runs):
+                        continue
                     if not f.exists() or np.load(f).shape[0] < runs:
                         todo.append((family, p, c, name, runs, str(f)))
     return todo
@@ -120,6 +132,8 @@ def jobs(out: Path, runs: int) -> list[tuple]:
 
 def run(out: Path = OUT, workers: int = 1, runs: int = RUNS) -> None:
     todo = jobs(out, runs)
+    if not todo:
+        return
     (out / "cache").mkdir(parents=True, exist_ok=True)
     t0 = time.time()
     with ProcessPoolExecutor(workers) as pool:
@@ -133,6 +147,27 @@ def run(out: Path = OUT, workers: int = 1, runs: int = RUNS) -> None:
             )
 
 
+def pack(out: Path = OUT) -> None:
+    """The cache's arrays into OUT/regret.npz (keys "MAP_LEARNER"), then the cache removed."""
+    files = sorted((out / "cache").glob("*.npy"))
+    if not files:
+        return
+    tmp = out / "regret.tmp.npz"
+    np.savez_compressed(tmp, **{f.stem: np.load(f) for f in files})
+    tmp.replace(out / "regret.npz")
+    for f in files:
+        f.unlink()
+    (out / "cache").rmdir()
+
+
+def load(out: Path, k: str, name: str) -> np.ndarray:
+    f = out / "cache" / f"{k}_{name}.npy"
+    if f.exists():
+        return np.load(f)
+    with np.load(out / "regret.npz") as z:
+        return z[f"{k}_{name}"]
+
+
 def summarize(out: Path = OUT, runs: int = RUNS) -> dict:
     """family.json: per map its window statistics for every learner, GP-UCB's and the
     ideal-thompson's paired difference from the ideal bound at kicks 16-20."""
@@ -142,7 +177,7 @@ def summarize(out: Path = OUT, runs: int = RUNS) -> dict:
         for p in N_PLANS:
             for c in LEADS:
                 k = key(family, p, c)
-                regs = {n: np.load(out / "cache" / f"{k}_{n}.npy")[:runs, :KICKS] for n in LEARNERS}
+                regs = {n: load(out, k, n)[:runs, :KICKS] for n in LEARNERS}
                 m = family_map(family, p, c)
                 entry = {
                     "family": family, "plans": p, "lead": c,
@@ -208,7 +243,8 @@ def plot(result: dict, path: Path) -> None:
                 ax.set_xlabel("lead c")
     axes[0, 0].set_ylabel("regret 16-20 / 1-3 (halves: <= 0.5)")
     axes[1, 0].set_ylabel("regret at kicks 16-20 (near 0: <= 0.05)")
-    axes[0, 0].legend(fontsize=7)
+    axes[0, len(cols) - 1].legend(fontsize=7)
+    axes[0, 0].set_ylim(0, 1.6)
     runs = result["settings"]["runs"]
     fig.suptitle(f"Positive-control family ({runs} runs, grid spots, 95 % paired intervals)")
     fig.tight_layout()
@@ -224,6 +260,7 @@ def main() -> None:
     run(out, workers, runs)
     res = summarize(out, runs)
     plot(res, out / "family.png")
+    pack(out)
 
 
 if __name__ == "__main__":
