@@ -43,25 +43,58 @@ def cpu_model() -> str:
     return platform.processor() or platform.machine()
 
 
-def commit() -> str:
-    """The git commit of the package's source, with ``+dirty`` for uncommitted
-    changes; ``unknown`` for an installed wheel (no repository beside it)."""
+def _git(args: list[str], cwd: Path) -> subprocess.CompletedProcess:
+    return subprocess.run(["git", *args], cwd=cwd, capture_output=True, text=True, timeout=10)
+
+
+def tracked_changes(source: Path = _SOURCE) -> list[str] | None:
+    """The repository-relative paths of tracked files that differ from the commit (in
+    the work tree or the index: modified, deleted, staged), for the git repository whose
+    tracked tree holds ``source``; None when there is no such repository (an installed
+    wheel, or a copy of the package inside an ignored folder of a checkout, such as a
+    virtual environment's site-packages, which is not that checkout's source).
+
+    Untracked files are not changes: a study's new outputs, scratch files and caches do
+    not make the tree dirty. The whole tree counts, not only the package: a config
+    under runs/ that differs from the commit changes what a study does."""
     try:
-        head = subprocess.run(
-            ["git", "rev-parse", "HEAD"], cwd=_SOURCE, capture_output=True, text=True, timeout=5
+        top = _git(["rev-parse", "--show-toplevel"], source)
+        if top.returncode != 0:
+            return None
+        if not _git(["ls-files", "--", "."], source).stdout.strip():
+            return None  # inside a checkout, but not its tracked source
+        status = _git(
+            ["status", "--porcelain=v1", "-z", "--untracked-files=no"], Path(top.stdout.strip())
         )
-        if head.returncode != 0:
-            return "unknown"
-        dirty = subprocess.run(
-            ["git", "status", "--porcelain", "--untracked-files=no", "--", "."],
-            cwd=_SOURCE.parent,
-            capture_output=True,
-            text=True,
-            timeout=5,
-        )
-        return head.stdout.strip() + ("+dirty" if dirty.stdout.strip() else "")
+        if status.returncode != 0:
+            return None
+    except (OSError, subprocess.SubprocessError):
+        return None
+    out = []
+    entries = iter(status.stdout.split("\0"))
+    for entry in entries:
+        if not entry:
+            continue
+        out.append(entry[3:])
+        if entry[0] in "RC":  # a rename or copy: the next field is its origin
+            next(entries, None)
+    return out
+
+
+def commit(source: Path = _SOURCE) -> str:
+    """The git commit of the package's source, with ``+dirty`` when tracked files differ
+    from it (:func:`tracked_changes`; untracked files do not count); ``unknown`` when
+    the source is not a checkout's tracked tree (an installed wheel)."""
+    changes = tracked_changes(source)
+    if changes is None:
+        return "unknown"
+    try:
+        head = _git(["rev-parse", "HEAD"], source)
     except (OSError, subprocess.SubprocessError):
         return "unknown"
+    if head.returncode != 0:
+        return "unknown"
+    return head.stdout.strip() + ("+dirty" if changes else "")
 
 
 @functools.cache

@@ -130,11 +130,25 @@ def jobs(out: Path, runs: int) -> list[tuple]:
     return todo
 
 
+def starts(out: Path) -> list[dict]:
+    f = out / "starts.json"
+    return json.loads(f.read_text()) if f.exists() else []
+
+
 def run(out: Path = OUT, workers: int = 1, runs: int = RUNS) -> None:
+    """Play every (map, learner) not yet cached; each start that plays something is
+    recorded in OUT/starts.json with its environment (the commit is the code's at that
+    start, read before the first job, not at the end when the tree may have moved on)."""
     todo = jobs(out, runs)
     if not todo:
         return
     (out / "cache").mkdir(parents=True, exist_ok=True)
+    log = starts(out) + [
+        {"utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), "jobs": len(todo),
+         "environment": environment()}
+    ]  # fmt: skip
+    (out / "starts.json.tmp").write_text(json.dumps(log, indent=1) + "\n")
+    (out / "starts.json.tmp").replace(out / "starts.json")
     t0 = time.time()
     with ProcessPoolExecutor(workers) as pool:
         for i, (done, cpu) in enumerate(pool.map(_job, todo), 1):
@@ -198,7 +212,7 @@ def summarize(out: Path = OUT, runs: int = RUNS) -> dict:
             "bootstrap": BOOTSTRAP, "two_centres": SYNTHETIC_CENTRES[:2].tolist(),
             "design": "docs/reproduction.md, 'The positive-control family'",
         },
-        "environment": environment(),
+        "starts": starts(out),
         "maps": maps,
     }  # fmt: skip
     tmp = out / "family.json.tmp"
