@@ -87,3 +87,21 @@ def test_missing_file_named(tmp_path):
 def test_unknown_plan_named():
     with pytest.raises(UserError, match="unknown plan 'fk9'"):
         synthetic_map().plan_index("fk9")
+
+
+def test_contains_is_the_hull_and_built_once():
+    """The triangulation is kept: the same answer as a fresh Delaunay's at every spot,
+    and no new one on the second call; collinear points contain nothing."""
+    from scipy.spatial import Delaunay
+
+    from fkmujoco.learning.synthetic import synthetic_map
+
+    m = synthetic_map()
+    spots = np.random.default_rng(0).uniform([0.0, -0.5], [4.5, 3.0], size=(500, 2))
+    fresh = Delaunay(m.points).find_simplex(spots) >= 0
+    np.testing.assert_array_equal(m.contains(spots), fresh)
+    tri = m._hull[0]
+    m.contains(spots[:3])
+    assert m._hull == [tri] and fresh.any() and not fresh.all()
+    line = RewardMap(np.array([[1.0, 1.0], [2.0, 1.0], [3.0, 1.0]]), ("a",), np.zeros((3, 1)))
+    assert not line.contains(np.array([[2.0, 1.0], [1.5, 1.2]])).any()

@@ -49,6 +49,7 @@ class RewardMap:
     source: str = "<memory>"
     _index: dict[tuple[float, float], int] = field(init=False, repr=False)
     _interp: list = field(init=False, repr=False, default_factory=list)
+    _hull: list = field(init=False, repr=False, default_factory=list)
 
     def __post_init__(self) -> None:
         pts = np.asarray(self.points, dtype=float).reshape(-1, 2)
@@ -118,12 +119,23 @@ class RewardMap:
             return None, tree
 
     def contains(self, spots: np.ndarray) -> np.ndarray:
-        """Which spots lie inside the convex hull of the points (continuous spot draws)."""
+        """Which spots lie inside the convex hull of the points (continuous spot draws).
+
+        The triangulation is built once per map: ContinuousSpots asks at every draw, and
+        a qhull run per draw cost more than the learner's decision."""
         spots = np.asarray(spots, dtype=float).reshape(-1, 2)
+        if not self._hull:
+            try:
+                self._hull.append(Delaunay(self.points))
+            except (QhullError, ValueError):
+                self._hull.append(None)
+        tri = self._hull[0]
         try:
-            return Delaunay(self.points).find_simplex(spots) >= 0
-        except (QhullError, ValueError):
-            return np.zeros(len(spots), dtype=bool)
+            if tri is not None:
+                return tri.find_simplex(spots) >= 0
+        except ValueError:
+            pass
+        return np.zeros(len(spots), dtype=bool)
 
     def best(self, spot: Sequence[float] | np.ndarray) -> tuple[str, float]:
         r = self.rbar(spot)
