@@ -26,7 +26,6 @@ from pathlib import Path
 
 import numpy as np
 
-from fkmujoco.learning.policies import POLICIES
 from fkmujoco.provenance import environment
 from studies._cli import REPO, run_study, study_parser, whole, write_result
 
@@ -43,6 +42,14 @@ controls keep the 32 grid points (exact regret, studies/controls.py)."""
 OTHER = {"time": "angle", "angle": "combined", "combined": "time"}
 """Informative prior of a defense: the true map of another defense (a team's
 map from a previous opponent)."""
+
+
+LEARNERS = (
+    "gp-ucb", "gp-ts", "gp-ucb-schedule", "cgp-ucb", "gpc-ucb", "ucb1", "ts", "linucb",
+    "eps-greedy", "greedy", "random", "best-fixed", "oracle",
+)  # fmt: skip
+"""The study's learners, fixed: a learner registered later (the ``ideal`` bound, a
+user's own) joins the controls, not the committed study."""
 
 
 def _surrogate(
@@ -160,7 +167,7 @@ def reproduce(a: argparse.Namespace) -> int:
     # every surrogate job up front, two at a time (one process each, no spawn per job)
     jobs = []
     for d in DEFENSES:
-        jobs += [(d, p, {}, p) for p in POLICIES]
+        jobs += [(d, p, {}, p) for p in LEARNERS]
         if a.skip_sensitivity:
             continue
         jobs += [(d, "gp-ucb", {"beta": b}, f"beta-{b}") for b in BETAS]
@@ -188,7 +195,7 @@ def reproduce(a: argparse.Namespace) -> int:
         sim = root / f"learn-{d}-gp-ucb" / "results.json"
         if sim.exists():
             pol["gp-ucb"] = json.loads(sim.read_text())
-        for p in POLICIES:
+        for p in LEARNERS:
             # the paper's learner is reported with simulated rewards under its own
             # name; its surrogate twin is kept beside the other surrogate learners
             name = f"{p} (surrogate)" if p in pol else p
