@@ -204,6 +204,8 @@ def test_another_file_at_record_is_refused_unless_force(tmp_path):
     rc, _, err = cli(*args)
     assert rc == 2 and "is not a recording this run can extend" in err and "--force" in err
     assert rrd.read_text() == "my notes, not a recording\n"
+    assert cli(*_learn(tmp_path, "--record", str(rrd)))[0] == 2  # with a store: checked first
+    assert not (tmp_path / "L" / "run.json").exists()
     other = _learn(tmp_path, "--record", str(rrd), "--policy", "random", out=None)
     assert cli(*other, "--force")[0] == 0  # now a random-policy experiment's
     rc, _, err = cli(*args)

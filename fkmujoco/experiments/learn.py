@@ -296,21 +296,22 @@ def run_learning(
     try:
         history: dict[int, list[KickRecord]] = {}
         table = None
+        saved: dict[str, Any] | None = None
+        record = {**conf, "environment": record_of(changes)}
         if out is not None:
             run_json, records = out / "run.json", out / "records.csv"
             if records.exists() and not run_json.exists():
                 raise UserError(f"--out {str(out)!r} holds records.csv but no run.json")
-            record = {**conf, "environment": record_of(changes)}
             saved = check_config(run_json, record)
             table = record_table(records)
             rows = table.read() if saved is not None else []
             check_records(table, rows, cfg.runs, cfg.kicks, built.plans)
             for rec in rows:
                 history.setdefault(rec.run, []).append(rec)
-            if saved is None or len(rows) < total:
-                write_config(run_json, record)
         had = sum(len(v) for v in history.values())
-        held = recording_held(cfg, conf, had, total) if cfg.record else None
+        held = recording_held(cfg, conf, had, total) if cfg.record else None  # checked first
+        if out is not None and (saved is None or had < total):
+            write_config(out / "run.json", record)
         if held is not None:
             from fkmujoco.experiments.learn_log import ExperimentLog
 
