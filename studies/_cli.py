@@ -18,6 +18,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from fkmujoco.errors import UserError
+from fkmujoco.files import write_atomic
 from fkmujoco.values import argument
 from fkmujoco.values import whole as whole_number
 
@@ -95,10 +96,8 @@ def shown(path: str | Path) -> str:
 
 
 def write_result(path: str | Path, text: str) -> Path:
-    """Write a result file whole: a temporary file beside it, then a rename, so that an
-    interrupted study leaves the old file or the new one, never half of one."""
-    p = Path(path)
-    tmp = p.with_name(p.name + ".tmp")
-    tmp.write_text(text)
-    tmp.replace(p)
-    return p
+    """Write a result file whole (:func:`fkmujoco.files.write_atomic`: a temporary file
+    beside it, fsynced, then renamed), so that an interrupted study leaves the old file
+    or the new one, never half of one."""
+    write_atomic(path, text)
+    return Path(path)

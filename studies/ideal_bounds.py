@@ -45,13 +45,14 @@ from pathlib import Path
 import numpy as np
 
 from fkmujoco.constants import FIELD_2015, RULES
+from fkmujoco.files import atomic_path
 from fkmujoco.learning.ideal import IdealLearner
 from fkmujoco.learning.loop import ContinuousSpots, GridSpots, run_experiment
 from fkmujoco.learning.policies import Policy, make_policy
 from fkmujoco.learning.reward_map import RewardMap, load_reward_map
 from fkmujoco.learning.sources import SurrogateSource
 from fkmujoco.provenance import environment
-from studies._cli import REPO, run_study, study_parser
+from studies._cli import REPO, run_study, study_parser, write_result
 from studies.controls import CONTRASTS, DEFENSES, contrast_map, map_contrast
 from studies.window import difference, resamples, spot_corrected, window
 
@@ -232,12 +233,9 @@ def run(out: Path = OUT) -> dict:
             )
         result["sets"][set_name] = entry
     out.mkdir(parents=True, exist_ok=True)
-    tmp = out / "regret.tmp.npz"
-    np.savez_compressed(tmp, **arrays)
-    tmp.replace(out / "regret.npz")
-    tmp = out / "ideal-bounds.json.tmp"
-    tmp.write_text(json.dumps(result, indent=1) + "\n")
-    tmp.replace(out / "ideal-bounds.json")
+    with atomic_path(out / "regret.npz") as tmp, open(tmp, "wb") as f:
+        np.savez_compressed(f, **arrays)
+    write_result(out / "ideal-bounds.json", json.dumps(result, indent=1) + "\n")
     return result
 
 

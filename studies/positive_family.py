@@ -48,12 +48,13 @@ from pathlib import Path
 import numpy as np
 
 from fkmujoco.constants import FIELD_2015, RULES
+from fkmujoco.files import atomic_path
 from fkmujoco.geometry import forward_left_grid
 from fkmujoco.learning.ideal import IdealLearner
 from fkmujoco.learning.policies import Policy, make_policy
 from fkmujoco.learning.reward_map import RewardMap
 from fkmujoco.provenance import environment
-from studies._cli import REPO, run_study, study_parser, whole
+from studies._cli import REPO, run_study, study_parser, whole, write_result
 from studies.controls import SEED, SYNTHETIC_CENTRES, SYNTHETIC_MEAN, regret_runs
 from studies.window import BOOTSTRAP, HALVES, NEAR_ZERO, difference, resamples, window
 
@@ -148,8 +149,7 @@ def run(out: Path = OUT, workers: int = 1, runs: int = RUNS) -> None:
         {"utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), "jobs": len(todo),
          "environment": environment()}
     ]  # fmt: skip
-    (out / "starts.json.tmp").write_text(json.dumps(log, indent=1) + "\n")
-    (out / "starts.json.tmp").replace(out / "starts.json")
+    write_result(out / "starts.json", json.dumps(log, indent=1) + "\n")
     t0 = time.time()
     with ProcessPoolExecutor(workers) as pool:
         for i, (done, cpu) in enumerate(pool.map(_job, todo), 1):
@@ -167,9 +167,8 @@ def pack(out: Path = OUT) -> None:
     files = sorted((out / "cache").glob("*.npy"))
     if not files:
         return
-    tmp = out / "regret.tmp.npz"
-    np.savez_compressed(tmp, **{f.stem: np.load(f) for f in files})
-    tmp.replace(out / "regret.npz")
+    with atomic_path(out / "regret.npz") as tmp, open(tmp, "wb") as handle:
+        np.savez_compressed(handle, **{f.stem: np.load(f) for f in files})
     for f in files:
         f.unlink()
     (out / "cache").rmdir()
@@ -216,9 +215,7 @@ def summarize(out: Path = OUT, runs: int = RUNS) -> dict:
         "starts": starts(out),
         "maps": maps,
     }  # fmt: skip
-    tmp = out / "family.json.tmp"
-    tmp.write_text(json.dumps(result, indent=1) + "\n")
-    tmp.replace(out / "family.json")
+    write_result(out / "family.json", json.dumps(result, indent=1) + "\n")
     return result
 
 
