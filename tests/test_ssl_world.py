@@ -31,8 +31,8 @@ def control(*commands) -> bytes:
 
 
 def send(w: SSLWorld, team: int, *commands):
-    response, ids = w.robot_control(team, control(*commands))
-    return m.RobotControlResponse.FromString(w.add_feedback(team, response, ids))
+    errors, ids = w.robot_control(team, control(*commands))
+    return m.RobotControlResponse.FromString(w.add_feedback(team, errors, ids))
 
 
 def codes(response) -> list[str]:
@@ -276,8 +276,8 @@ def test_bad_packets_are_answered_and_leave_the_world_as_good_ones_do(case):
         for w in (clean, dirty):
             w.robot_control(Y, good)
         if k % 3 == 0:
-            response, _ = dirty.robot_control(Y, data)
-            assert [e.code for e in response.errors] == [code]
+            errors, _ = dirty.robot_control(Y, data)
+            assert [e.code for e in errors] == [code]
         clean.step()
         dirty.step()
     assert np.array_equal(clean.snap.robot_pose, dirty.snap.robot_pose)

@@ -106,13 +106,15 @@ class RobotOrders:
         self._applied[row] = 0.0
 
     # ------------------------------------------------------------------ packets
-    def accept(self, first: int, control, now: float, errors: list, lost=None) -> list[int]:
-        """Take the commands of one ``RobotControl`` for the team whose robots are rows
+    def accept(self, first: int, commands: list, now: float, errors: list, lost=None) -> list[int]:
+        """Take the ``commands`` of one ``RobotControl``
+        (:class:`~fkmujoco.ssl.robot_control.Command`) for the team whose robots are rows
         ``first .. first + 5``; append a ``SimulatorError`` for each problem to
         ``errors``; return the ids of the robots commanded. ``lost(id)`` (realism) says
         whether a robot's command is lost in transit."""
         seen: list[int] = []
-        for c in control.robot_commands:
+        present = self.present
+        for c in commands:
             rid = c.id
             if rid >= ROBOTS_PER_TEAM:
                 errors.append(
@@ -131,7 +133,7 @@ class RobotOrders:
                 continue
             seen.append(rid)
             row = first + rid
-            if not self.present[row]:
+            if not present[row]:
                 errors.append(
                     simulator_error(
                         "FKMUJOCO_ROBOT_ABSENT", f"robot {rid} is off the field (present=false)"
@@ -144,23 +146,11 @@ class RobotOrders:
         return seen
 
     def _accept_one(self, row: int, rid: int, c, now: float, errors: list) -> None:
-        move = c.move_command if c.HasField("move_command") else None
-        form = move.WhichOneof("command") if move is not None else None
-        values: tuple[float, ...] = ()
-        if form == "local_velocity":
-            v = move.local_velocity
-            values = (v.forward, v.left, v.angular)
-        elif form == "global_velocity":
-            v = move.global_velocity
-            values = (v.x, v.y, v.angular)
-        elif form == "wheel_velocity":
-            v = move.wheel_velocity
-            values = (v.front_right, v.back_right, v.back_left, v.front_left)
-        kick = c.kick_speed if c.HasField("kick_speed") else 0.0
-        angle = c.kick_angle
-        rpm = c.dribbler_speed if c.HasField("dribbler_speed") else 0.0
-        bad = [x for x in (*values, kick, angle, rpm) if not math.isfinite(x)]
-        if bad:
+        form, values = c.form, c.values
+        kick, angle, rpm = c.kick_speed, c.kick_angle, c.dribbler_speed
+        # a sum of float32 numbers is finite exactly when each of them is
+        if not math.isfinite(sum(values) + kick + angle + rpm):
+            bad = [x for x in (*values, kick, angle, rpm) if not math.isfinite(x)]
             errors.append(
                 simulator_error(
                     "FKMUJOCO_NOT_FINITE",
@@ -169,7 +159,7 @@ class RobotOrders:
             )
             return
         # motion
-        if move is not None and form is None:
+        if c.has_move and form is None:
             errors.append(
                 simulator_error(
                     "FKMUJOCO_NO_MOVE_COMMAND", f"robot {rid}: move_command holds no move form"
@@ -191,10 +181,10 @@ class RobotOrders:
             self.vel[row] = body
             self.is_global[row] = False
         elif form is not None:
-            self.vel[row] = values
+            vel = self.vel
+            vel[row, 0], vel[row, 1], vel[row, 2] = values
             self.is_global[row] = form == "global_velocity"
-        elif move is None:
-            pass  # no move command: the robot keeps its motion (unset means unchanged)
+        # else no move command: the robot keeps its motion (unset means unchanged)
         # kicker
         fire = 0.0
         if kick < 0:

@@ -107,10 +107,6 @@ class Server:
         self._sockets: dict[str, socket.socket] = {}
         self._budget: dict[str, int] = {}
         self._last_drop_log = -math.inf
-        self.protocol_seconds = 0.0
-        """CPU time (the serving thread's) spent decoding, encoding, sending and
-        receiving (for the bench; CPU, not wall time: a shared machine's other processes
-        would otherwise count)."""
         try:
             for name, port in (
                 ("control", a.control_port),
@@ -266,18 +262,14 @@ class Server:
     def _frame(self, batch: list) -> None:
         """Apply the ``batch`` of (team, data, address) robot commands, step one frame,
         send its packets, then answer the batch."""
-        world = self.world
-        t0 = time.thread_time()
-        applied = [(n, world.robot_control(self._team[n], data), addr) for n, data, addr in batch]
-        t1 = time.thread_time()
+        world, team = self.world, self._team
+        applied = [(n, world.robot_control(team[n], data), addr) for n, data, addr in batch]
         vision, referee = world.step()
-        t2 = time.thread_time()
         self._send_packets(vision)
         if referee is not None and self.addresses.referee is not None:
             self._send(referee, self.addresses.referee)
-        for n, (response, ids), addr in applied:
-            self._reply(n, world.add_feedback(self._team[n], response, ids), addr)
-        self.protocol_seconds += (t1 - t0) + (time.thread_time() - t2)
+        for n, (errors, ids), addr in applied:
+            self._reply(n, world.add_feedback(team[n], errors, ids), addr)
 
     def _poll(self, timeout: float, respond: bool) -> None:
         """Wait up to ``timeout`` for packets and take every one that is there: control
@@ -295,27 +287,27 @@ class Server:
 
     def _drain(self, name: str, respond: bool) -> None:
         s = self._sockets[name]
+        budget = self._budget
         for _ in range(MAX_PACKETS_PER_FRAME + DRAIN_PER_FRAME):
-            t0 = time.thread_time()
             try:
                 data, addr = s.recvfrom(MAX_DATAGRAM)
             except (BlockingIOError, InterruptedError):
                 return
             except OSError:  # e.g. an ICMP error from an earlier send: nothing to read
                 continue
-            if self._budget.get(name, 0) >= MAX_PACKETS_PER_FRAME:
+            taken = budget.get(name, 0)
+            if taken >= MAX_PACKETS_PER_FRAME:
                 self._drop(name)
                 continue
-            self._budget[name] = self._budget.get(name, 0) + 1
+            budget[name] = taken + 1
             if name == "control":
                 self._reply(name, self.world.simulator_command(data), addr)
             elif respond:
                 team = self._team[name]
-                response, ids = self.world.robot_control(team, data)
-                self._reply(name, self.world.add_feedback(team, response, ids), addr)
+                errors, ids = self.world.robot_control(team, data)
+                self._reply(name, self.world.add_feedback(team, errors, ids), addr)
             else:
                 self._pending.setdefault(name, []).append((data, addr))
-            self.protocol_seconds += time.thread_time() - t0
 
     def _reset_budget(self) -> None:
         self._budget.clear()
@@ -408,10 +400,10 @@ def run_server(
                 table.append(row)
 
         world = SSLWorld(config, time_mode=time_mode, on_kick=on_kick, done=done)
-        t0, cpu0 = time.perf_counter(), time.process_time()
         with Server(world, addresses, lockstep_timeout=lockstep_timeout) as server:
             if ready is not None:
                 ready(server)
+            t0, cpu0 = time.perf_counter(), time.process_time()
             try:
                 stepped = server.serve(frames=frames, seconds=seconds)
             except KeyboardInterrupt:
@@ -419,6 +411,7 @@ def run_server(
                 log.warning("interrupted after %d frames", stepped)
             wall = time.perf_counter() - t0
             cpu = time.process_time() - cpu0
+            physics, ai = world.stats.physics_seconds, world.stats.ai_seconds
             summary = {
                 "frames": world.stats.frames,
                 "sim_seconds": world.stats.frames * CONTROL_DT,
@@ -433,9 +426,10 @@ def run_server(
                 "send_failures": server.send_failures,
                 "late_frames": server.late_frames,
                 "commands_lost": world.stats.commands_lost,
-                "physics_seconds": world.stats.physics_seconds,
-                "ai_seconds": world.stats.ai_seconds,
-                "protocol_seconds": server.protocol_seconds + world.stats.vision_seconds,
+                "physics_seconds": physics,
+                "ai_seconds": ai,
+                # the rest of the process's CPU time while serving (docs/ssl.md "Speed")
+                "protocol_seconds": cpu - physics - ai,
                 "environment": environment(),
             }
         if out is not None:

@@ -21,13 +21,14 @@ from __future__ import annotations
 
 import functools
 import math
+import struct
 from dataclasses import dataclass
 
 import numpy as np
 
 from fkmujoco.constants import CONTROL_HZ, ROBOTS_PER_TEAM
 from fkmujoco.physics.scene import SceneOptions
-from fkmujoco.ssl import messages
+from fkmujoco.ssl import messages, wire
 from fkmujoco.ssl.realism import Realism
 
 GEOMETRY_INTERVAL = CONTROL_HZ
@@ -188,18 +189,64 @@ class VisionEncoder:
     """Detection packets of one frame, one per camera, with a realism's noise and
     missed detections drawn from ``rng``.
 
-    Each camera keeps its message between frames and only the numbers change while the
-    same robots stay in view: building a detection anew costs protobuf several times
-    more than setting its fields (the packets are the same either way)."""
+    Every number a camera sends is an affine function of the world's coordinates
+    (millimetres, the pinhole's pixels), the same operations in the same order as
+    ``half_w + f * (x - cx) / depth``: one chain of numpy calls computes them all for
+    the four cameras, as float32, into a byte store, and one gather through the
+    :class:`~fkmujoco.ssl.wire.DetectionLayout` of the frame's sightings (which robots
+    and whether the ball each camera sees; kept while they stay the same) gives the
+    packets' bytes, the protobuf runtime's to the bit (:mod:`fkmujoco.ssl.wire`)."""
+
+    MAX_LAYOUTS = 4096
+    """Sightings kept (a few hundred in a long free-kick series)."""
 
     def __init__(self, options: SceneOptions, robot_height: float):
         self.options = options
         self.cameras = cameras(options)
         self.robot_height = robot_height * MM
-        self._packets = [messages.SSL_WrapperPacket() for _ in self.cameras]
-        for cam, w in zip(self.cameras, self._packets, strict=True):
-            w.detection.camera_id = cam.id
-        self._in_view: list[tuple] = [((), False)] * len(self.cameras)
+        n_cam, n = len(self.cameras), 2 * ROBOTS_PER_TEAM
+        self.n = n
+        self.store = wire.Store(n_cam, n)
+        self._bytes = np.zeros(self.store.size, dtype=np.uint8)
+        self._bytes[self.store.constants :] = np.arange(256)
+        self._values = self._bytes[: 4 * self.store.values].view("<f4")
+        self._view = memoryview(self._bytes)  # for the header's bytes
+        self._pack_times = struct.Struct("<dd").pack_into
+        self._layouts: dict[tuple, wire.DetectionLayout] = {}
+        # the source of each value: the world's numbers as [x (n), y (n), wrapped yaw
+        # (n), ball x, y, z], one such row per camera when the cameras see noise apart
+        self._width = 3 * n + 3
+        bx, by, bz = 3 * n, 3 * n + 1, 3 * n + 2
+        per = self.store.per_camera
+        src = np.zeros((n_cam, per), dtype=np.intp)
+        a, b, c = np.zeros((n_cam, per)), np.ones((n_cam, per)), np.ones((n_cam, per))
+        d = np.full((n_cam, per), -0.0)  # x + -0.0 is x, -0.0 too
+        half_w, half_h = IMAGE_SIZE[0] / 2, IMAGE_SIZE[1] / 2
+        depth_robot = [cam.z - options.robot.height for cam in self.cameras]
+        for k, cam in enumerate(self.cameras):
+            # ball: x, y, z (mm), pixel x, pixel y (depth cam.z - ball z: per frame)
+            src[k, :5] = (bx, by, bz, bx, by)
+            b[k, :3] = MM
+            a[k, 3:5] = (cam.x, cam.y)
+            b[k, 3:5] = (FOCAL_LENGTH, -FOCAL_LENGTH)  # half_h - f * (y - cy) / depth
+            d[k, 3:5] = (half_w, half_h)
+            for i in range(n):
+                j = 5 + 5 * i
+                src[k, j : j + 5] = (i, n + i, 2 * n + i, i, n + i)
+                b[k, j : j + 2] = MM
+                a[k, j + 3 : j + 5] = (cam.x, cam.y)
+                b[k, j + 3 : j + 5] = (FOCAL_LENGTH, -FOCAL_LENGTH)
+                c[k, j + 3 : j + 5] = depth_robot[k]
+                d[k, j + 3 : j + 5] = (half_w, half_h)
+        self._src_shared = src.ravel()
+        self._src_apart = (src + self._width * np.arange(n_cam)[:, None]).ravel()
+        self._a, self._b, self._d = a.ravel(), b.ravel(), d.ravel()
+        self._c = c.ravel()
+        self._ball_depth = c[:, 3:5]  # a view: the ball's depth per camera, set per frame
+        self._camera_z = np.array([[cam.z] for cam in self.cameras])
+        self._work = np.empty(self._a.shape)
+        self._signs = np.array([[[cam.sx, cam.sy]] for cam in self.cameras], dtype=float)
+        self._robot_ids = tuple(i % ROBOTS_PER_TEAM for i in range(n))
 
     def packets(
         self,
@@ -215,83 +262,84 @@ class VisionEncoder:
         """The serialized ``SSL_WrapperPacket`` of each camera for the world at
         ``t_capture``: ``pose`` (12, 3) yellow 0-5 then blue 0-5, ``present`` (12,),
         ``ball`` (3,) in metres."""
-        out = []
         noisy = realism.robot_sigma > 0 or realism.heading_sigma > 0 or realism.ball_sigma > 0
         overlap = realism.camera_overlap
-        top = self.options.robot.height
-        n = len(pose)
-        for k, cam in enumerate(self.cameras):
-            if noisy or k == 0:
-                p = pose
-                b = ball
+        n, n_cam = self.n, len(self.cameras)
+        missing = realism.ball_missing
+        if noisy or missing > 0:
+            # per camera, in this order: robot, heading and ball noise, the missed ball
+            rows, missed = [], []
+            for _ in range(n_cam):
+                p, b = pose, ball
                 if noisy:
                     p = pose.copy()
                     p[:, :2] += rng.normal(0.0, realism.robot_sigma, size=(n, 2))
                     p[:, 2] += rng.normal(0.0, realism.heading_sigma, size=n)
                     b = ball.copy()
                     b[:2] += rng.normal(0.0, realism.ball_sigma, size=2)
-                x, y = p[:, 0].tolist(), p[:, 1].tolist()
-                yaw = np.arctan2(np.sin(p[:, 2]), np.cos(p[:, 2])).tolist()
-                bx, by, bz = b.tolist()
-                alive = present.tolist()
-            missed = realism.ball_missing > 0 and rng.random() < realism.ball_missing
-            sx, sy, cx, cy = cam.sx, cam.sy, cam.x, cam.y
-            view = tuple(
-                i for i in range(n) if alive[i] and sx * x[i] > -overlap and sy * y[i] > -overlap
+                missed.append(missing > 0 and rng.random() < missing)
+                rows.append((p, b))
+        else:
+            rows, missed = [(pose, ball)] * n_cam, [False] * n_cam
+        if noisy:
+            src = np.empty((n_cam, self._width))
+            for k, (p, b) in enumerate(rows):
+                src[k, :n], src[k, n : 2 * n], src[k, 3 * n :] = p[:, 0], p[:, 1], b
+                src[k, 2 * n : 3 * n] = np.arctan2(np.sin(p[:, 2]), np.cos(p[:, 2]))
+            index = self._src_apart
+            xy = src[:, : 2 * n].reshape(n_cam, 2, n).transpose(0, 2, 1)
+            balls = src[:, 3 * n :]
+        else:
+            yaw = pose[:, 2]
+            src = np.concatenate(
+                (pose[:, 0], pose[:, 1], np.arctan2(np.sin(yaw), np.cos(yaw)), ball)
             )
-            ball_seen = not missed and sx * bx > -overlap and sy * by > -overlap
-            w = self._packets[k]
-            d = w.detection
-            d.frame_number = frame_number
-            d.t_capture = t_capture
-            d.t_sent = t_sent
-            if self._in_view[k] != (view, ball_seen):
-                self._rebuild(d, view, ball_seen)
-                self._in_view[k] = (view, ball_seen)
-            half_w, half_h, f = IMAGE_SIZE[0] / 2, IMAGE_SIZE[1] / 2, FOCAL_LENGTH
-            if ball_seen:
-                det = d.balls[0]
-                depth = cam.z - bz
-                det.x, det.y, det.z = bx * MM, by * MM, bz * MM
-                det.pixel_x = half_w + f * (bx - cx) / depth
-                det.pixel_y = half_h - f * (by - cy) / depth
-            depth = cam.z - top
-            ny = nb = 0
-            for i in view:
-                if i < ROBOTS_PER_TEAM:
-                    det = d.robots_yellow[ny]
-                    ny += 1
-                else:
-                    det = d.robots_blue[nb]
-                    nb += 1
-                xi, yi = x[i], y[i]
-                det.x = xi * MM
-                det.y = yi * MM
-                det.orientation = yaw[i]
-                det.pixel_x = half_w + f * (xi - cx) / depth
-                det.pixel_y = half_h - f * (yi - cy) / depth
-            out.append(w.SerializeToString())
-        return out
+            index = self._src_shared
+            xy = pose[:, :2]
+            balls = ball[None, :]
+        # within each camera's view along x and along y: (cameras, robots, 2), read as
+        # the layout's key (the robots each camera sees follow from it and ``present``)
+        inside = self._signs * xy > -overlap
+        ball_seen = []
+        for k, cam in enumerate(self.cameras):
+            bx, by, _ = balls[k if noisy else 0].tolist()
+            ball_seen.append(not missed[k] and cam.sx * bx > -overlap and cam.sy * by > -overlap)
+        # the values: ((source - a) * b) / c + d, written as float32 into the store
+        w = self._work
+        np.subtract(self._camera_z, balls[:, 2:3], out=self._ball_depth)
+        np.take(src.ravel(), index, out=w)
+        np.subtract(w, self._a, out=w)
+        np.multiply(w, self._b, out=w)
+        np.divide(w, self._c, out=w)
+        np.add(w, self._d, out=self._values)
+        number = wire.varint(frame_number)
+        fn = self.store.frame_number
+        self._view[fn : fn + len(number)] = number
+        self._pack_times(self._view, self.store.times, t_capture, t_sent)
+        layout = self._layout(inside, present, tuple(ball_seen), len(number))
+        raw = self._bytes[layout.index].tobytes()
+        return [raw[a:b] for a, b in layout.spans]
 
-    def _rebuild(self, d, view: tuple, ball_seen: bool) -> None:
-        """A camera's detection lists for a new set of robots in view."""
-        del d.balls[:]
-        del d.robots_yellow[:]
-        del d.robots_blue[:]
-        if ball_seen:
-            d.balls.add(confidence=1.0, x=0.0, y=0.0, z=0.0, pixel_x=0.0, pixel_y=0.0)
-        for i in view:
-            team = d.robots_yellow if i < ROBOTS_PER_TEAM else d.robots_blue
-            team.add(
+    def _layout(self, inside: np.ndarray, present: np.ndarray, ball_seen: tuple, number: int):
+        key = (inside.tobytes(), present.tobytes(), ball_seen, number)
+        layout = self._layouts.get(key)
+        if layout is None:
+            if len(self._layouts) >= self.MAX_LAYOUTS:
+                self._layouts.clear()
+            seen = inside.all(axis=2) & present
+            layout = wire.DetectionLayout(
+                self.store,
+                tuple(cam.id for cam in self.cameras),
+                seen,
+                ball_seen,
+                number,
+                self._robot_ids,
                 confidence=1.0,
-                robot_id=i % ROBOTS_PER_TEAM,
-                x=0.0,
-                y=0.0,
-                orientation=0.0,
-                pixel_x=0.0,
-                pixel_y=0.0,
-                height=self.robot_height,
+                robot_height=self.robot_height,
+                yellow=ROBOTS_PER_TEAM,
             )
+            self._layouts[key] = layout
+        return layout
 
 
 def geometry_packet(options: SceneOptions) -> bytes:

@@ -36,13 +36,14 @@ from fkmujoco.constants import (
 from fkmujoco.errors import UserError
 from fkmujoco.physics.scene import SceneOptions
 from fkmujoco.physics.simulator import Simulator
-from fkmujoco.ssl import messages
+from fkmujoco.ssl import messages, wire
 from fkmujoco.ssl.commands import RobotOrders, team_rows
 from fkmujoco.ssl.control import apply_command, hull_gap
 from fkmujoco.ssl.errors import simulator_error
 from fkmujoco.ssl.freekicks import NETWORK, FreeKick, Task, ball_spots, series_tasks
 from fkmujoco.ssl.realism import Realism, realism_profile
 from fkmujoco.ssl.referee import RefereeState
+from fkmujoco.ssl.robot_control import RobotControlReader
 from fkmujoco.ssl.vision import (
     GEOMETRY_INTERVAL,
     VisionEncoder,
@@ -131,11 +132,11 @@ class Stats:
     commands_lost: int = 0
     feedback_lost: int = 0
     physics_seconds: float = 0.0
-    """CPU time (this thread's) in the simulator's step."""
+    """CPU time (this thread's) in the simulator's step: the frame's physics."""
     ai_seconds: float = 0.0
-    """CPU time of the built-in teams, the referee and the network teams' orders."""
-    vision_seconds: float = 0.0
-    """CPU time building the vision and referee packets."""
+    """CPU time (this thread's) of the built-in teams and the referee (its placements and
+    rule monitor): what an in-process episode runs too. The rest of a server's CPU time
+    is the protocol's (``fkmujoco bench --only ssl``)."""
 
     def error(self, code: str) -> None:
         self.errors[code] = self.errors.get(code, 0) + 1
@@ -202,6 +203,7 @@ class SSLWorld:
             messages.TEAM_BLUE: config.blue == NETWORK,
         }
         self.rows = {t: team_rows(t) for t in self.network}
+        self._readers = {t: RobotControlReader() for t in self.network}
         names = (
             "network" if config.yellow == NETWORK else f"fkmujoco {config.yellow}",
             "network" if config.blue == NETWORK else f"fkmujoco {config.blue}",
@@ -264,16 +266,15 @@ class SSLWorld:
         self.place_robot(row, parked(row, self.field), present=False)
 
     # ------------------------------------------------------------------ packets in
-    def robot_control(self, team: int, data: bytes) -> tuple[object, list[int]]:
-        """Apply one ``RobotControl`` packet of ``team``; the response (errors only, for
-        now) and the ids commanded (for :meth:`add_feedback`)."""
-        response = messages.RobotControlResponse()
+    def robot_control(self, team: int, data: bytes) -> tuple[list, list[int]]:
+        """Apply one ``RobotControl`` packet of ``team``; the ``SimulatorError``s it
+        earned and the ids commanded (for :meth:`add_feedback`)."""
         errors: list = []
         ids: list[int] = []
         name = "yellow" if team == messages.TEAM_YELLOW else "blue"
         self._count(f"robot_control_{name}")
         try:
-            control = messages.parse(messages.RobotControl, data)
+            commands = self._readers[team].read(data)
         except messages.DecodeError as exc:
             errors.append(
                 simulator_error("FKMUJOCO_UNREADABLE", f"not a RobotControl packet ({exc})")
@@ -297,13 +298,15 @@ class SSLWorld:
                         return hit
 
                 first = self.rows[team].start
-                ids = self.orders.accept(first, control, self.clock, errors, lost)
-        self._log_errors(f"{name} robot control", errors)
-        response.errors.extend(errors)
-        return response, ids
+                ids = self.orders.accept(first, commands, self.clock, errors, lost)
+        if errors:
+            self._log_errors(f"{name} robot control", errors)
+        return errors, ids
 
-    def add_feedback(self, team: int, response, ids: list[int]) -> bytes:
-        """``response`` with the feedback of robots ``ids`` now, serialized."""
+    def add_feedback(self, team: int, errors: list, ids: list[int]) -> bytes:
+        """The serialized ``RobotControlResponse``: ``errors`` and the feedback of the
+        robots ``ids`` now."""
+        feedback = []
         if ids:
             contact = self.dribbler_contact()
             first = self.rows[team].start
@@ -312,8 +315,8 @@ class SSLWorld:
                 if loss > 0 and self._radio_rng.random() < loss:
                     self.stats.feedback_lost += 1
                     continue
-                response.feedback.add(id=rid, dribbler_ball_contact=bool(contact[first + rid]))
-        return response.SerializeToString()
+                feedback.append((rid, bool(contact[first + rid])))
+        return wire.robot_control_response(errors, feedback)
 
     def simulator_command(self, data: bytes) -> bytes:
         """Carry out one ``SimulatorCommand`` packet; the serialized response."""
@@ -332,17 +335,19 @@ class SSLWorld:
     def dribbler_contact(self) -> np.ndarray:
         """(12,) the ball touches the robot's touch sensors, in its mouth (this frame)."""
         if self._mouth_frame != self.frame:
-            self._mouth = self.snap.ball_contact & self.sim.ball_in_mouth()
+            touch = self.snap.ball_contact
+            # a frame without a touch needs no look at the mouths (most frames)
+            self._mouth = touch & self.sim.ball_in_mouth() if touch.any() else touch
             self._mouth_frame = self.frame
         return self._mouth
 
     # ------------------------------------------------------------------ frames
     def step(self) -> tuple[list[bytes], bytes | None]:
         """One frame: the vision packets released now and the referee packet (if due)."""
+        t0 = time.thread_time()
         if self.phase == "stop" and self.clock >= self._stop_end - 1e-9:
             self._begin_play()
         cmd, snap = self.cmd, self.snap
-        t0 = time.thread_time()
         if self.phase == "play":
             assert self.kick is not None
             self.kick.control(snap, cmd)
@@ -350,6 +355,7 @@ class SSLWorld:
             cmd.body_vel[:] = 0.0
             cmd.kick_speed[:] = 0.0
             cmd.dribble[:] = False
+        t1 = time.thread_time()
         roller = None
         for team, net in self.network.items():
             if net:
@@ -363,21 +369,19 @@ class SSLWorld:
             cmd.body_vel[absent] = 0.0
             cmd.kick_speed[absent] = 0.0
             cmd.dribble[absent] = False
-        t1 = time.thread_time()
-        self.snap = snap = self.sim.step(cmd, roller)
         t2 = time.thread_time()
+        self.snap = snap = self.sim.step(cmd, roller)
+        t3 = time.thread_time()
         self.frame += 1
         self.stats.frames += 1
         if self.phase == "play":
             assert self.kick is not None
             if self.kick.observe(snap):
                 self._end_kick()
-        t3 = time.thread_time()
-        packets = self._vision(), self._referee_packet()
-        self.stats.physics_seconds += t2 - t1
-        self.stats.ai_seconds += (t1 - t0) + (t3 - t2)
-        self.stats.vision_seconds += time.thread_time() - t3
-        return packets
+        t4 = time.thread_time()
+        self.stats.physics_seconds += t3 - t2
+        self.stats.ai_seconds += (t1 - t0) + (t4 - t3)
+        return self._vision(), self._referee_packet()
 
     def current_packets(self) -> list[bytes]:
         """The geometry and the detection packets of the world as it is now, without
