@@ -118,3 +118,74 @@ def test_required_fields_missing_are_refused_as_the_runtime_refuses_them():
     for data in (partial, whole, no_id, partial, no_id):
         assert same(read(reader, data), runtime(data))
     assert read(reader, partial) == read(reader, no_id) == "unreadable"
+
+
+# --------------------------------------------------------------------- orders -> commands
+def write_reference(orders, cmd, snap, rows, now) -> None:
+    """RobotOrders.write as first written: one numpy statement for every case."""
+    from fkmujoco.constants import CONTROL_DT
+    from fkmujoco.ssl.commands import COMMAND_TIMEOUT, _limited
+
+    live = (now - orders.stamp[rows]) <= COMMAND_TIMEOUT + 1e-9
+    live &= orders.present[rows]
+    vel = np.where(live[:, None], orders.vel[rows], 0.0)
+    yaw = snap.robot_pose[rows, 2]
+    glob = orders.is_global[rows]
+    lim = orders.limits[rows]
+    if np.isfinite(lim).any():
+        c, s = np.cos(yaw), np.sin(yaw)
+        world = vel.copy()
+        loc = ~glob
+        world[loc, 0] = c[loc] * vel[loc, 0] - s[loc] * vel[loc, 1]
+        world[loc, 1] = s[loc] * vel[loc, 0] + c[loc] * vel[loc, 1]
+        world = _limited(world, orders._applied[rows], lim, CONTROL_DT)
+        orders._applied[rows] = world
+        glob = np.ones_like(glob)
+        vel = world
+    else:
+        orders._applied[rows] = vel
+    body = vel.copy()
+    if glob.any():
+        h = yaw[glob] + vel[glob, 2] * (CONTROL_DT / 2)
+        c, s = np.cos(h), np.sin(h)
+        body[glob, 0] = c * vel[glob, 0] + s * vel[glob, 1]
+        body[glob, 1] = -s * vel[glob, 0] + c * vel[glob, 1]
+    cmd.body_vel[rows] = body
+    cmd.kick_speed[rows] = np.where(live, orders.kick[rows], 0.0)
+    cmd.dribble[rows] = live & (orders.roller[rows] > 0.0)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_orders_become_the_reference_commands_bit_for_bit(seed):
+    import copy
+
+    from fkmujoco.constants import ROBOT
+    from fkmujoco.ssl.commands import RobotOrders, team_rows
+    from fkmujoco.state import Commands, Snapshot
+
+    rng = np.random.default_rng(seed)
+    orders = RobotOrders(ROBOT, 6.5)
+    for frame in range(200):
+        now = frame / 60
+        for row in range(12):
+            if rng.random() < 0.7:
+                orders.vel[row] = rng.normal(0, 2, 3)
+                orders.is_global[row] = rng.random() < [0.0, 0.5, 1.0][seed % 3]
+                orders.kick[row] = max(0.0, rng.normal(1, 2))
+                orders.roller[row] = max(0.0, rng.normal(0, 100))
+                orders.stamp[row] = now - rng.choice([0.0, 0.1, 0.3])
+            orders.present[row] = rng.random() > 0.05
+        if frame == 100 and seed >= 2:
+            orders.set_limit(int(rng.integers(12)), int(rng.integers(6)), 1.5)
+        pose = np.c_[rng.normal(0, 2, (12, 2)), rng.uniform(-9, 9, 12)]
+        snap = Snapshot(now, pose, np.zeros((12, 3)), np.zeros(3), np.zeros(3),
+                        np.ones(12, bool), np.zeros(12, bool))  # fmt: skip
+        ref_orders = copy.deepcopy(orders)
+        got, want = Commands(), Commands()
+        for team in (m.TEAM_YELLOW, m.TEAM_BLUE):
+            orders.write(got, snap, team_rows(team), now)
+            write_reference(ref_orders, want, snap, team_rows(team), now)
+        for name in ("body_vel", "kick_speed", "dribble"):
+            assert getattr(got, name).tobytes() == getattr(want, name).tobytes(), (frame, name)
+        assert orders._applied.tobytes() == ref_orders._applied.tobytes()
+        orders._applied[:] = ref_orders._applied

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import json
 import os
+import resource
 import socket
 import subprocess
 import sys
@@ -56,9 +57,11 @@ def _one_core() -> int:
 
 def _counters(world) -> dict[str, float]:
     stats = world.stats
+    usage = resource.getrusage(resource.RUSAGE_SELF)
     return {
         "frames": stats.frames,
         "cpu": time.process_time(),
+        "kernel": usage.ru_stime,  # the system's share (the sockets, the switches)
         "physics": stats.physics_seconds,
         "ai": stats.ai_seconds,
     }
@@ -174,6 +177,7 @@ def bench_ssl(frames: int = 1200) -> dict:
         "target_lockstep_both": ">= 20",
         "protocol_share_of_physics": protocol / physics,
         "protocol_server_ms": 1e3 * protocol,
+        "server_kernel_ms": 1e3 * s["kernel"] / frames,
         "physics_ms": 1e3 * physics,
         "builtin_ai_ms": 1e3 * s["ai"] / frames,
         "client_ms": 1e3 * client,
@@ -194,7 +198,8 @@ def format_ssl(r: dict) -> str:
         f"on the clock {r['lockstep_both_sim_over_wall']:.1f}x)\n"
         f"ssl protocol vs built-in Combined: {100 * r['protocol_share_of_physics']:.1f} % of the "
         f"frame's physics (target < 10 %: server {r['protocol_server_ms']:.3f} ms over physics "
-        f"{r['physics_ms']:.3f} ms; the defense and referee {r['builtin_ai_ms']:.3f} ms; the "
+        f"{r['physics_ms']:.3f} ms, the server's kernel time {r['server_kernel_ms']:.3f} ms of it; "
+        f"the defense and referee {r['builtin_ai_ms']:.3f} ms; the "
         f"Python client {r['client_ms']:.3f} ms more, "
         f"{100 * r['protocol_and_client_share_of_physics']:.0f} % with it; load "
         f"{r['load_average']:.1f})"

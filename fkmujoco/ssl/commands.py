@@ -85,6 +85,7 @@ class RobotOrders:
         # RobotSpecs.limits, in the field frame: speed, turn rate, speed-up, brake,
         # angular speed-up, angular brake (inf: none beyond the motors)
         self.limits = np.full((N_ROBOTS, 6), np.inf)
+        self._limited_rows: set[int] = set()  # rows with a finite limit (set_limit)
         self._applied = np.zeros((N_ROBOTS, 3))  # last world-frame order, for the limits
         self.present = np.ones(N_ROBOTS, dtype=bool)
 
@@ -238,39 +239,55 @@ class RobotOrders:
         self.stamp[row] = now
 
     # ------------------------------------------------------------------ frames
+    def set_limit(self, row: int, k: int, value: float) -> None:
+        """One of a robot's ``RobotSpecs.limits`` (column ``k`` of :attr:`limits`)."""
+        self.limits[row, k] = value
+        self._limited_rows.add(row)
+
     def write(self, cmd: Commands, snap: Snapshot, rows: slice, now: float) -> None:
         """Put the standing orders of ``rows`` into the frame's ``cmd`` (body velocity,
-        kick, dribbler on); robots whose last order is older than the watchdog stop."""
+        kick, dribbler on); robots whose last order is older than the watchdog stop.
+
+        Every frame: the common cases (every robot live, no limits, one move form for
+        all) take the fewest numpy calls; each gives the general case's numbers."""
         live = (now - self.stamp[rows]) <= COMMAND_TIMEOUT + 1e-9
         live &= self.present[rows]
-        vel = np.where(live[:, None], self.vel[rows], 0.0)
-        yaw = snap.robot_pose[rows, 2]
+        every = live.all()
+        vel = self.vel[rows] if every else np.where(live[:, None], self.vel[rows], 0.0)
         glob = self.is_global[rows]
-        lim = self.limits[rows]
-        if np.isfinite(lim).any():
+        if self._limited_rows and any(rows.start <= r < rows.stop for r in self._limited_rows):
             # the spec limits act in the field frame: local orders are turned there first
+            yaw = snap.robot_pose[rows, 2]
             c, s = np.cos(yaw), np.sin(yaw)
             world = vel.copy()
             loc = ~glob
             world[loc, 0] = c[loc] * vel[loc, 0] - s[loc] * vel[loc, 1]
             world[loc, 1] = s[loc] * vel[loc, 0] + c[loc] * vel[loc, 1]
-            world = _limited(world, self._applied[rows], lim, CONTROL_DT)
+            world = _limited(world, self._applied[rows], self.limits[rows], CONTROL_DT)
             self._applied[rows] = world
             glob = np.ones_like(glob)
             vel = world
         else:
             self._applied[rows] = vel
-        body = vel.copy()
         if glob.any():
             # heading half a frame ahead, as fkmujoco.skills.motion.write_commands turns
             # its world-frame velocities into radio commands
-            h = yaw[glob] + vel[glob, 2] * (CONTROL_DT / 2)
+            body = vel.copy()
+            yaw = snap.robot_pose[rows, 2]
+            sel = slice(None) if glob.all() else glob
+            h = yaw[sel] + vel[sel, 2] * (CONTROL_DT / 2)
             c, s = np.cos(h), np.sin(h)
-            body[glob, 0] = c * vel[glob, 0] + s * vel[glob, 1]
-            body[glob, 1] = -s * vel[glob, 0] + c * vel[glob, 1]
-        cmd.body_vel[rows] = body
-        cmd.kick_speed[rows] = np.where(live, self.kick[rows], 0.0)
-        cmd.dribble[rows] = live & (self.roller[rows] > 0.0)
+            body[sel, 0] = c * vel[sel, 0] + s * vel[sel, 1]
+            body[sel, 1] = -s * vel[sel, 0] + c * vel[sel, 1]
+            cmd.body_vel[rows] = body
+        else:
+            cmd.body_vel[rows] = vel
+        if every:
+            cmd.kick_speed[rows] = self.kick[rows]
+            np.greater(self.roller[rows], 0.0, out=cmd.dribble[rows])
+        else:
+            cmd.kick_speed[rows] = np.where(live, self.kick[rows], 0.0)
+            cmd.dribble[rows] = live & (self.roller[rows] > 0.0)
 
 
 def _limited(world: np.ndarray, last: np.ndarray, lim: np.ndarray, dt: float) -> np.ndarray:

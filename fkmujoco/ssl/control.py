@@ -346,4 +346,4 @@ def _spec(world: SSLWorld, spec, errors: list) -> None:
                     msg = f"{who}: {name} {v!r} is not a number > 0; unchanged"
                     errors.append(simulator_error("FKMUJOCO_ROBOT_LIMIT_UNSUPPORTED", msg))
                 else:
-                    orders.limits[row, k] = float(v)
+                    orders.set_limit(row, k, float(v))

@@ -60,20 +60,23 @@ def from_message(c) -> Command:
     return Command(c.id, has_move, form, values, c.kick_speed, c.kick_angle, c.dribbler_speed)
 
 
+_new = tuple.__new__  # a Command without NamedTuple's Python-level __new__
+
+
 class _Layout(NamedTuple):
     pattern: re.Pattern
     unpack: object  # struct.Struct.unpack
-    commands: tuple  # per command: (id, has_move, form, move slots, kick, angle, rpm slots)
+    commands: tuple
+    """Per command: id, has_move, form, the move's floats (first, end), the slots of
+    kick_speed, kick_angle, dribbler_speed (-1: unset)."""
 
     def read(self, data: bytes) -> list[Command] | None:
         if self.pattern.fullmatch(data) is None:
             return None
-        floats = self.unpack(data) + (0.0,)  # slot -1: an unset optional float
+        f = self.unpack(data) + (0.0,)  # slot -1: an unset optional float
         return [
-            Command(
-                rid, has_move, form, tuple(floats[i] for i in move), floats[k], floats[a], floats[r]
-            )
-            for rid, has_move, form, move, k, a, r in self.commands
+            _new(Command, (rid, has_move, form, f[s:e], f[k], f[a], f[r]))
+            for rid, has_move, form, s, e, k, a, r in self.commands
         ]
 
 
@@ -116,7 +119,7 @@ def _learn(data: bytes) -> _Layout | None:
             rid = data[pos + 1]
             const(data[pos : pos + 2])
             pos += 2
-            has_move, form, move = False, None, ()
+            has_move, form, move = False, None, (0, 0)
             scalars = {3: -1, 4: -1, 5: -1}
             last = 1
             while pos < end:
@@ -147,7 +150,7 @@ def _learn(data: bytes) -> _Layout | None:
                             const(data[pos : pos + 1])
                             slots.append(float32())
                             pos += 5
-                        move = tuple(slots)
+                        move = (slots[0], slots[-1] + 1) if slots else (0, 0)
                 elif field in SCALARS and wire == 5:
                     const(data[pos : pos + 1])
                     scalars[field] = float32()
@@ -156,7 +159,7 @@ def _learn(data: bytes) -> _Layout | None:
                     return None
             if pos != end:
                 return None
-            commands.append((rid, has_move, form, move, scalars[3], scalars[4], scalars[5]))
+            commands.append((rid, has_move, form, *move, scalars[3], scalars[4], scalars[5]))
     except ValueError:
         return None
     if pos != len(data):
