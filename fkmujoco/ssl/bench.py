@@ -29,7 +29,6 @@ from __future__ import annotations
 
 import json
 import os
-import resource
 import socket
 import subprocess
 import sys
@@ -57,14 +56,48 @@ def _one_core() -> int:
 
 def _counters(world) -> dict[str, float]:
     stats = world.stats
-    usage = resource.getrusage(resource.RUSAGE_SELF)
     return {
         "frames": stats.frames,
         "cpu": time.process_time(),
-        "kernel": usage.ru_stime,  # the system's share (the sockets, the switches)
         "physics": stats.physics_seconds,
         "ai": stats.ai_seconds,
     }
+
+
+class CannedWorld:
+    """The server's loop and sockets with nothing behind them: each frame sends packets
+    made beforehand by a real world (its four cameras, the geometry once a second, the
+    referee ten times a second, the answer with six robots' feedback) and takes the
+    commands unread. What serving the protocol costs on this machine before anything
+    is decoded, simulated or encoded: the system calls, the switches between the two
+    processes, the server's loop."""
+
+    def __init__(self, world, frames: int):
+        self.time_mode = world.time_mode
+        self.network_teams = world.network_teams
+        self.geometry_packet = world.geometry_packet
+        self.vision_port, self.speed, self.done, self.frame = None, 1.0, False, 0
+        self.stats = type(world.stats)()
+        s = world.snap
+        args = (s.robot_pose, world.orders.present, s.ball_pos, world.realism, None)
+        self._vision = [world.encoder.packets(k, k / 60, k / 60, *args) for k in range(frames + 1)]
+        self._referee = world.referee.packet(0.0, 0)
+        self._answer = world.add_feedback(self.network_teams[0], [], list(range(6)))
+
+    def robot_control(self, team: int, data: bytes) -> tuple[list, list[int]]:
+        return [], []
+
+    def add_feedback(self, team: int, errors: list, ids: list[int]) -> bytes:
+        return self._answer
+
+    def step(self) -> tuple[list[bytes], bytes | None]:
+        self.frame += 1
+        self.stats.frames += 1
+        out = [self.geometry_packet] if (self.frame - 1) % 60 == 0 else []
+        return out + self._vision[self.frame], self._referee if self.frame % 6 == 0 else None
+
+    def current_packets(self) -> list[bytes]:
+        return [self.geometry_packet, *self._vision[self.frame]]
 
 
 def serve_for_bench(spec: dict) -> dict:
@@ -75,6 +108,8 @@ def serve_for_bench(spec: dict) -> dict:
     from fkmujoco.ssl.world import SSLWorld, WorldConfig
 
     world = SSLWorld(WorldConfig(**spec["config"]), time_mode="lockstep")
+    if spec.get("canned"):
+        world = CannedWorld(world, spec["warmup"] + spec["frames"])
     addresses = Addresses(
         control_port=0,
         blue_port=0,
@@ -95,7 +130,7 @@ def _server_command(spec: dict) -> list[str]:
     return [sys.executable, "-m", "fkmujoco.ssl.bench", json.dumps(spec)]
 
 
-def _run(frames: int, config: dict, yellow: bool, blue: bool) -> dict:
+def _run(frames: int, config: dict, yellow: bool, blue: bool, canned: bool = False) -> dict:
     """A lockstep server process and this process as its client, both on one core; the
     server's CPU split and the client's CPU and wall time over ``frames`` frames."""
     from fkmujoco.ssl.client import Client, local_velocity
@@ -106,7 +141,7 @@ def _run(frames: int, config: dict, yellow: bool, blue: bool) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         ready = Path(tmp) / "ports.json"
         spec = {"config": config, "vision": vision, "referee": referee, "ready": str(ready)}
-        spec |= {"warmup": WARMUP, "frames": frames}
+        spec |= {"warmup": WARMUP, "frames": frames, "canned": canned}
         proc = subprocess.Popen(
             _server_command(spec),
             stdout=subprocess.PIPE,
@@ -160,6 +195,7 @@ def bench_ssl(frames: int = 1200) -> dict:
     """Both figures of the module docstring, measured now."""
     both = _run(frames, {}, yellow=True, blue=True)
     share = _run(frames, BUILT_IN, yellow=True, blue=False)
+    bare = _run(frames, BUILT_IN, yellow=True, blue=False, canned=True)
     sim = frames * CONTROL_DT
     s = share["server"]
     physics = s["physics"] / frames
@@ -177,7 +213,7 @@ def bench_ssl(frames: int = 1200) -> dict:
         "target_lockstep_both": ">= 20",
         "protocol_share_of_physics": protocol / physics,
         "protocol_server_ms": 1e3 * protocol,
-        "server_kernel_ms": 1e3 * s["kernel"] / frames,
+        "bare_exchange_ms": 1e3 * bare["server"]["cpu"] / frames,
         "physics_ms": 1e3 * physics,
         "builtin_ai_ms": 1e3 * s["ai"] / frames,
         "client_ms": 1e3 * client,
@@ -198,7 +234,9 @@ def format_ssl(r: dict) -> str:
         f"on the clock {r['lockstep_both_sim_over_wall']:.1f}x)\n"
         f"ssl protocol vs built-in Combined: {100 * r['protocol_share_of_physics']:.1f} % of the "
         f"frame's physics (target < 10 %: server {r['protocol_server_ms']:.3f} ms over physics "
-        f"{r['physics_ms']:.3f} ms, the server's kernel time {r['server_kernel_ms']:.3f} ms of it; "
+        f"{r['physics_ms']:.3f} ms; "
+        f"the bare exchange of the same packets {r['bare_exchange_ms']:.3f} ms, "
+        f"{100 * r['bare_exchange_ms'] / r['physics_ms']:.0f} %; "
         f"the defense and referee {r['builtin_ai_ms']:.3f} ms; the "
         f"Python client {r['client_ms']:.3f} ms more, "
         f"{100 * r['protocol_and_client_share_of_physics']:.0f} % with it; load "

@@ -433,12 +433,10 @@ class Client:
 
     @staticmethod
     def _flush(s: socket.socket) -> None:
-        """Drop answers nobody waited for (so that the next one read is this request's)."""
-        s.setblocking(False)
+        """Drop answers nobody waited for (so that the next one read is this request's);
+        one system call when there are none."""
         try:
             while True:
-                s.recv(65535)
+                s.recv(65535, socket.MSG_DONTWAIT)
         except (BlockingIOError, InterruptedError, ConnectionRefusedError):
             pass
-        finally:
-            s.setblocking(True)

@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import functools
 import math
-import struct
 from dataclasses import dataclass
 
 import numpy as np
@@ -189,64 +188,23 @@ class VisionEncoder:
     """Detection packets of one frame, one per camera, with a realism's noise and
     missed detections drawn from ``rng``.
 
-    Every number a camera sends is an affine function of the world's coordinates
-    (millimetres, the pinhole's pixels), the same operations in the same order as
-    ``half_w + f * (x - cx) / depth``: one chain of numpy calls computes them all for
-    the four cameras, as float32, into a byte store, and one gather through the
-    :class:`~fkmujoco.ssl.wire.DetectionLayout` of the frame's sightings (which robots
-    and whether the ball each camera sees; kept while they stay the same) gives the
-    packets' bytes, the protobuf runtime's to the bit (:mod:`fkmujoco.ssl.wire`)."""
-
-    MAX_LAYOUTS = 4096
-    """Sightings kept (a few hundred in a long free-kick series)."""
+    A camera's packet is written byte by byte (:mod:`fkmujoco.ssl.wire`): a ``struct``
+    call per detection, the numbers computed as the protobuf runtime's setters would
+    have been given them (``half_w + f * (x - cx) / depth``, rounded to float32 by
+    the packing as by the runtime). A test holds the bytes to the runtime's."""
 
     def __init__(self, options: SceneOptions, robot_height: float):
         self.options = options
         self.cameras = cameras(options)
         self.robot_height = robot_height * MM
-        n_cam, n = len(self.cameras), 2 * ROBOTS_PER_TEAM
-        self.n = n
-        self.store = wire.Store(n_cam, n)
-        self._bytes = np.zeros(self.store.size, dtype=np.uint8)
-        self._bytes[self.store.constants :] = np.arange(256)
-        self._values = self._bytes[: 4 * self.store.values].view("<f4")
-        self._view = memoryview(self._bytes)  # for the header's bytes
-        self._pack_times = struct.Struct("<dd").pack_into
-        self._layouts: dict[tuple, wire.DetectionLayout] = {}
-        # the source of each value: the world's numbers as [x (n), y (n), wrapped yaw
-        # (n), ball x, y, z], one such row per camera when the cameras see noise apart
-        self._width = 3 * n + 3
-        bx, by, bz = 3 * n, 3 * n + 1, 3 * n + 2
-        per = self.store.per_camera
-        src = np.zeros((n_cam, per), dtype=np.intp)
-        a, b, c = np.zeros((n_cam, per)), np.ones((n_cam, per)), np.ones((n_cam, per))
-        d = np.full((n_cam, per), -0.0)  # x + -0.0 is x, -0.0 too
-        half_w, half_h = IMAGE_SIZE[0] / 2, IMAGE_SIZE[1] / 2
-        depth_robot = [cam.z - options.robot.height for cam in self.cameras]
-        for k, cam in enumerate(self.cameras):
-            # ball: x, y, z (mm), pixel x, pixel y (depth cam.z - ball z: per frame)
-            src[k, :5] = (bx, by, bz, bx, by)
-            b[k, :3] = MM
-            a[k, 3:5] = (cam.x, cam.y)
-            b[k, 3:5] = (FOCAL_LENGTH, -FOCAL_LENGTH)  # half_h - f * (y - cy) / depth
-            d[k, 3:5] = (half_w, half_h)
-            for i in range(n):
-                j = 5 + 5 * i
-                src[k, j : j + 5] = (i, n + i, 2 * n + i, i, n + i)
-                b[k, j : j + 2] = MM
-                a[k, j + 3 : j + 5] = (cam.x, cam.y)
-                b[k, j + 3 : j + 5] = (FOCAL_LENGTH, -FOCAL_LENGTH)
-                c[k, j + 3 : j + 5] = depth_robot[k]
-                d[k, j + 3 : j + 5] = (half_w, half_h)
-        self._src_shared = src.ravel()
-        self._src_apart = (src + self._width * np.arange(n_cam)[:, None]).ravel()
-        self._a, self._b, self._d = a.ravel(), b.ravel(), d.ravel()
-        self._c = c.ravel()
-        self._ball_depth = c[:, 3:5]  # a view: the ball's depth per camera, set per frame
-        self._camera_z = np.array([[cam.z] for cam in self.cameras])
-        self._work = np.empty(self._a.shape)
-        self._signs = np.array([[[cam.sx, cam.sy]] for cam in self.cameras], dtype=float)
-        self._robot_ids = tuple(i % ROBOTS_PER_TEAM for i in range(n))
+        n = 2 * ROBOTS_PER_TEAM
+        self._robot_prefix = [
+            wire.robot_prefix(6 if i < ROBOTS_PER_TEAM else 7, i % ROBOTS_PER_TEAM, 1.0)
+            for i in range(n)
+        ]
+        self._robot_suffix = wire.robot_suffix(self.robot_height)
+        self._ball_prefix = wire.ball_prefix(1.0)
+        self._camera_fields = [wire.camera_field(cam.id) for cam in self.cameras]
 
     def packets(
         self,
@@ -262,84 +220,48 @@ class VisionEncoder:
         """The serialized ``SSL_WrapperPacket`` of each camera for the world at
         ``t_capture``: ``pose`` (12, 3) yellow 0-5 then blue 0-5, ``present`` (12,),
         ``ball`` (3,) in metres."""
+        out = []
         noisy = realism.robot_sigma > 0 or realism.heading_sigma > 0 or realism.ball_sigma > 0
         overlap = realism.camera_overlap
-        n, n_cam = self.n, len(self.cameras)
-        missing = realism.ball_missing
-        if noisy or missing > 0:
-            # per camera, in this order: robot, heading and ball noise, the missed ball
-            rows, missed = [], []
-            for _ in range(n_cam):
-                p, b = pose, ball
+        top = self.options.robot.height
+        n = len(pose)
+        start = wire.frame_start(frame_number, t_capture, t_sent)
+        robot, prefix, suffix = wire.ROBOT.pack, self._robot_prefix, self._robot_suffix
+        ball_entry, ball_prefix, Z = wire.BALL.pack, self._ball_prefix, wire.TAG_Z
+        Y, YAW, PX, PY = wire.TAG_Y, wire.TAG_ORIENTATION, wire.TAG_PIXEL_X, wire.TAG_PIXEL_Y
+        half_w, half_h, f = IMAGE_SIZE[0] / 2, IMAGE_SIZE[1] / 2, FOCAL_LENGTH
+        alive = present.tolist()
+        for k, cam in enumerate(self.cameras):
+            if noisy or k == 0:
+                p = pose
+                b = ball
                 if noisy:
                     p = pose.copy()
                     p[:, :2] += rng.normal(0.0, realism.robot_sigma, size=(n, 2))
                     p[:, 2] += rng.normal(0.0, realism.heading_sigma, size=n)
                     b = ball.copy()
                     b[:2] += rng.normal(0.0, realism.ball_sigma, size=2)
-                missed.append(missing > 0 and rng.random() < missing)
-                rows.append((p, b))
-        else:
-            rows, missed = [(pose, ball)] * n_cam, [False] * n_cam
-        if noisy:
-            src = np.empty((n_cam, self._width))
-            for k, (p, b) in enumerate(rows):
-                src[k, :n], src[k, n : 2 * n], src[k, 3 * n :] = p[:, 0], p[:, 1], b
-                src[k, 2 * n : 3 * n] = np.arctan2(np.sin(p[:, 2]), np.cos(p[:, 2]))
-            index = self._src_apart
-            xy = src[:, : 2 * n].reshape(n_cam, 2, n).transpose(0, 2, 1)
-            balls = src[:, 3 * n :]
-        else:
-            yaw = pose[:, 2]
-            src = np.concatenate(
-                (pose[:, 0], pose[:, 1], np.arctan2(np.sin(yaw), np.cos(yaw)), ball)
-            )
-            index = self._src_shared
-            xy = pose[:, :2]
-            balls = ball[None, :]
-        # within each camera's view along x and along y: (cameras, robots, 2), read as
-        # the layout's key (the robots each camera sees follow from it and ``present``)
-        inside = self._signs * xy > -overlap
-        ball_seen = []
-        for k, cam in enumerate(self.cameras):
-            bx, by, _ = balls[k if noisy else 0].tolist()
-            ball_seen.append(not missed[k] and cam.sx * bx > -overlap and cam.sy * by > -overlap)
-        # the values: ((source - a) * b) / c + d, written as float32 into the store
-        w = self._work
-        np.subtract(self._camera_z, balls[:, 2:3], out=self._ball_depth)
-        np.take(src.ravel(), index, out=w)
-        np.subtract(w, self._a, out=w)
-        np.multiply(w, self._b, out=w)
-        np.divide(w, self._c, out=w)
-        np.add(w, self._d, out=self._values)
-        number = wire.varint(frame_number)
-        fn = self.store.frame_number
-        self._view[fn : fn + len(number)] = number
-        self._pack_times(self._view, self.store.times, t_capture, t_sent)
-        layout = self._layout(inside, present, tuple(ball_seen), len(number))
-        raw = self._bytes[layout.index].tobytes()
-        return [raw[a:b] for a, b in layout.spans]
-
-    def _layout(self, inside: np.ndarray, present: np.ndarray, ball_seen: tuple, number: int):
-        key = (inside.tobytes(), present.tobytes(), ball_seen, number)
-        layout = self._layouts.get(key)
-        if layout is None:
-            if len(self._layouts) >= self.MAX_LAYOUTS:
-                self._layouts.clear()
-            seen = inside.all(axis=2) & present
-            layout = wire.DetectionLayout(
-                self.store,
-                tuple(cam.id for cam in self.cameras),
-                seen,
-                ball_seen,
-                number,
-                self._robot_ids,
-                confidence=1.0,
-                robot_height=self.robot_height,
-                yellow=ROBOTS_PER_TEAM,
-            )
-            self._layouts[key] = layout
-        return layout
+                x, y = p[:, 0].tolist(), p[:, 1].tolist()
+                yaw = np.arctan2(np.sin(p[:, 2]), np.cos(p[:, 2])).tolist()
+                bx, by, bz = b.tolist()
+            missed = realism.ball_missing > 0 and rng.random() < realism.ball_missing
+            sx, sy, cx, cy = cam.sx, cam.sy, cam.x, cam.y
+            parts = [start, self._camera_fields[k]]
+            if not missed and sx * bx > -overlap and sy * by > -overlap:
+                depth = cam.z - bz
+                px, py = half_w + f * (bx - cx) / depth, half_h - f * (by - cy) / depth
+                parts.append(
+                    ball_entry(ball_prefix, bx * MM, Y, by * MM, Z, bz * MM, PX, px, PY, py)
+                )
+            depth = cam.z - top
+            for i in range(n):
+                xi, yi = x[i], y[i]
+                if alive[i] and sx * xi > -overlap and sy * yi > -overlap:
+                    px, py = half_w + f * (xi - cx) / depth, half_h - f * (yi - cy) / depth
+                    xm, ym = xi * MM, yi * MM
+                    parts.append(robot(prefix[i], xm, Y, ym, YAW, yaw[i], PX, px, PY, py, suffix))
+            out.append(wire.wrapper_detection(b"".join(parts)))
+        return out
 
 
 def geometry_packet(options: SceneOptions) -> bytes:

@@ -204,6 +204,7 @@ class SSLWorld:
         }
         self.rows = {t: team_rows(t) for t in self.network}
         self._readers = {t: RobotControlReader() for t in self.network}
+        self.has_network = any(self.network.values())
         names = (
             "network" if config.yellow == NETWORK else f"fkmujoco {config.yellow}",
             "network" if config.blue == NETWORK else f"fkmujoco {config.blue}",
@@ -356,16 +357,19 @@ class SSLWorld:
             cmd.kick_speed[:] = 0.0
             cmd.dribble[:] = False
         t1 = time.thread_time()
-        roller = None
+        orders = self.orders
         for team, net in self.network.items():
             if net:
-                self.orders.write(cmd, snap, self.rows[team], self.clock)
-                if roller is None:
-                    roller = np.where(cmd.dribble, self.orders.roller_max, 0.0)
-                rows = self.rows[team]
-                roller[rows] = self.orders.roller[rows]
-        absent = ~self.orders.present
-        if absent.any():
+                orders.write(cmd, snap, self.rows[team], self.clock)
+        roller = None  # no roller turns: the simulator's rated speed, all the same
+        if self.has_network and cmd.dribble.any():
+            roller = np.where(cmd.dribble, orders.roller_max, 0.0)
+            for team, net in self.network.items():
+                if net:
+                    rows = self.rows[team]
+                    roller[rows] = orders.roller[rows]
+        if not orders.present.all():
+            absent = ~orders.present
             cmd.body_vel[absent] = 0.0
             cmd.kick_speed[absent] = 0.0
             cmd.dribble[absent] = False
