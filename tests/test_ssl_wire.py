@@ -209,3 +209,25 @@ def test_vision_packets_read_back_as_the_world():
             assert (b.x, b.y, b.z) == pytest.approx(tuple(ball * MM), rel=1e-7)
     assert seen_yellow == seen_blue == set(range(ROBOTS_PER_TEAM))
     assert balls >= 1
+
+
+def test_referee_packets_built_once_per_command_are_those_built_anew():
+    import copy
+
+    from fkmujoco.ssl.referee import RefereeState
+
+    R = m.Referee
+    ref = RefereeState("network", "fkmujoco combined")
+    t = 0.0
+    for step in range(40):
+        if step % 7 == 0:
+            ref.issue(R.STOP, t, designated=(2.5, 1.5), next_command=R.DIRECT_FREE_YELLOW)
+        if step % 7 == 3:
+            ref.issue(R.DIRECT_FREE_YELLOW, t, designated=(2.5, 1.5), deadline=t + 10.0)
+        if step == 20:
+            ref.score["yellow"] += 1  # a goal, without a new command yet
+        t += 0.1
+        fresh = copy.deepcopy(ref)
+        fresh._message = None
+        assert ref.packet(t, step) == fresh.packet(t, step), step
+    assert m.parse(R, ref.packet(t, 99)).yellow.score == 1

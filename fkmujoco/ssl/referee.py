@@ -46,6 +46,8 @@ class RefereeState:
         """A fixed id: a deterministic server sends the same bytes for the same seed."""
         self._last_sent = -(10**9)
         self._changed = True
+        self._message = None
+        self._message_state: tuple | None = None
 
     def issue(
         self,
@@ -72,10 +74,23 @@ class RefereeState:
         return self._changed or frame - self._last_sent >= SEND_EVERY
 
     def packet(self, now: float, frame: int) -> bytes:
+        """The serialized ``Referee`` message at simulation time ``now`` (s). The message
+        is built once per command and score; each packet sets only its times."""
+        state = (self.counter, self.score["yellow"], self.score["blue"])
+        if self._message is None or self._message_state != state:
+            self._message, self._message_state = self._build(), state
+        msg = self._message
+        msg.packet_timestamp = round(now * US)
+        if self.deadline is not None:
+            msg.current_action_time_remaining = round((self.deadline - now) * US)
+        self._last_sent = frame
+        self._changed = False
+        return msg.SerializeToString()
+
+    def _build(self):
         R = messages.Referee
         msg = R(
             source_identifier=self.source,
-            packet_timestamp=round(now * US),
             stage=R.NORMAL_FIRST_HALF,
             command=self.command,
             command_counter=self.counter,
@@ -98,10 +113,6 @@ class RefereeState:
             msg.designated_position.y = self.designated[1] * 1000.0
         if self.next_command is not None:
             msg.next_command = self.next_command
-        if self.deadline is not None:
-            msg.current_action_time_remaining = round((self.deadline - now) * US)
         if self.status:
             msg.status_message = self.status
-        self._last_sent = frame
-        self._changed = False
-        return msg.SerializeToString()
+        return msg
