@@ -73,6 +73,8 @@ class CannedWorld:
     processes, the server's loop."""
 
     def __init__(self, world, frames: int):
+        from fkmujoco.ssl import messages
+
         self.time_mode = world.time_mode
         self.network_teams = world.network_teams
         self.geometry_packet = world.geometry_packet
@@ -82,7 +84,9 @@ class CannedWorld:
         args = (s.robot_pose, world.orders.present, s.ball_pos, world.realism, None)
         self._vision = [world.encoder.packets(k, k / 60, k / 60, *args) for k in range(frames + 1)]
         self._referee = world.referee.packet(0.0, 0)
-        self._answer = world.add_feedback(self.network_teams[0], [], list(range(6)))
+        team = self.network_teams[0]
+        six = messages.RobotControl(robot_commands=[messages.RobotCommand(id=i) for i in range(6)])
+        self._answer = world.add_feedback(team, *world.robot_control(team, six.SerializeToString()))
 
     def robot_control(self, team: int, data: bytes) -> tuple[list, list[int]]:
         return [], []
