@@ -222,6 +222,8 @@ class SSLWorld:
         self._delay_frames = self._draw_delay()
         self._mouth_frame = -1
         self._mouth = np.zeros(N_ROBOTS, dtype=bool)
+        self._any_contact = False
+        self._quiet_answers: dict[tuple[int, ...], bytes] = {}  # ids -> answer, no contact
         self.snap: Snapshot = self.sim.reset(lineup(self.field), (0.0, 0.0))
         # the free kicks
         self.kick: FreeKick | None = None
@@ -310,8 +312,16 @@ class SSLWorld:
         feedback = []
         if ids:
             contact = self.dribbler_contact()
-            first = self.rows[team].start
             loss = self.realism.response_loss
+            if not errors and loss == 0 and not self._any_contact:
+                # the usual answer: every robot's feedback, none touching the ball
+                key = tuple(ids)
+                answer = self._quiet_answers.get(key)
+                if answer is None:
+                    answer = wire.robot_control_response([], [(rid, False) for rid in ids])
+                    self._quiet_answers[key] = answer
+                return answer
+            first = self.rows[team].start
             for rid in ids:
                 if loss > 0 and self._radio_rng.random() < loss:
                     self.stats.feedback_lost += 1
@@ -338,7 +348,12 @@ class SSLWorld:
         if self._mouth_frame != self.frame:
             touch = self.snap.ball_contact
             # a frame without a touch needs no look at the mouths (most frames)
-            self._mouth = touch & self.sim.ball_in_mouth() if touch.any() else touch
+            self._any_contact = bool(touch.any())
+            if self._any_contact:
+                self._mouth = touch & self.sim.ball_in_mouth()
+                self._any_contact = bool(self._mouth.any())
+            else:
+                self._mouth = touch
             self._mouth_frame = self.frame
         return self._mouth
 
