@@ -223,6 +223,7 @@ class VisionEncoder:
         out = []
         noisy = realism.robot_sigma > 0 or realism.heading_sigma > 0 or realism.ball_sigma > 0
         overlap = realism.camera_overlap
+        lo = -overlap
         top = self.options.robot.height
         n = len(pose)
         start = wire.frame_start(frame_number, t_capture, t_sent)
@@ -255,11 +256,24 @@ class VisionEncoder:
                 )
             depth = cam.z - top
             for i in range(n):
-                xi, yi = x[i], y[i]
-                if alive[i] and sx * xi > -overlap and sy * yi > -overlap:
-                    px, py = half_w + f * (xi - cx) / depth, half_h - f * (yi - cy) / depth
-                    xm, ym = xi * MM, yi * MM
-                    parts.append(robot(prefix[i], xm, Y, ym, YAW, yaw[i], PX, px, PY, py, suffix))
+                xi = x[i]
+                yi = y[i]
+                if alive[i] and sx * xi > lo and sy * yi > lo:
+                    parts.append(
+                        robot(
+                            prefix[i],
+                            xi * MM,
+                            Y,
+                            yi * MM,
+                            YAW,
+                            yaw[i],
+                            PX,
+                            half_w + f * (xi - cx) / depth,
+                            PY,
+                            half_h - f * (yi - cy) / depth,
+                            suffix,
+                        )
+                    )
             out.append(wire.wrapper_detection(b"".join(parts)))
         return out
 
