@@ -3,11 +3,14 @@
 ``fkmujoco serve`` runs :class:`Server` around an :class:`SSLWorld`; :class:`Client`
 speaks the same protocol from a team's side (docs/ssl.md). One module a job:
 ``messages`` (the protocol's classes, from the package's own ``.proto`` files),
+``wire`` (the bytes of the packets sent every frame, written directly),
+``robot_control`` (RobotControl packets as numbers, fast for layouts seen before),
 ``errors`` (every SimulatorError code), ``commands`` (robot commands onto the
 actuators), ``control`` (teleports and configuration), ``vision`` (detection and
 geometry packets), ``realism`` (noise, delay, loss profiles), ``referee`` (Referee
 messages), ``freekicks`` (the study's free kicks with either team on the network),
-``world`` (all of it without sockets), ``server`` (UDP and the time modes), ``client``.
+``world`` (all of it without sockets), ``server`` (UDP and the time modes), ``client``,
+``bench`` (``fkmujoco bench --only ssl``).
 
 Names are imported when first asked for: ``from fkmujoco.ssl import Client`` loads the
 protobuf runtime only, not MuJoCo.

@@ -23,6 +23,9 @@ on a shared machine the wall clock counts the other processes' turns.
   < 10 % of the physics. The client's CPU time (the Python ``Client``: encoding,
   sending, receiving, decoding, merging) is reported beside it: it is the team's
   AI's, in whatever language the team writes it, not the simulator's.
+* ``bare_exchange``: the same server loop and sockets around a :class:`CannedWorld`
+  (packets made beforehand): what the datagrams cost before anything is decoded,
+  simulated or encoded, the floor under the protocol's cost.
 """
 
 from __future__ import annotations
