@@ -18,7 +18,6 @@ value.
 from __future__ import annotations
 
 import csv
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -30,6 +29,7 @@ from scipy.spatial import Delaunay, QhullError, cKDTree
 from fkmujoco.constants import FIELD_2015, RULES, FieldGeometry, Rules
 from fkmujoco.errors import UserError
 from fkmujoco.geometry import free_kick_spot_problem
+from fkmujoco.values import number
 
 REQUIRED_COLUMNS = ("x", "y", "plan", "reward")
 _KEY_DIGITS = 6  # spots closer than 1 micrometre are the same grid point
@@ -49,6 +49,7 @@ class RewardMap:
     source: str = "<memory>"
     _index: dict[tuple[float, float], int] = field(init=False, repr=False)
     _interp: list = field(init=False, repr=False, default_factory=list)
+    _hull: list = field(init=False, repr=False, default_factory=list)
 
     def __post_init__(self) -> None:
         pts = np.asarray(self.points, dtype=float).reshape(-1, 2)
@@ -118,12 +119,23 @@ class RewardMap:
             return None, tree
 
     def contains(self, spots: np.ndarray) -> np.ndarray:
-        """Which spots lie inside the convex hull of the points (continuous spot draws)."""
+        """Which spots lie inside the convex hull of the points (continuous spot draws).
+
+        The triangulation is built once per map: ContinuousSpots asks at every draw, and
+        a qhull run per draw cost more than the learner's decision."""
         spots = np.asarray(spots, dtype=float).reshape(-1, 2)
+        if not self._hull:
+            try:
+                self._hull.append(Delaunay(self.points))
+            except (QhullError, ValueError):
+                self._hull.append(None)
+        tri = self._hull[0]
         try:
-            return Delaunay(self.points).find_simplex(spots) >= 0
-        except (QhullError, ValueError):
-            return np.zeros(len(spots), dtype=bool)
+            if tri is not None:
+                return tri.find_simplex(spots) >= 0
+        except ValueError:
+            pass
+        return np.zeros(len(spots), dtype=bool)
 
     def best(self, spot: Sequence[float] | np.ndarray) -> tuple[str, float]:
         r = self.rbar(spot)
@@ -155,13 +167,11 @@ class RewardMap:
 
 
 def _number(text: str, what: str, where: str) -> float:
+    """A cell as a number (:func:`fkmujoco.values.number`), its error naming the place."""
     try:
-        v = float(text)
-    except (TypeError, ValueError):
-        raise UserError(f"{where}: {what} {text!r} is not a number") from None
-    if not math.isfinite(v):
-        raise UserError(f"{where}: {what} {text!r} is not finite")
-    return v
+        return number(text)
+    except UserError as exc:
+        raise UserError(f"{where}: {what} {exc}") from None
 
 
 def load_reward_map(
