@@ -251,5 +251,18 @@ def format_ssl(r: dict) -> str:
     )
 
 
-if __name__ == "__main__":  # the server process of a run (see _run)
-    print(json.dumps(serve_for_bench(json.loads(sys.argv[1]))))
+def main(argv: list[str] | None = None) -> None:
+    """The server process of a run (see :func:`_run`): prints its CPU times as JSON."""
+    import argparse
+
+    parser = argparse.ArgumentParser(
+        prog="python -m fkmujoco.ssl.bench",
+        description="The server side of one run of fkmujoco bench --only ssl.",
+    )
+    parser.add_argument("spec", help="the run as JSON (see fkmujoco/ssl/bench.py)")
+    args = parser.parse_args(argv)
+    print(json.dumps(serve_for_bench(json.loads(args.spec))))
+
+
+if __name__ == "__main__":
+    main()

@@ -4,12 +4,13 @@ directly: the robots' feedback and the vision detection packets.
 The protobuf runtime costs Python a call for every field it sets (a camera's packet has
 about fifty), and a frame has four camera packets and an answer per network team; the
 physics of that frame takes only a few times longer. Written here, a detection is one
-``struct`` call. The bytes are the runtime's, bit for bit: fields in the order
-of their numbers, as Google's runtime writes them (https://protobuf.dev/programming-
-guides/encoding/: varints, ``fixed32`` floats, ``fixed64`` doubles, length-delimited
-sub-messages). ``tests/test_ssl_wire.py`` holds them to messages built by the runtime
-and reads them back with it. Everything else (geometry, referee, errors, simulation
-control) is rarer and goes through the runtime (:mod:`fkmujoco.ssl.messages`).
+``struct`` call. The bytes are the runtime's, bit for bit: fields in the order of their
+numbers, as Google's runtime writes them (varints, ``fixed32`` floats, ``fixed64``
+doubles, length-delimited sub-messages:
+https://protobuf.dev/programming-guides/encoding/). ``tests/test_ssl_wire.py`` holds
+them to messages built by the runtime and reads them back with it. Everything else
+(geometry, referee, errors, simulation control) is rarer and goes through the runtime
+(:mod:`fkmujoco.ssl.messages`).
 """
 
 from __future__ import annotations
