@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from fkmujoco.ssl import messages as m
+from fkmujoco.ssl import robot_control
 from fkmujoco.ssl.robot_control import RobotControlReader, from_message
 
 SPECIAL = [0.0, -0.0, 1e-30, -2.5, 3.4e38, math.inf, -math.inf, math.nan]
@@ -80,7 +81,8 @@ def variants(rng, data: bytes) -> list[bytes]:
 
 
 @pytest.mark.parametrize("seed", range(6))
-def test_every_packet_reads_as_the_runtime_reads_it(seed):
+def test_every_packet_reads_as_the_runtime_reads_it(seed, monkeypatch):
+    monkeypatch.setattr(robot_control, "LEARN_EVERY", 1)  # learn every new layout
     rng = np.random.default_rng(seed)
     reader = RobotControlReader()
     for _ in range(300):
@@ -106,6 +108,20 @@ def test_a_team_sending_the_same_layout_is_read_fast_with_its_new_numbers():
         data = packet.SerializeToString()
         assert same(reader.read(data), runtime(data))
     assert reader.fast == 49
+
+
+def test_a_team_whose_layouts_never_repeat_costs_a_learning_every_64_packets():
+    reader = RobotControlReader()
+    for k in range(640):
+        c = m.RobotCommand(id=k % 6, kick_speed=1.0)
+        c.move_command.local_velocity.forward = 0.1
+        c.move_command.local_velocity.left = 0.0
+        c.move_command.local_velocity.angular = 0.0
+        extra = [m.RobotCommand(id=i) for i in range(k % 7)]  # another length each time
+        data = m.RobotControl(robot_commands=[c, *extra]).SerializeToString()
+        assert same(reader.read(data), runtime(data))
+    assert reader.learnt <= 640 // robot_control.LEARN_EVERY + 1
+    assert reader.fast > 0  # the layouts that did repeat were read fast
 
 
 def test_required_fields_missing_are_refused_as_the_runtime_refuses_them():

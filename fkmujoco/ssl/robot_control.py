@@ -31,6 +31,10 @@ MOVE_FIELDS = {  # each form's required floats, in field order
 SCALARS = {3: "kick_speed", 4: "kick_angle", 5: "dribbler_speed"}
 """RobotCommand's optional floats (unset reads 0: the proto's defaults)."""
 MAX_LAYOUTS = 64
+LEARN_EVERY = 64
+"""Packets between two layouts learnt at most: learning one costs about a hundred reads
+through the runtime, so a team whose packets never repeat a layout pays at most a
+few microseconds a packet for the attempts."""
 
 
 class Command(NamedTuple):
@@ -173,12 +177,16 @@ class RobotControlReader:
 
     def __init__(self):
         self._layouts: dict[int, list[_Layout]] = {}  # by packet length
+        self._credit = LEARN_EVERY  # packets since the last layout learnt (capped)
         self.fast = 0
         """Packets read through a kept layout (the rest: through the runtime)."""
+        self.learnt = 0
 
     def read(self, data: bytes) -> list[Command]:
         """The packet's commands; :class:`messages.DecodeError` if the runtime finds it
         unreadable (corrupt, truncated, a required field missing)."""
+        if self._credit < LEARN_EVERY:
+            self._credit += 1
         for layout in self._layouts.get(len(data), ()):
             commands = layout.read(data)
             if commands is not None:
@@ -186,6 +194,10 @@ class RobotControlReader:
                 return commands
         control = messages.parse(messages.RobotControl, data)
         commands = [from_message(c) for c in control.robot_commands]
+        if self._credit < LEARN_EVERY:
+            return commands
+        self._credit = 0
+        self.learnt += 1
         layout = _learn(data)
         if layout is not None and layout.read(data) == commands:
             kept = self._layouts.setdefault(len(data), [])
