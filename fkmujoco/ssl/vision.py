@@ -27,7 +27,7 @@ import numpy as np
 
 from fkmujoco.constants import CONTROL_HZ, ROBOTS_PER_TEAM
 from fkmujoco.physics.scene import SceneOptions
-from fkmujoco.ssl import messages
+from fkmujoco.ssl import messages, wire
 from fkmujoco.ssl.realism import Realism
 
 GEOMETRY_INTERVAL = CONTROL_HZ
@@ -188,18 +188,23 @@ class VisionEncoder:
     """Detection packets of one frame, one per camera, with a realism's noise and
     missed detections drawn from ``rng``.
 
-    Each camera keeps its message between frames and only the numbers change while the
-    same robots stay in view: building a detection anew costs protobuf several times
-    more than setting its fields (the packets are the same either way)."""
+    A camera's packet is written byte by byte (:mod:`fkmujoco.ssl.wire`): a ``struct``
+    call per detection, the numbers computed as the protobuf runtime's setters would
+    have been given them (``half_w + f * (x - cx) / depth``, rounded to float32 by
+    the packing as by the runtime). A test holds the bytes to the runtime's."""
 
     def __init__(self, options: SceneOptions, robot_height: float):
         self.options = options
         self.cameras = cameras(options)
         self.robot_height = robot_height * MM
-        self._packets = [messages.SSL_WrapperPacket() for _ in self.cameras]
-        for cam, w in zip(self.cameras, self._packets, strict=True):
-            w.detection.camera_id = cam.id
-        self._in_view: list[tuple] = [((), False)] * len(self.cameras)
+        n = 2 * ROBOTS_PER_TEAM
+        self._robot_prefix = [
+            wire.robot_prefix(6 if i < ROBOTS_PER_TEAM else 7, i % ROBOTS_PER_TEAM, 1.0)
+            for i in range(n)
+        ]
+        self._robot_suffix = wire.robot_suffix(self.robot_height)
+        self._ball_prefix = wire.ball_prefix(1.0)
+        self._camera_fields = [wire.camera_field(cam.id) for cam in self.cameras]
 
     def packets(
         self,
@@ -218,8 +223,15 @@ class VisionEncoder:
         out = []
         noisy = realism.robot_sigma > 0 or realism.heading_sigma > 0 or realism.ball_sigma > 0
         overlap = realism.camera_overlap
+        lo = -overlap
         top = self.options.robot.height
         n = len(pose)
+        start = wire.frame_start(frame_number, t_capture, t_sent)
+        robot, prefix, suffix = wire.ROBOT.pack, self._robot_prefix, self._robot_suffix
+        ball_entry, ball_prefix, Z = wire.BALL.pack, self._ball_prefix, wire.TAG_Z
+        Y, YAW, PX, PY = wire.TAG_Y, wire.TAG_ORIENTATION, wire.TAG_PIXEL_X, wire.TAG_PIXEL_Y
+        half_w, half_h, f = IMAGE_SIZE[0] / 2, IMAGE_SIZE[1] / 2, FOCAL_LENGTH
+        alive = present.tolist()
         for k, cam in enumerate(self.cameras):
             if noisy or k == 0:
                 p = pose
@@ -233,65 +245,37 @@ class VisionEncoder:
                 x, y = p[:, 0].tolist(), p[:, 1].tolist()
                 yaw = np.arctan2(np.sin(p[:, 2]), np.cos(p[:, 2])).tolist()
                 bx, by, bz = b.tolist()
-                alive = present.tolist()
             missed = realism.ball_missing > 0 and rng.random() < realism.ball_missing
             sx, sy, cx, cy = cam.sx, cam.sy, cam.x, cam.y
-            view = tuple(
-                i for i in range(n) if alive[i] and sx * x[i] > -overlap and sy * y[i] > -overlap
-            )
-            ball_seen = not missed and sx * bx > -overlap and sy * by > -overlap
-            w = self._packets[k]
-            d = w.detection
-            d.frame_number = frame_number
-            d.t_capture = t_capture
-            d.t_sent = t_sent
-            if self._in_view[k] != (view, ball_seen):
-                self._rebuild(d, view, ball_seen)
-                self._in_view[k] = (view, ball_seen)
-            half_w, half_h, f = IMAGE_SIZE[0] / 2, IMAGE_SIZE[1] / 2, FOCAL_LENGTH
-            if ball_seen:
-                det = d.balls[0]
+            parts = [start, self._camera_fields[k]]
+            if not missed and sx * bx > -overlap and sy * by > -overlap:
                 depth = cam.z - bz
-                det.x, det.y, det.z = bx * MM, by * MM, bz * MM
-                det.pixel_x = half_w + f * (bx - cx) / depth
-                det.pixel_y = half_h - f * (by - cy) / depth
+                px, py = half_w + f * (bx - cx) / depth, half_h - f * (by - cy) / depth
+                parts.append(
+                    ball_entry(ball_prefix, bx * MM, Y, by * MM, Z, bz * MM, PX, px, PY, py)
+                )
             depth = cam.z - top
-            ny = nb = 0
-            for i in view:
-                if i < ROBOTS_PER_TEAM:
-                    det = d.robots_yellow[ny]
-                    ny += 1
-                else:
-                    det = d.robots_blue[nb]
-                    nb += 1
-                xi, yi = x[i], y[i]
-                det.x = xi * MM
-                det.y = yi * MM
-                det.orientation = yaw[i]
-                det.pixel_x = half_w + f * (xi - cx) / depth
-                det.pixel_y = half_h - f * (yi - cy) / depth
-            out.append(w.SerializeToString())
+            for i in range(n):
+                xi = x[i]
+                yi = y[i]
+                if alive[i] and sx * xi > lo and sy * yi > lo:
+                    parts.append(
+                        robot(
+                            prefix[i],
+                            xi * MM,
+                            Y,
+                            yi * MM,
+                            YAW,
+                            yaw[i],
+                            PX,
+                            half_w + f * (xi - cx) / depth,
+                            PY,
+                            half_h - f * (yi - cy) / depth,
+                            suffix,
+                        )
+                    )
+            out.append(wire.wrapper_detection(b"".join(parts)))
         return out
-
-    def _rebuild(self, d, view: tuple, ball_seen: bool) -> None:
-        """A camera's detection lists for a new set of robots in view."""
-        del d.balls[:]
-        del d.robots_yellow[:]
-        del d.robots_blue[:]
-        if ball_seen:
-            d.balls.add(confidence=1.0, x=0.0, y=0.0, z=0.0, pixel_x=0.0, pixel_y=0.0)
-        for i in view:
-            team = d.robots_yellow if i < ROBOTS_PER_TEAM else d.robots_blue
-            team.add(
-                confidence=1.0,
-                robot_id=i % ROBOTS_PER_TEAM,
-                x=0.0,
-                y=0.0,
-                orientation=0.0,
-                pixel_x=0.0,
-                pixel_y=0.0,
-                height=self.robot_height,
-            )
 
 
 def geometry_packet(options: SceneOptions) -> bytes:
