@@ -46,10 +46,17 @@ upgrade: $(STAMP)
 	  | $(BIN)/uv pip compile -q --universal --generate-hashes --no-header - -o bootstrap.lock
 
 # The test suite on the newest releases of the day (ignoring uv.lock), in a
-# venv of its own, so that the next breaking release is seen before users see it.
+# venv of its own, so that the next breaking release is seen before users see it,
+# with the [rl] extra and moviepy (the tests marked rl). torch comes first, through
+# pip: where a CPU build lies on disk pip takes it (uv would download a CUDA build of
+# several GB); then uv installs the newest of everything else around it (a fresh venv:
+# no --upgrade, which would replace torch). Elsewhere, e.g.:
+#   make test-latest TORCH='torch --index-url https://download.pytorch.org/whl/cpu'
+TORCH ?= torch==2.13.0
 test-latest: $(STAMP)
 	rm -rf $(LATEST)
-	$(BIN)/uv venv -q --python $(BIN)/python $(LATEST)
-	VIRTUAL_ENV=$(LATEST) $(BIN)/uv pip install -q --upgrade --reinstall -e '.[dev]'
-	VIRTUAL_ENV=$(LATEST) $(BIN)/uv pip list --format freeze | grep -iE '^(mujoco|dm-control|numpy|scikit-learn|numba|rerun-sdk|gymnasium|ray)=='
+	$(BIN)/uv venv -q --seed --python $(BIN)/python $(LATEST)
+	$(LATEST)/bin/python -m pip install -q $(TORCH)
+	VIRTUAL_ENV=$(LATEST) $(BIN)/uv pip install -q -e '.[dev,rl]' moviepy
+	VIRTUAL_ENV=$(LATEST) $(BIN)/uv pip list --format freeze | grep -iE '^(mujoco|dm-control|numpy|scikit-learn|numba|rerun-sdk|gymnasium|ray|torch|stable-baselines3|moviepy)=='
 	NUMBA_CACHE_DIR=$(CURDIR)/$(LATEST)/numba-cache $(LATEST)/bin/python -m pytest -q -p no:cacheprovider

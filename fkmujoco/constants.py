@@ -98,6 +98,12 @@ FIELD_DIV_B = FieldGeometry(
 """Current Division B: 0.3 m run-off, 2 m x 1 m rectangular defense area."""
 FIELDS = {"2015": FIELD_2015, "divb": FIELD_DIV_B}
 
+BROADCAST_CAMERA = "broadcast"
+"""The scene's fixed television camera (``physics/scene.py`` places it), from which the
+Gymnasium environments' ``rgb_array`` frames are rendered."""
+FRAME_WIDTH, FRAME_HEIGHT = 640, 360
+"""Pixels of an ``rgb_array`` frame by default: 16:9, the aspect the camera is framed for."""
+
 
 # --------------------------------------------------------------------------
 # Rules (2015)

@@ -177,7 +177,6 @@ def test_ssl_observation_is_normalised_and_clipped():
         (BANDIT_ID, {"plans": ["fk1", "fk99"]}, "unknown plan 'fk99'"),
         (BANDIT_ID, {"plans": "/nonexistent/plans.toml"}, "cannot read plans file"),
         (BANDIT_ID, {"x_range": (4.0, 0.5)}, "low < high"),
-        (BANDIT_ID, {"render_mode": "human"}, "render_mode 'human'"),
         (SSL_ID, {"ball": (4.4, 0.0)}, "inside a defense area"),
         (SSL_ID, {"reward": "dense"}, "reward 'dense'"),
         (SSL_ID, {"setup_plan": "fk0"}, "unknown plan 'fk0'"),

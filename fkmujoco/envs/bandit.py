@@ -9,7 +9,10 @@ within the rules' 10 s and returns the kick's JSON fields in ``info`` (all but
 ``wall_seconds``, so that ``info`` too is fixed by the seed). An episode is
 ``kicks`` free kicks from spots drawn by the env's seeded generator; each kick's
 episode seed comes from the same generator, so ``reset(seed=s)`` fixes the whole
-episode. ``render_mode="rrd"`` writes every kick as a Rerun recording.
+episode. ``render_mode="rrd"`` writes every kick as a Rerun recording;
+``render_mode="rgb_array"`` renders the field at the end of the last kick (before an
+episode's first kick: the ball on its spot, the robots in a row beyond the far wall),
+one frame a kick (``render_fps`` 1: a video shows each kick's end for a second).
 """
 
 from __future__ import annotations
@@ -22,7 +25,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from fkmujoco.constants import CONTROL_HZ
+from fkmujoco.constants import BALL, BROADCAST_CAMERA, FRAME_HEIGHT, FRAME_WIDTH
 from fkmujoco.envs.options import (
     QUADRANT_X,
     QUADRANT_Y,
@@ -31,6 +34,7 @@ from fkmujoco.envs.options import (
     check_defense,
     resolve_plans,
 )
+from fkmujoco.envs.render import RENDER_MODES, FrameSource, bench_pose, check_render_mode
 from fkmujoco.errors import UserError
 
 DEFAULT_KICKS = 40
@@ -42,7 +46,7 @@ SEED_HIGH = 2**31 - 1
 class FreeKickBanditEnv(gym.Env):
     """One step, one simulated free kick; see the module docstring."""
 
-    metadata = {"render_modes": ["rrd"], "render_fps": CONTROL_HZ}
+    metadata = {"render_modes": RENDER_MODES, "render_fps": 1}
 
     def __init__(
         self,
@@ -54,6 +58,9 @@ class FreeKickBanditEnv(gym.Env):
         vision_noise: float = 0.0,
         render_mode: str | None = None,
         record_dir: str | Path | None = None,
+        width: int = FRAME_WIDTH,
+        height: int = FRAME_HEIGHT,
+        camera_name: str = BROADCAST_CAMERA,
     ) -> None:
         self.defense = check_defense(defense)
         self.plans = resolve_plans(plans)
@@ -63,12 +70,11 @@ class FreeKickBanditEnv(gym.Env):
         if not isinstance(vision_noise, int | float) or not vision_noise >= 0:
             raise UserError(f"vision_noise {vision_noise!r} must be a number >= 0")
         self.vision_noise = float(vision_noise)
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise UserError(
-                f"render_mode {render_mode!r} is not one of {self.metadata['render_modes']}"
-            )
-        self.render_mode = render_mode
+        self.render_mode = check_render_mode(render_mode, self.metadata["render_modes"])
         self.record_dir = None if record_dir is None else Path(record_dir)
+        self._frame_source = (
+            FrameSource(width, height, camera_name) if render_mode == "rgb_array" else None
+        )
         self.observation_space = spaces.Box(self.spots.low, self.spots.high, dtype=np.float64)
         self.action_space = spaces.Discrete(len(self.plans))
         self._sim = None  # made on the first reset: compiling the scene is the costly part
@@ -133,8 +139,21 @@ class FreeKickBanditEnv(gym.Env):
             self._spot = self.spots(self.np_random)
         return self._spot.copy(), float(res.info["reward"]), terminated, False, info
 
-    def render(self) -> str | None:
-        """The path of the last kick's recording (``render_mode="rrd"``), else None."""
+    def render(self) -> np.ndarray | str | None:
+        """``"rgb_array"``: the field at the end of the last kick (see the module docstring);
+        ``"rrd"``: the path of the last kick's recording."""
+        if self.render_mode == "rgb_array":
+            if self._sim is None:
+                raise UserError("call reset() before render()")
+            if self._kick == 0:
+                ball = np.array([self._spot[0], self._spot[1], BALL.radius])
+                return self._frame_source.frame_of(bench_pose(), ball)
+            return self._frame_source.frame(self._sim)
         if self.render_mode != "rrd" or self.last_recording is None:
             return None
         return str(self.last_recording)
+
+    def close(self) -> None:
+        """Free the OpenGL context of ``"rgb_array"`` frames."""
+        if self._frame_source is not None:
+            self._frame_source.close()

@@ -36,6 +36,12 @@ Reward: 1 at the step the referee awards a goal, else 0 (``reward="goal"``). Wit
 ``-|ball - goal centre| / field length`` (potential-based shaping, Ng et al. 1999:
 it sums to the ball's net approach to the goal over the episode and leaves the
 optimal policy unchanged).
+
+Rendering (:mod:`fkmujoco.envs.render`): ``"rgb_array"`` frames of the field now from
+the broadcast camera (``width``, ``height``, ``camera_name``); ``"rrd"`` a Rerun
+recording of every episode, written by its last step when the referee ends it, else
+(truncated by a wrapper such as ``TimeLimit``, which the env cannot see) by the next
+``reset()``, ``close()`` or ``render()``.
 """
 
 from __future__ import annotations
@@ -50,7 +56,18 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from fkmujoco.constants import BALL, CONTROL_HZ, FIELD_2015, N_ROBOTS, ROBOT, ROBOTS_PER_TEAM, RULES
+from fkmujoco.constants import (
+    BALL,
+    BROADCAST_CAMERA,
+    CONTROL_HZ,
+    FIELD_2015,
+    FRAME_HEIGHT,
+    FRAME_WIDTH,
+    N_ROBOTS,
+    ROBOT,
+    ROBOTS_PER_TEAM,
+    RULES,
+)
 from fkmujoco.envs.options import (
     QUADRANT_X,
     QUADRANT_Y,
@@ -58,6 +75,7 @@ from fkmujoco.envs.options import (
     check_defense,
     resolve_plans,
 )
+from fkmujoco.envs.render import RENDER_MODES, FrameSource, check_render_mode
 from fkmujoco.errors import UserError
 from fkmujoco.geometry import free_kick_spot_problem, goal_center
 from fkmujoco.skills.motion import MotionLimits
@@ -123,7 +141,7 @@ def observe(pose: np.ndarray, vel: np.ndarray, ball: np.ndarray, ball_vel: np.nd
 class SSLFreeKickEnv(gym.Env):
     """The attacking team under the agent's control; see the module docstring."""
 
-    metadata = {"render_modes": ["rrd"], "render_fps": CONTROL_HZ}
+    metadata = {"render_modes": RENDER_MODES, "render_fps": CONTROL_HZ}
 
     def __init__(
         self,
@@ -136,6 +154,9 @@ class SSLFreeKickEnv(gym.Env):
         reward: str = "goal",
         render_mode: str | None = None,
         record_dir: str | Path | None = None,
+        width: int = FRAME_WIDTH,
+        height: int = FRAME_HEIGHT,
+        camera_name: str = BROADCAST_CAMERA,
     ) -> None:
         from fkmujoco.game.plans import get_plan
 
@@ -153,18 +174,18 @@ class SSLFreeKickEnv(gym.Env):
         if reward not in REWARDS:
             raise UserError(f"reward {reward!r} is not one of {', '.join(REWARDS)}")
         self.reward_kind = reward
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise UserError(
-                f"render_mode {render_mode!r} is not one of {self.metadata['render_modes']}"
-            )
-        self.render_mode = render_mode
+        self.render_mode = check_render_mode(render_mode, self.metadata["render_modes"])
         self.record_dir = None if record_dir is None else Path(record_dir)
+        self._frame_source = (
+            FrameSource(width, height, camera_name) if render_mode == "rgb_array" else None
+        )
         self.observation_space = spaces.Box(-OBS_BOUND, OBS_BOUND, (OBS_SIZE,), dtype=np.float32)
         self.action_space = spaces.Box(-1.0, 1.0, (ACTION_SIZE,), dtype=np.float32)
         self._goal = goal_center(_F, 1)
         self._sim = None
         self._monitor = None
-        self._episode = 0
+        self._episode = -1  # the number of the episode under way (its recording's name)
+        self._recorded_steps: int | None = None  # steps in its recording, None: not written
         self.last_recording: Path | None = None
 
     # ------------------------------------------------------------------ API
@@ -179,6 +200,7 @@ class SSLFreeKickEnv(gym.Env):
         from fkmujoco.skills.motion import MotionController, MotionPlan
         from fkmujoco.state import Commands
 
+        self._record_unfinished()  # an episode ended by a wrapper (TimeLimit) or abandoned
         super().reset(seed=seed)
         rng = self.np_random
         if self._sim is None:  # compiled once per env: the costly part of a reset
@@ -206,6 +228,8 @@ class SSLFreeKickEnv(gym.Env):
         self._potential = self._ball_potential(snap.ball_pos)
         self._frames: list[tuple] = []
         self._roles: list[dict[int, str]] = []
+        self._episode += 1
+        self._recorded_steps = None
         if self.render_mode == "rrd":
             self._frames.append(self._frame(snap))
         info = {"ball": [float(spot[0]), float(spot[1])], "defense_latency_frames": self.latency}
@@ -266,11 +290,24 @@ class SSLFreeKickEnv(gym.Env):
                 info["recording"] = str(self._write_recording(info))
         return self._observe(snap), reward, terminated, False, info
 
-    def render(self) -> str | None:
-        """The path of the last finished episode's recording (``render_mode="rrd"``)."""
-        if self.render_mode != "rrd" or self.last_recording is None:
-            return None
-        return str(self.last_recording)
+    def render(self) -> np.ndarray | str | None:
+        """``"rgb_array"``: the field now, from the broadcast camera. ``"rrd"``: the path of
+        the latest recording, written first if the episode under way has steps that none
+        holds yet (after a truncation, or to look at an episode in play)."""
+        if self.render_mode == "rgb_array":
+            if self._sim is None:
+                raise UserError("call reset() before render()")
+            return self._frame_source.frame(self._sim)
+        if self.render_mode == "rrd":
+            self._record_unfinished()
+            return None if self.last_recording is None else str(self.last_recording)
+        return None
+
+    def close(self) -> None:
+        """Write the episode under way (``"rrd"``) and free the OpenGL context (``"rgb_array"``)."""
+        self._record_unfinished()
+        if self._frame_source is not None:
+            self._frame_source.close()
 
     # ------------------------------------------------------------------ parts
     def _observe(self, snap) -> np.ndarray:
@@ -303,6 +340,13 @@ class SSLFreeKickEnv(gym.Env):
     def _frame(snap) -> tuple:
         return (snap.t, snap.robot_pose, snap.robot_vel, snap.ball_pos, snap.ball_vel)
 
+    def _record_unfinished(self) -> None:
+        """Write the episode under way if it has steps its recording does not hold: the
+        referee has not ended it (a terminated episode was written by its last step)."""
+        if self.render_mode == "rrd" and self._monitor is not None and self._roles:
+            if self._recorded_steps != len(self._roles):
+                self._write_recording(self._result())
+
     def _write_recording(self, info: dict) -> Path:
         from fkmujoco.recording.episode import write_episode_recording
         from fkmujoco.state import EpisodeTrace
@@ -317,13 +361,18 @@ class SSLFreeKickEnv(gym.Env):
             ball_vel=bvel,
             roles=roles,
             events=sorted(self._monitor.events, key=lambda e: e.t),
-            info={**info, "plan": "agent", "reward": int(info["outcome"] == "goal")},
+            info={
+                **info,
+                "plan": "agent",
+                "reward": int(info["outcome"] == "goal"),
+                "finished": self._monitor.done,  # False: truncated, or still in play
+            },
         )
         if self.record_dir is None:
             self.record_dir = Path(tempfile.mkdtemp(prefix="fkmujoco-ssl-"))
         self.record_dir.mkdir(parents=True, exist_ok=True)
         path = self.record_dir / f"episode_{self._episode:04d}.rrd"
-        self._episode += 1
         write_episode_recording(trace, path)
+        self._recorded_steps = len(self._roles)
         self.last_recording = path
         return path

@@ -268,6 +268,7 @@
   <worldbody>
     <light name="sun" class="/" directional="true" pos="0 0 6" dir="0 0 -1"/>
     <camera name="overview" class="/" pos="0 -7.5 7" xyaxes="1 0 0 0 0.68 0.73"/>
+    <camera name="broadcast" class="/" fovy="45" pos="0 -7.4 5" xyaxes="1 0 0 0 0.542127 0.840297"/>
     <geom name="floor" class="/" type="plane" contype="0" conaffinity="0" group="0" size="5.2 3.7 0.05" material="carpet"/>
     <geom name="field_lines" class="/" type="mesh" contype="0" conaffinity="0" group="2" mesh="field_lines" rgba="1 1 1 1"/>
     <body name="wall_north">

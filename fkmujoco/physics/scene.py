@@ -19,6 +19,7 @@ from dm_control import mjcf
 
 from fkmujoco.constants import (
     BALL,
+    BROADCAST_CAMERA,
     FIELD_2015,
     PHYSICS_DT,
     ROBOT,
@@ -43,6 +44,13 @@ _WALL_RGBA = (0.1, 0.1, 0.1, 1.0)
 _GOAL_RGBA = (0.85, 0.85, 0.85, 1.0)
 _LINE_Z = 0.0005
 
+# the broadcast camera (constants.BROADCAST_CAMERA): a television view from the halfway
+# line, 7.4 m behind the near touch line and 5 m up, aimed at (0, 0.35, 0) with a 45 deg
+# vertical field of view, so that a 16:9 picture holds the field of play, both goals and
+# the run-off (its near corners just cut)
+_BROADCAST_POS = (0.0, -7.4, 5.0)
+_BROADCAST_TARGET = (0.0, 0.35, 0.0)
+
 
 @dataclass(frozen=True)
 class SceneOptions:
@@ -58,6 +66,21 @@ class SceneOptions:
     and is 10 % cheaper a step than PGS (the dual solver, used before; its
     kicks hop less but its roll-out and kick response differ from Newton's).
     The kicker tables in ``fkmujoco/data/kicker_calibration.json`` are fitted for this solver."""
+
+
+def _look_at(pos, target) -> list[float]:
+    """MJCF ``xyaxes`` of a camera at ``pos`` looking at ``target`` with the image's x axis
+    along the field's +x (the attacked goal on the right) and no roll; ``target`` must lie
+    straight ahead (the same x as ``pos``), so that the image's x axis is the field's."""
+    if target[0] != pos[0]:
+        raise ValueError(f"camera target {target} is not straight ahead of {pos}")
+    fx, fy, fz = (t - p for t, p in zip(target, pos, strict=True))
+    n = math.sqrt(fx * fx + fy * fy + fz * fz)
+    fx, fy, fz = fx / n, fy / n, fz / n
+    # image y = (camera's -forward) x (image x = field +x), normalised
+    ux, uy, uz = 0.0, -fz, fy
+    m = math.hypot(uy, uz)
+    return [1.0, 0.0, 0.0, ux, round(uy / m, 6), round(uz / m, 6)]
 
 
 def robot_name(team: str, index: int) -> str:
@@ -314,6 +337,13 @@ def build_scene(options: SceneOptions | None = None) -> mjcf.RootElement:
     root.worldbody.add("light", name="sun", pos=[0, 0, 6], dir=[0, 0, -1], directional=True)
     root.worldbody.add(
         "camera", name="overview", pos=[0, -7.5, 7.0], xyaxes=[1, 0, 0, 0, 0.68, 0.73]
+    )
+    root.worldbody.add(
+        "camera",
+        name=BROADCAST_CAMERA,
+        pos=list(_BROADCAST_POS),
+        xyaxes=_look_at(_BROADCAST_POS, _BROADCAST_TARGET),
+        fovy=45,
     )
     _build_field(root, o.field, o.ball)
     ball = root.find("geom", "ball")

@@ -17,10 +17,8 @@ from __future__ import annotations
 
 import argparse
 import os
-import shutil
 import socket
 import subprocess
-import sys
 import tempfile
 import time
 from pathlib import Path
@@ -50,9 +48,9 @@ def screenshots(
     """
     from rerun.experimental import ViewerClient
 
-    exe = shutil.which("rerun", path=os.path.dirname(sys.executable)) or shutil.which("rerun")
-    if exe is None:
-        raise SystemExit("screenshots: no 'rerun' executable beside Python or on PATH")
+    from fkmujoco.recording.viewer import rerun_binary
+
+    exe = rerun_binary()  # the program itself: terminate() below must reach the viewer
     port = _free_port()
     with tempfile.TemporaryDirectory() as home:
         # the viewer's config and analytics stay out of the user's home folder
