@@ -234,7 +234,7 @@ def _steps(env, n, a=None):
     return False, False, {}
 
 
-def test_a_truncated_episode_leaves_a_recording(tmp_path):
+def test_a_truncated_episode_leaves_a_recording(tmp_path, capsys):
     env = TimeLimit(gym.make(SSL_ID, render_mode="rrd", record_dir=tmp_path), 30)
     env.reset(seed=0)
     env.action_space.seed(0)
@@ -245,6 +245,10 @@ def test_a_truncated_episode_leaves_a_recording(tmp_path):
     rec = read_recording(path)
     assert rec.frames == 31  # the reset and 30 steps
     assert rec.info["finished"] is False and rec.info["outcome"] is None
+    from fkmujoco.cli import main
+
+    assert main(["inspect", path]) == 0
+    assert "cut short before the referee decided" in capsys.readouterr().out
     assert env.render() == path  # nothing new: not written again
     mtime = (tmp_path / "episode_0000.rrd").stat().st_mtime_ns
     # the next episode, truncated too, but never rendered: reset() writes it

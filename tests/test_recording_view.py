@@ -12,13 +12,14 @@ import sys
 import time
 from urllib.parse import unquote
 
+import numpy as np
 import pytest
 
 from fkmujoco.cli import main
 from fkmujoco.recording.episode import write_episode_recording
 from fkmujoco.recording.reader import read_recording
 from fkmujoco.recording.synthetic import synthetic_trace
-from fkmujoco.recording.viewer import check_port, web_url
+from fkmujoco.recording.viewer import check_port, stream_path, web_url
 
 READ_MESSAGES = "/rerun.sdk_comms.v1alpha1.MessageProxyService/ReadMessages"
 """The gRPC method the web viewer reads the recording with (gRPC-web over HTTP/1.1)."""
@@ -83,7 +84,7 @@ def test_web_viewer_serves_the_page_and_the_recording(episode, tmp_path):
         assert first.startswith(f"serving {episode}: open http://localhost:{web}/?url="), first
         url = first.split("open ", 1)[1].strip()
         assert url == web_url("127.0.0.1", web, grpc)
-        assert unquote(url).endswith(f"?url=rerun+http://localhost:{grpc}/proxy")
+        assert unquote(url).endswith(f"?url=rerun+http://localhost:{grpc}{stream_path()}")
         deadline = time.monotonic() + 90
         while True:
             try:
@@ -150,3 +151,89 @@ def test_view_without_a_display_says_use_web(episode, capsys, monkeypatch):
         pytest.skip("the display check is Linux's")
     assert main(["view", str(episode)]) == 2
     assert "use --web" in capsys.readouterr().err
+
+
+CHROMIUM = "/usr/bin/chromium"
+
+
+def _screenshot(url: str, port: int, profile, wait: float) -> np.ndarray:
+    """The page at ``url`` in headless Chromium, captured after ``wait`` s (DevTools protocol;
+    the flags are those that keep Chromium off the closed network of the project machine)."""
+    import asyncio
+    import base64
+    import io
+    import json
+    import urllib.request
+
+    import matplotlib.pyplot as plt
+    import websockets
+
+    chrome = subprocess.Popen(
+        [CHROMIUM, "--headless", "--no-sandbox", "--no-first-run", "--disable-quic"]
+        + ["--disable-background-networking", "--disable-component-update", "--disable-sync"]
+        + ["--enable-unsafe-swiftshader", "--use-angle=swiftshader", "--window-size=1600,900"]
+        + [f"--user-data-dir={profile}", f"--remote-debugging-port={port}", "about:blank"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    try:
+        deadline = time.monotonic() + 60
+        while True:
+            try:
+                with urllib.request.urlopen(f"http://127.0.0.1:{port}/json") as r:
+                    tabs = json.load(r)
+                break
+            except OSError:
+                assert time.monotonic() < deadline, "Chromium's DevTools never answered"
+                time.sleep(0.5)
+        ws_url = next(t["webSocketDebuggerUrl"] for t in tabs if t["type"] == "page")
+
+        async def run() -> bytes:
+            async with websockets.connect(ws_url, max_size=1 << 28) as ws:
+
+                async def call(n: int, method: str, **params):
+                    await ws.send(json.dumps({"id": n, "method": method, "params": params}))
+                    while True:
+                        msg = json.loads(await ws.recv())
+                        if msg.get("id") == n:
+                            return msg.get("result")
+
+                await call(1, "Page.navigate", url=url)
+                await asyncio.sleep(wait)
+                shot = await call(2, "Page.captureScreenshot", format="png")
+                return base64.b64decode(shot["data"])
+
+        png = asyncio.run(run())
+    finally:
+        chrome.terminate()
+        chrome.wait(timeout=30)
+    return plt.imread(io.BytesIO(png), format="png")[..., :3]
+
+
+@pytest.mark.slow
+def test_web_viewer_renders_the_field_in_headless_chromium(tmp_path):
+    """A real render: Debian's Chromium draws the served episode (its green carpet fills a
+    fifth of the page). Slow (the software renderer takes a minute or two) and optional:
+    skipped where Chromium is not installed."""
+    if not os.path.exists(CHROMIUM):
+        pytest.skip("needs Debian's chromium (apt-get install chromium)")
+    pytest.importorskip("websockets", reason="the DevTools protocol client")
+    path = tmp_path / "episode.rrd"
+    write_episode_recording(synthetic_trace(120), path)
+    web, grpc, devtools = _free_port(), _free_port(), _free_port()
+    env = dict(os.environ, XDG_CONFIG_HOME=str(tmp_path), XDG_DATA_HOME=str(tmp_path))
+    env["XDG_CACHE_HOME"] = str(tmp_path)
+    cmd = [sys.executable, "-m", "fkmujoco", "view", str(path), "--web"]
+    cmd += ["--web-port", str(web), "--grpc-port", str(grpc)]
+    proc = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+    try:
+        url = proc.stdout.readline().decode().split("open ", 1)[1].strip()
+        img = _screenshot(url, devtools, tmp_path / "chromium", wait=120)
+    finally:
+        proc.send_signal(signal.SIGTERM)
+        proc.wait(timeout=30)
+        proc.stdout.close()
+    r, g, b = (img[..., k] for k in range(3))
+    carpet = (g > 1.5 * r) & (g > 1.5 * b) & (g > 60 / 255)
+    assert carpet.mean() > 0.05, f"only {carpet.mean():.1%} of the page is field"
+    assert np.isfinite(img).all()

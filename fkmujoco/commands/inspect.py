@@ -36,6 +36,8 @@ def _episode_lines(doc: dict) -> list[str]:
         f"outcome:   {info.get('outcome', '?')}"
         + (f" (reward {reward:g})" if reward is not None else ""),
     ]
+    if info.get("finished") is False:  # an SSLFreeKick-v0 episode cut short (TimeLimit)
+        lines[-1] = "outcome:   none: the episode was cut short before the referee decided"
     if info.get("receiver") is not None:
         lines.append(f"receiver:  {info['receiver']}")
     if info.get("kick_time") is not None:

@@ -1,6 +1,7 @@
 """Steps per second of ``SSLFreeKick-v0`` with a random agent, and what costs what.
 
-``python -m fkmujoco.envs.speed [STEPS]`` prints the JSON of :func:`measure_ssl_speed`.
+``python -m fkmujoco.envs.speed [STEPS]`` prints the JSON of :func:`measure_ssl_speed`;
+``python -m fkmujoco.envs.speed STEPS --vector N`` that of :func:`measure_vector_speed`.
 The breakdown wraps the step's parts in timers (a fraction of a microsecond each):
 the simulator's frame (firmware, the 9 physics substeps, the snapshot), the
 defense's roles, the defenders' motion controller, the referee, the observation,
@@ -104,7 +105,42 @@ def measure_ssl_speed(
     }
 
 
+def measure_vector_speed(
+    steps: int = 3000, num_envs: int = 2, seed: int = 0, defense: str = "combined"
+) -> dict:
+    """Random-agent env steps of a synchronous vector of ``num_envs`` environments
+    (``gymnasium.make_vec``, autoreset included), ``steps`` in all, on this process's core."""
+    import gymnasium as gym
+
+    import fkmujoco.envs  # noqa: F401
+    from fkmujoco.envs import SSL_ID
+
+    envs = gym.make_vec(SSL_ID, num_envs=num_envs, vectorization_mode="sync", defense=defense)
+    envs.reset(seed=seed)
+    envs.action_space.seed(seed)
+    for _ in range(60):  # warm, as above
+        envs.step(envs.action_space.sample())
+    calls = max(1, steps // num_envs)
+    t0, wall0 = _clock(), time.perf_counter()
+    for _ in range(calls):
+        envs.step(envs.action_space.sample())
+    cpu, wall = _clock() - t0, time.perf_counter() - wall0
+    envs.close()
+    return {
+        "steps": calls * num_envs,
+        "num_envs": num_envs,
+        "defense": defense,
+        "steps_per_second_with_agent_and_resets": calls * num_envs / cpu,
+        "wall_steps_per_second_with_agent_and_resets": calls * num_envs / wall,
+    }
+
+
 if __name__ == "__main__":
-    n = int(sys.argv[1]) if len(sys.argv) > 1 else 3000
-    print(json.dumps(measure_ssl_speed(n, breakdown=False), indent=2))
-    print(json.dumps(measure_ssl_speed(n), indent=2))
+    args = sys.argv[1:]
+    n = int(args[0]) if args and not args[0].startswith("--") else 3000
+    if "--vector" in args:
+        k = int(args[args.index("--vector") + 1])
+        print(json.dumps(measure_vector_speed(n, k), indent=2))
+    else:
+        print(json.dumps(measure_ssl_speed(n, breakdown=False), indent=2))
+        print(json.dumps(measure_ssl_speed(n), indent=2))

@@ -62,10 +62,19 @@ def check_port(name: str, port: object, host: str = LOOPBACK) -> int:
     return port
 
 
+def stream_path() -> str:
+    """The gRPC server's path in the viewer's URL: ``/proxy`` up to rerun 0.46, ``/relay``
+    from 0.47 (the "Rerun Relay"), as ``rerun --serve-web`` prints it."""
+    from importlib.metadata import version
+
+    major, minor = (int(v) for v in version("rerun-sdk").split(".")[:2])
+    return "/relay" if (major, minor) >= (0, 47) else "/proxy"
+
+
 def web_url(host: str, web_port: int, grpc_port: int) -> str:
     """The address to open in a browser: the viewer's page, told where the data is."""
     shown = "localhost" if host in ("0.0.0.0", "::", LOOPBACK) else host
-    data = quote(f"rerun+http://{shown}:{grpc_port}/proxy", safe="")
+    data = quote(f"rerun+http://{shown}:{grpc_port}{stream_path()}", safe="")
     return f"http://{shown}:{web_port}/?url={data}"
 
 
