@@ -8,8 +8,9 @@ import statistics
 import time
 
 from fkmujoco.errors import UserError
+from fkmujoco.values import number_arg, whole_arg
 
-PARTS = ("physics", "episode", "learner", "recording")
+PARTS = ("physics", "episode", "learner", "recording", "ssl")
 EPISODE_CASES = (
     ("fk1", "time", (3.0, 2.0)),
     ("fk3", "combined", (2.5, 1.5)),
@@ -33,8 +34,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--only", action="append", metavar="PART", help=f"run only these: {', '.join(PARTS)}"
     )
-    p.add_argument("--seconds", type=float, default=5.0, help="sim seconds per physics run")
-    p.add_argument("--episodes", type=int, default=12, help="episodes for the episode figures")
+    p.add_argument("--seconds", type=number_arg, default=5.0, help="sim seconds per physics run")
+    p.add_argument(
+        "--episodes", type=whole_arg, default=12, help="episodes for the episode figures"
+    )
     p.set_defaults(func=run)
 
 
@@ -143,6 +146,12 @@ def run(args: argparse.Namespace) -> int:
                 f"episode (target <= 5 %); per-frame rr.log would take "
                 f"{1e3 * rec['per_frame_log_s']:.0f} ms"
             )
+    if "ssl" in parts:
+        from fkmujoco.ssl.bench import bench_ssl, format_ssl
+
+        out["ssl"] = bench_ssl()
+        if not args.json:
+            print(format_ssl(out["ssl"]))
     if args.json:
         from fkmujoco.provenance import environment
 
