@@ -128,8 +128,9 @@ def test_web_viewer_serves_the_page_and_the_recording(episode, tmp_path):
     ("args", "message"),
     [
         (["/no/such.rrd", "--web"], "no such recording"),
-        (["{ep}", "--web", "--web-port", "0"], "--web-port 0 must be a port number"),
-        (["{ep}", "--web", "--grpc-port", "70000"], "--grpc-port 70000 must be"),
+        (["{ep}", "--web", "--web-port", "0"], "--web-port 0 must be in [1, 65535]"),
+        (["{ep}", "--web", "--grpc-port", "70000"], "--grpc-port 70000 must be in"),
+        (["{ep}", "--web", "--grpc-port", "x"], "'x' is not a whole number"),
         (["{ep}", "--web", "--web-port", "{busy}"], "is taken"),
     ],
 )

@@ -10,6 +10,7 @@ import subprocess
 import sys
 
 from fkmujoco.errors import UserError
+from fkmujoco.values import whole_arg
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -27,8 +28,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("file", metavar="FILE", help="a .rrd written by kick/truth/learn --record")
     p.add_argument("--web", action="store_true", help="serve to a web browser, not a window")
     p.add_argument("--bind", default=LOOPBACK, help=f"address to listen on (default {LOOPBACK})")
-    p.add_argument("--web-port", type=int, default=WEB_PORT, help="port of the viewer's page")
-    p.add_argument("--grpc-port", type=int, default=GRPC_PORT, help="port of the recording")
+    p.add_argument("--web-port", type=whole_arg, default=WEB_PORT, help="port of the viewer's page")
+    p.add_argument("--grpc-port", type=whole_arg, default=GRPC_PORT, help="port of the recording")
     p.set_defaults(func=run)
 
 

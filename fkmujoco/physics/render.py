@@ -16,8 +16,8 @@ a machine without a GPU), else OSMesa where ``libOSMesa`` is, else a one-line
 :class:`~fkmujoco.errors.UserError`.
 
 Shadows and reflections are off: on Mesa's software rasteriser they triple a frame's
-cost (about 33 against 100 ms at 640 x 360 on the project machine, measured
-2026-12-24 at load 4-7) and draw only the robots' small shadows.
+cost (about 33 against 100 ms at 640 x 360 on the project machine, at a load of 4-7:
+docs/reports/rl-tools.md) and draw only the robots' small shadows.
 """
 
 from __future__ import annotations

@@ -20,6 +20,7 @@ from pathlib import Path
 from urllib.parse import quote
 
 from fkmujoco.errors import UserError
+from fkmujoco.values import bounded, whole
 
 WEB_PORT = 9090
 """Rerun's default port of the web viewer's page (0.41 and 0.47)."""
@@ -49,8 +50,7 @@ def rerun_binary() -> str:
 
 def check_port(name: str, port: object, host: str = LOOPBACK) -> int:
     """A TCP port from 1 to 65535 that nothing on ``host`` listens on yet."""
-    if isinstance(port, bool) or not isinstance(port, int) or not 1 <= port <= 65535:
-        raise UserError(f"{name} {port!r} must be a port number from 1 to 65535")
+    bounded(whole(port), name, at_least=1, at_most=65535)
     with socket.socket() as s:
         try:
             s.bind((host, port))
@@ -59,7 +59,7 @@ def check_port(name: str, port: object, host: str = LOOPBACK) -> int:
                 f"{name} {port} on {host} is taken ({exc.strerror}): another viewer? "
                 f"choose another with {name}"
             ) from None
-    return port
+    return int(port)  # type: ignore[arg-type]
 
 
 def stream_path() -> str:
