@@ -13,11 +13,11 @@ wall time beside it.
 
 from __future__ import annotations
 
+import argparse
 import json
-import sys
 import time
 from collections import defaultdict
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any
 
 
@@ -135,12 +135,35 @@ def measure_vector_speed(
     }
 
 
+def _steps(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"{n} must be >= 1")
+    return n
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m fkmujoco.envs.speed [STEPS] [--vector N]``: the speed without the
+    timers, then with the breakdown (the timers cost a little), each as JSON; with
+    ``--vector N``, that of a synchronous vector of N environments."""
+    p = argparse.ArgumentParser(
+        prog="python -m fkmujoco.envs.speed", description=__doc__.splitlines()[0]
+    )
+    p.add_argument("steps", metavar="STEPS", nargs="?", type=_steps, default=3000,
+                   help="random-agent steps per measurement (default 3000)")  # fmt: skip
+    p.add_argument("--vector", metavar="N", type=_steps, default=None,
+                   help="measure a synchronous vector of N envs (gymnasium.make_vec)")  # fmt: skip
+    a = p.parse_args(argv)
+    if a.vector is not None:
+        print(json.dumps(measure_vector_speed(a.steps, a.vector), indent=2))
+        return 0
+    print(json.dumps(measure_ssl_speed(a.steps, breakdown=False), indent=2))
+    print(json.dumps(measure_ssl_speed(a.steps), indent=2))
+    return 0
+
+
 if __name__ == "__main__":
-    args = sys.argv[1:]
-    n = int(args[0]) if args and not args[0].startswith("--") else 3000
-    if "--vector" in args:
-        k = int(args[args.index("--vector") + 1])
-        print(json.dumps(measure_vector_speed(n, k), indent=2))
-    else:
-        print(json.dumps(measure_ssl_speed(n, breakdown=False), indent=2))
-        print(json.dumps(measure_ssl_speed(n), indent=2))
+    raise SystemExit(main())
