@@ -21,7 +21,9 @@ ROOT = Path(__file__).resolve().parents[1]
 STUDIES = sorted(
     m.name for m in pkgutil.iter_modules(studies.__path__) if not m.name.startswith("_")
 )
-ENTRY_POINTS = [m for m in STUDIES if m != "stats"]
+HELPERS = {"stats", "window"}
+"""Modules the studies share (statistics, the report's regret windows): no entry point."""
+ENTRY_POINTS = [m for m in STUDIES if m not in HELPERS]
 DOCUMENTS = sorted(
     {ROOT / "README.md", *ROOT.glob("docs/**/*.md"), *ROOT.glob("runs/**/README.md"),
      *ROOT.glob("runs/**/*.sh")}

@@ -155,3 +155,9 @@ for _name, _cls, _help, _library, _beta, _uses in (
     POLICIES.register(
         _name, _P + _cls, description=_help, library=_library, beta=_beta, uses_beta=_uses
     )
+POLICIES.register(
+    "ideal",
+    "fkmujoco.learning.ideal:IdealLearner",
+    description="the true map known up to the plans' labels (a bound, not a player)",
+    library="numpy (own code)",
+)
