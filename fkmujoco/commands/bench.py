@@ -10,6 +10,10 @@ import time
 from fkmujoco.errors import UserError
 from fkmujoco.values import number_arg, whole_arg
 
+MIN_SECONDS = 0.5
+"""s of simulation per physics run at least: the benchmark's warm-up length (30 control
+frames); a shorter run times too little to say anything, and one shorter than a frame
+(1/60 s) has no frame to time at all (``--seconds 1e-300`` divided by zero)."""
 PARTS = ("physics", "episode", "learner", "recording", "ssl")
 EPISODE_CASES = (
     ("fk1", "time", (3.0, 2.0)),
@@ -31,6 +35,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "latency, and the cost of writing an episode recording.",
     )
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument(
+        "--out", metavar="FILE.json",
+        help="also write that JSON object, with the environment that measured it, to FILE "
+        "(atomically; checked before anything is measured)",
+    )  # fmt: skip
+    p.add_argument("--force", action="store_true", help="replace the --out file if it exists")
     p.add_argument(
         "--only", action="append", metavar="PART", help=f"run only these: {', '.join(PARTS)}"
     )
@@ -87,10 +97,14 @@ def run(args: argparse.Namespace) -> int:
     for p in parts:
         if p not in PARTS:
             raise UserError(f"unknown benchmark {p!r} (choose from {', '.join(PARTS)})")
-    if not args.seconds > 0:
-        raise UserError(f"--seconds {args.seconds} must be > 0")
+    if not args.seconds >= MIN_SECONDS:
+        raise UserError(f"--seconds {args.seconds} must be >= {MIN_SECONDS}")
     if args.episodes < 1:
         raise UserError(f"--episodes {args.episodes} must be >= 1")
+    if args.out:
+        from fkmujoco.files import check_output_file
+
+        check_output_file(args.out, "--out", force=args.force)
     out: dict = {}
     trace = None
     if "physics" in parts:
@@ -152,9 +166,15 @@ def run(args: argparse.Namespace) -> int:
         out["ssl"] = bench_ssl()
         if not args.json:
             print(format_ssl(out["ssl"]))
-    if args.json:
+    if args.json or args.out:
         from fkmujoco.provenance import environment
 
         out["environment"] = environment()  # which MuJoCo, numpy, numba and CPU made these
-        print(json.dumps(out, indent=2, default=float))
+        text = json.dumps(out, indent=2, default=float)
+        if args.json:
+            print(text)
+        if args.out:
+            from fkmujoco.files import write_atomic
+
+            write_atomic(args.out, text + "\n")
     return 0

@@ -73,6 +73,7 @@ from fkmujoco.envs.options import (
     QUADRANT_Y,
     QuadrantSpots,
     check_defense,
+    check_reset_options,
     resolve_plans,
 )
 from fkmujoco.envs.render import RENDER_MODES, FrameSource, check_render_mode
@@ -200,6 +201,7 @@ class SSLFreeKickEnv(gym.Env):
         from fkmujoco.skills.motion import MotionController, MotionPlan
         from fkmujoco.state import Commands
 
+        check_reset_options("fkmujoco/SSLFreeKick-v0", options)
         self._record_unfinished()  # an episode ended by a wrapper (TimeLimit) or abandoned
         super().reset(seed=seed)
         rng = self.np_random
