@@ -6,5 +6,5 @@ Each module has ``register(subparsers)``, which adds its parser and sets
 
 COMMANDS = (
     "demo", "scene", "physics", "bench", "kick", "truth", "replay", "learn", "inspect",
-    "serve",
+    "serve", "view",
 )  # fmt: skip
