@@ -6,4 +6,5 @@ Each module has ``register(subparsers)``, which adds its parser and sets
 
 COMMANDS = (
     "demo", "scene", "physics", "bench", "kick", "truth", "replay", "learn", "inspect",
+    "design",
 )  # fmt: skip

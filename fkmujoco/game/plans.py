@@ -108,19 +108,23 @@ class Plan:
         return ConcretePlan(self.id, b.copy(), mirrored, setups, targets, notes)
 
 
-def _push_from_area(p: np.ndarray, field: FieldGeometry) -> np.ndarray:
-    q = p.copy()
+def push_out_of_defense_area(p: np.ndarray, field: FieldGeometry, side: int = 1) -> np.ndarray:
+    """``p`` moved straight out of the defense area at ``side`` (1: the opponent's) to
+    ``DEFENSE_AREA_CLEARANCE`` from it, or ``p`` itself if it is that far already: the
+    repair :meth:`Plan.for_ball` makes, and the plan search's projection
+    (:mod:`fkmujoco.game.plan_space`)."""
+    q = np.asarray(p, dtype=float).copy()
     for _ in range(4):
-        d = distance_to_defense_area(q, field, 1)
+        d = distance_to_defense_area(q, field, side)
         if d >= DEFENSE_AREA_CLEARANCE - 1e-9:
             break
         h = 1e-4
         g = np.array(
             [
-                distance_to_defense_area(q + [h, 0], field)
-                - distance_to_defense_area(q - [h, 0], field),
-                distance_to_defense_area(q + [0, h], field)
-                - distance_to_defense_area(q - [0, h], field),
+                distance_to_defense_area(q + [h, 0], field, side)
+                - distance_to_defense_area(q - [h, 0], field, side),
+                distance_to_defense_area(q + [0, h], field, side)
+                - distance_to_defense_area(q - [0, h], field, side),
             ]
         )
         n = float(np.hypot(*g))
@@ -138,7 +142,7 @@ def _repair(
 ) -> np.ndarray:
     q = np.asarray(p, dtype=float).copy()
     for _ in range(4):
-        q = _push_from_area(q, field)
+        q = push_out_of_defense_area(q, field)
         d = q - ball
         n = float(np.hypot(*d))
         if n < BALL_DISTANCE - 1e-9:
@@ -312,3 +316,23 @@ def get_plan(plans: list[Plan], plan_id: str) -> Plan:
         if p.id == plan_id:
             return p
     raise UserError(f"unknown plan {plan_id!r} (choose from {', '.join(p.id for p in plans)})")
+
+
+def plans_toml(plans: Sequence[Plan], header: str = "") -> str:
+    """``plans`` as a plans file (the schema above) that :func:`load_plans` reads back to
+    the same numbers (each written as its shortest exact decimal); ``header`` becomes
+    comment lines at the top."""
+    import json
+
+    lines = [f"# {h}".rstrip() for h in header.splitlines()]
+    lines += ["", f"schema = {SCHEMA}"] if lines else [f"schema = {SCHEMA}"]
+    for p in plans:
+        lines += ["", "[[plan]]", f"id = {json.dumps(p.id)}", f"name = {json.dumps(p.name)}"]
+        if p.description:
+            lines.append(f"description = {json.dumps(p.description)}")
+        lines.append("receivers = [")
+        for s, t in zip(np.asarray(p.setups), np.asarray(p.targets), strict=True):
+            xy = [repr(float(v)) for v in (*s, *t)]
+            lines.append(f"  {{ setup = [{xy[0]}, {xy[1]}], target = [{xy[2]}, {xy[3]}] }},")
+        lines.append("]")
+    return "\n".join(lines) + "\n"
