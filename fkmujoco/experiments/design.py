@@ -233,6 +233,8 @@ class _Trial:
     goals: dict
     kicks: int = 0
     kick_seconds: float = 0.0
+    start: bool = False
+    """A start plan (enqueued), not a sample."""
 
 
 def _space(cfg: DesignConfig) -> tuple[PlanSpace, Plan, list[Plan]]:
@@ -334,6 +336,17 @@ class _Search:
         t0 = time.perf_counter()
         for rejected in range(MAX_REJECTIONS):
             trial = self.study.ask()
+            if START_ATTR not in trial.user_attrs:
+                # the sampler's joint sample, checked before its 16 parameters are written
+                # (a rejected sample then costs an ask and a tell, not 18 commits); the
+                # values suggest_float returns below are these same values
+                pre = trial.relative_params
+                if set(pre) == set(PARAM_NAMES):
+                    why = self.space.propose(pre, f"t{trial.number}")[1]
+                    if why is not None:
+                        trial.set_user_attr(ILLEGAL_ATTR, why)
+                        self.study.tell(trial, state=optuna.trial.TrialState.FAIL)
+                        continue
             values = {
                 n: trial.suggest_float(n, lo, hi) for n, (lo, hi) in self.space.bounds().items()
             }
@@ -343,7 +356,11 @@ class _Search:
                 trial.set_user_attr(PLAN_ATTR, plan_vector(plan).tolist())
                 self.rejected_total += rejected
                 goals = {d: 0 for d, _ in self.objective}
-                return _Trial(trial, trial.number, plan, time.perf_counter() - t0, rejected, goals)
+                start = START_ATTR in trial.user_attrs
+                return _Trial(
+                    trial, trial.number, plan, time.perf_counter() - t0, rejected, goals,
+                    start=start,
+                )  # fmt: skip
             trial.set_user_attr(ILLEGAL_ATTR, why)
             self.study.tell(trial, state=optuna.trial.TrialState.FAIL)
         raise UserError(
@@ -368,7 +385,8 @@ class _Search:
             plan, why = self.space.propose(t.params, f"t{t.number}")
             goals = {d: 0 for d, _ in self.objective}
             # a Trial handle on the stored trial (the id is Optuna's own, kept on FrozenTrial)
-            tr = _Trial(optuna.trial.Trial(self.study, t._trial_id), t.number, plan, 0.0, 0, goals)
+            handle = optuna.trial.Trial(self.study, t._trial_id)
+            tr = _Trial(handle, t.number, plan, 0.0, 0, goals, start=START_ATTR in t.user_attrs)
             seen = set()
             for r in have.get(t.number, []):
                 goals[r["defense"]] += r["reward"]
@@ -385,6 +403,12 @@ class _Search:
             for k, (s, seed) in enumerate(zip(self.design.spots, self.design.seeds, strict=True))
             if (d, k) not in seen
         ]
+
+    def _waiting(self) -> bool:
+        import optuna
+
+        waiting = (optuna.trial.TrialState.WAITING,)
+        return bool(self.study.get_trials(deepcopy=False, states=waiting))
 
     def _complete(self) -> int:
         import optuna
@@ -433,10 +457,15 @@ class _Search:
                     batch = [(tr, self._tasks(tr, seen)) for tr, seen in resumed]
                     resumed = []
                     room = self.cfg.trials - self._complete() - len(batch)
+                    if any(tr.start for tr, _ in batch) and not self._waiting():
+                        room = 0  # resumed start plans first (see below)
                     while len(batch) < self.parallel and room > 0:
                         tr = self._ask()
                         batch.append((tr, self._tasks(tr)))
                         room -= 1
+                        if tr.start and not self._waiting():
+                            break  # the sampler's first sample waits for the start plans'
+                        # values (asked before them, CMA-ES would draw it at random)
                     if not batch:
                         break
                     by_number = {tr.number: tr for tr, _ in batch}

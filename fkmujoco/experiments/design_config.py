@@ -204,6 +204,13 @@ class HeldOutConfig:
     )  # fmt: skip
     seed: int = _opt(0, _whole, "seed of the held-out spots and seeds (a stream of its own, "
                      "apart from every search's)", "S")  # fmt: skip
+    compare: str | None = _opt(
+        None, _str, "further comparators D=ID,D=ID (plans of --plans) played beside the "
+        "searches' base plans on defense D's held-out kicks", "PAIRS",
+    )  # fmt: skip
+    plans: str | None = _opt(
+        None, _str, "plans file of --compare (default: the built-in six)", "FILE", path=True
+    )
     out: str | None = _opt(None, _str, "output folder; required", "DIR", path=True)
     workers: int | None = _opt(None, _opt_int, "processes (default: all cores)", "K")
     backend: str = _opt("local", _str, "local processes or Ray", "NAME", choices=("local", "ray"))

@@ -1,0 +1,415 @@
+"""``fkmujoco held-out``: the honest measure of finished plan searches.
+
+A search's best plan is the best of many noisy estimates on the same kicks, so its own
+goal rate is biased upward. Here each search's best designed plan (its ``best.toml``)
+is played on fresh kicks: spots and seeds from a stream of their own
+(:data:`~fkmujoco.experiments.design.HELD_OUT_STREAM`), the same kicks for every plan,
+so that each comparison is paired. Against each defense of a search's objective the
+best plan plays ``kicks`` kicks beside the search's base plan (and any further
+comparators named); against every other defense ``cross_kicks`` (the first of that
+defense's held-out kicks), the cross table.
+
+Outputs in ``out``: ``held-out.json`` (what is played), ``kicks.csv`` (every kick,
+flushed; an interrupted verdict resumes), ``verdicts.json`` and ``verdicts.md`` (rates,
+paired differences with 95 % intervals, the search's own estimate beside them),
+``plans.toml`` (the designed plans, for ``kick``, ``truth`` and ``learn``),
+``plan-set.toml`` (each search's winner: its designed plan if it beats every comparator
+on the held-out kicks, else the best comparator), and ``plans.png``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from fkmujoco.errors import UserError
+from fkmujoco.experiments.design import (
+    HELD_OUT_STREAM,
+    KICK_FIELDS,
+    init_design_worker,
+    kick_design,
+    play_design_kick,
+)
+from fkmujoco.experiments.design_config import HeldOutConfig
+from fkmujoco.experiments.progress import progress_bar
+from fkmujoco.experiments.runner import Backend, LocalBackend, default_workers, make_backend
+from fkmujoco.experiments.store import FolderLock, Table, check_config, prepare_folder, write_config
+from fkmujoco.game.plan_space import plan_from_vector, plan_vector
+from fkmujoco.game.plans import Plan, get_plan, load_plans, plans_toml
+from fkmujoco.provenance import environment
+
+HELD_OUT_FIELDS = ("plan",) + KICK_FIELDS[1:]
+Z95 = 1.959963984540054
+
+
+@dataclass(frozen=True)
+class Searched:
+    """One finished search, as the verdict needs it."""
+
+    folder: Path
+    name: str
+    objective: tuple[tuple[str, float], ...]
+    best: Plan
+    base: Plan
+    search_value: float
+    pass_score: str
+
+
+def read_search(folder: str | Path) -> Searched:
+    """The search in ``folder`` (its design.json, report.json and best.toml)."""
+    f = Path(folder)
+    try:
+        conf = json.loads((f / "design.json").read_text())
+        report = json.loads((f / "report.json").read_text())
+    except (OSError, ValueError) as exc:
+        raise UserError(f"--designs {str(f)!r} is not a finished search ({exc})") from None
+    if not (f / "best.toml").exists() or not report.get("best_designed"):
+        raise UserError(f"--designs {str(f)!r} has no designed plan yet (best.toml)")
+    best = load_plans(f / "best.toml")[0]
+    b = conf["base"]
+    base = plan_from_vector(b["plan"], b["id"])
+    objective = tuple((str(d), float(w)) for d, w in conf["objective"])
+    return Searched(
+        f, conf["study_name"], objective, best, base, float(report["best_designed"]["value"]),
+        conf.get("pass_score", "heuristic"),
+    )  # fmt: skip
+
+
+def parse_compare(text: str | None, plans: Sequence[Plan]) -> dict[str, list[Plan]]:
+    """ "angle=pr3,time=fk4" as {defense: [plans]} from ``plans``."""
+    from fkmujoco.game.defenses.registry import defense_name
+
+    out: dict[str, list[Plan]] = {}
+    for part in (text or "").split(","):
+        if not part.strip():
+            continue
+        d, sep, pid = part.partition("=")
+        if not sep or not pid.strip():
+            raise UserError(f"--compare {text!r}: {part!r} is not DEFENSE=PLAN")
+        out.setdefault(defense_name(d), []).append(get_plan(list(plans), pid.strip()))
+    return out
+
+
+@dataclass(frozen=True)
+class Cell:
+    plan: Plan
+    defense: str
+    kicks: int
+
+
+def _cells(
+    searches: Sequence[Searched], compare: dict[str, list[Plan]], kicks: int, cross: int
+) -> list[Cell]:
+    cells: dict[tuple[str, str], Cell] = {}
+    numbers: dict[str, np.ndarray] = {}
+
+    def add(plan: Plan, defense: str, n: int) -> None:
+        v = plan_vector(plan)
+        if plan.id in numbers and not np.array_equal(numbers[plan.id], v):
+            raise UserError(f"two different plans are called {plan.id!r}")
+        numbers[plan.id] = v
+        old = cells.get((plan.id, defense))
+        if n > 0 and (old is None or old.kicks < n):
+            cells[(plan.id, defense)] = Cell(plan, defense, n)
+
+    defenses = list(dict.fromkeys(d for s in searches for d, _ in s.objective))
+    defenses += [d for d in compare if d not in defenses]
+    for s in searches:
+        own = [d for d, _ in s.objective]
+        for d in own:
+            add(s.best, d, kicks)
+            add(s.base, d, kicks)
+        for d in defenses:
+            if d not in own:
+                add(s.best, d, cross)
+    for d, plans in compare.items():
+        for p in plans:
+            add(p, d, kicks)
+    return list(cells.values())
+
+
+def _paired(a: np.ndarray, b: np.ndarray) -> dict[str, float]:
+    """Mean of a - b over paired kicks, its 95 % normal interval, and both rates."""
+    d = a.astype(float) - b.astype(float)
+    n = len(d)
+    se = float(d.std(ddof=1) / math.sqrt(n)) if n > 1 else math.nan
+    m = float(d.mean())
+    return {
+        "n": n,
+        "rate": float(a.mean()),
+        "rate_comparator": float(b.mean()),
+        "difference": m,
+        "ci95": [m - Z95 * se, m + Z95 * se],
+        "se": se,
+    }
+
+
+def _rate(a: np.ndarray) -> dict[str, float]:
+    n = len(a)
+    p = float(a.mean())
+    h = Z95 * math.sqrt(max(p * (1 - p), 1e-12) / n)
+    return {"n": n, "rate": p, "ci95": [p - h, p + h]}
+
+
+def run_held_out(
+    cfg: HeldOutConfig, progress: bool = True, backend: Backend | None = None
+) -> dict[str, Any]:
+    """Play every missing held-out kick into ``cfg.out``, then write the verdicts."""
+    cfg.validate()
+    searches = [read_search(f) for f in cfg.design_dirs()]
+    if len({s.pass_score for s in searches}) != 1:
+        raise UserError("--designs: the searches were played with different pass scores")
+    plans = load_plans(cfg.plans) if cfg.plans else load_plans()
+    compare = parse_compare(cfg.compare, plans)
+    workers = cfg.workers or default_workers()
+    LocalBackend(workers)
+    cells = _cells(searches, compare, cfg.kicks, cfg.cross_kicks)
+    out = Path(cfg.out)
+    conf = {
+        "kicks": cfg.kicks,
+        "cross_kicks": cfg.cross_kicks,
+        "seed": cfg.seed,
+        "stream": HELD_OUT_STREAM,
+        "pass_score": searches[0].pass_score,
+        "searches": [
+            {
+                "folder": str(s.folder),
+                "study": s.name,
+                "best": s.best.id,
+                "best_plan": plan_vector(s.best).tolist(),
+                "base": s.base.id,
+            }
+            for s in searches
+        ],  # fmt: skip
+        "cells": [[c.plan.id, c.defense, c.kicks] for c in cells],
+        "environment": environment(),
+    }
+    check_config(out / "held-out.json", conf)
+    out = prepare_folder(out)
+    design = kick_design(cfg.seed, cfg.kicks, HELD_OUT_STREAM)
+    with FolderLock(out):
+        write_config(out / "held-out.json", conf)
+        table = Table(out / "kicks.csv", HELD_OUT_FIELDS, _parse)
+        done = table.read()
+        have = {(r["plan"], r["defense"], r["kick"]) for r in done}
+        tasks = [
+            (c.plan.id, c.plan, c.defense, k, float(design.spots[k][0]),
+             float(design.spots[k][1]), int(design.seeds[k]))
+            for k in range(cfg.kicks)
+            for c in cells
+            if k < c.kicks and (c.plan.id, c.defense, k) not in have
+        ]  # fmt: skip
+        table.open(done)
+        t0 = time.perf_counter()
+        try:
+            if tasks:
+                runner = backend or make_backend(cfg.backend, workers, cfg.address)
+                total = sum(c.kicks for c in cells)
+                bar = progress_bar(total, "held-out", "kick", progress, total - len(tasks))
+                try:
+                    init = (searches[0].pass_score,)
+                    for row in runner.run(init_design_worker, init, play_design_kick, tasks):
+                        row["plan"] = row.pop("trial")
+                        table.append(row)
+                        bar.update(1)
+                finally:
+                    bar.close()
+                    if backend is None:
+                        runner.close()
+        finally:
+            table.close()
+        rows = table.read()
+        result = verdicts(searches, compare, cells, rows)
+        result.update(
+            new_kicks=len(tasks), wall_seconds=time.perf_counter() - t0, environment=environment()
+        )
+        write_config(out / "verdicts.json", result)
+        (out / "verdicts.md").write_text(verdict_markdown(result))
+        _write_plans(out, searches, result, plans, compare)
+    return result
+
+
+def _parse(row: dict) -> dict:
+    if row["wall_seconds"] == "":
+        raise ValueError("cut short")
+    row["kick"], row["reward"] = int(row["kick"]), int(row["reward"])
+    return row
+
+
+def verdicts(
+    searches: Sequence[Searched],
+    compare: dict[str, list[Plan]],
+    cells: Sequence[Cell],
+    rows: Sequence[dict],
+) -> dict[str, Any]:
+    """The verdict of each search and the cross table, from the held-out kick rows."""
+    rewards: dict[tuple[str, str], np.ndarray] = {}
+    for c in cells:
+        rewards[(c.plan.id, c.defense)] = np.full(c.kicks, -1, dtype=int)
+    for r in rows:
+        arr = rewards.get((r["plan"], r["defense"]))
+        if arr is not None and r["kick"] < len(arr):
+            arr[r["kick"]] = r["reward"]
+    missing = [k for k, a in rewards.items() if (a < 0).any()]
+    if missing:
+        raise UserError(f"held-out kicks missing for {missing[0]} (run again to finish them)")
+
+    def comparators(d: str) -> list[Plan]:
+        cs = [s.base for s in searches if d in dict(s.objective)] + compare.get(d, [])
+        return list({p.id: p for p in cs}.values())
+
+    out: dict[str, Any] = {"searches": [], "cross": {}}
+    for s in searches:
+        entry: dict[str, Any] = {
+            "study": s.name,
+            "best": s.best.id,
+            "objective": [[d, w] for d, w in s.objective],
+            "search_estimate": s.search_value,
+            "comparisons": {},
+        }
+        held = 0.0
+        for d, w in s.objective:
+            held += w * float(rewards[(s.best.id, d)].mean())
+        entry["held_out_rate"] = held
+        entry["selection_bias"] = s.search_value - held
+        for comp in sorted({p.id: p for d, _ in s.objective for p in comparators(d)}.values(),
+                           key=lambda p: p.id):  # fmt: skip
+            parts = [(d, w) for d, w in s.objective if (comp.id, d) in rewards]
+            if len(parts) != len(s.objective):
+                continue
+            per = {d: _paired(rewards[(s.best.id, d)], rewards[(comp.id, d)]) for d, _ in parts}
+            diff = sum(w * per[d]["difference"] for d, w in parts)
+            se = math.sqrt(sum((w * per[d]["se"]) ** 2 for d, w in parts))
+            entry["comparisons"][comp.id] = {
+                "difference": diff,
+                "ci95": [diff - Z95 * se, diff + Z95 * se],
+                "rate_comparator": sum(w * per[d]["rate_comparator"] for d, w in parts),
+                "per_defense": per,
+            }
+        comps = entry["comparisons"]
+        entry["beats_every_comparator"] = bool(comps) and all(
+            c["difference"] > 0 for c in comps.values()
+        )
+        out["searches"].append(entry)
+    defenses = list(dict.fromkeys(d for _, d in rewards))
+    for pid in dict.fromkeys(p for p, _ in rewards):
+        row: dict[str, Any] = {}
+        for d in defenses:
+            a = rewards.get((pid, d))
+            if a is None:
+                continue
+            cell = _rate(a)
+            cell["vs"] = {
+                c.id: _paired(a, rewards[(c.id, d)][: len(a)])["difference"]
+                for c in comparators(d)
+                if c.id != pid and (c.id, d) in rewards
+            }
+            row[d] = cell
+        out["cross"][pid] = row
+    return out
+
+
+def _winner(entry: dict, searches: Sequence[Searched], compare: dict) -> str:
+    """The search's designed plan if it beats every comparator on the held-out kicks,
+    else the comparator with the highest held-out rate (the README's rule)."""
+    if entry["beats_every_comparator"]:
+        return entry["best"]
+    comps = entry["comparisons"]
+    return max(comps, key=lambda c: (comps[c]["rate_comparator"], c))
+
+
+def _write_plans(
+    out: Path,
+    searches: Sequence[Searched],
+    result: dict,
+    plans: Sequence[Plan],
+    compare: dict[str, list[Plan]],
+) -> None:
+    from fkmujoco.experiments.design_figures import plans_figure
+
+    designed = [s.best for s in searches]
+    by_id = {p.id: p for p in plans}
+    by_id.update({s.base.id: s.base for s in searches})
+    by_id.update({p.id: p for p in designed})
+    header = (
+        "Designed plans (fkmujoco design), one per search, and their held-out goal rates:\n"
+        + "\n".join(
+            f"{e['best']}: {e['held_out_rate']:.3f} on fresh kicks (search's own "
+            f"estimate {e['search_estimate']:.3f})"
+            for e in result["searches"]
+        )
+    )
+    _atomic(out / "plans.toml", plans_toml(designed, header))
+    winners = list(dict.fromkeys(_winner(e, searches, compare) for e in result["searches"]))
+    _atomic(
+        out / "plan-set.toml",
+        plans_toml(
+            [by_id[w] for w in winners],
+            "Each search's winner on the held-out kicks: its designed plan if it beats every\n"
+            "comparator there (paired difference > 0), else the best comparator.",
+        ),
+    )
+    comps = list({p.id: p for s in searches for p in [s.base]}.values())
+    comps += [p for ps in compare.values() for p in ps if p.id not in {c.id for c in comps}]
+    plans_figure({"designed": designed, "hand-drawn": comps}, out / "plans.png")
+
+
+def _atomic(path: Path, text: str) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(text)
+    tmp.replace(path)
+
+
+def _ci(c: Sequence[float]) -> str:
+    return f"[{c[0]:+.3f}, {c[1]:+.3f}]"
+
+
+def verdict_markdown(result: dict[str, Any]) -> str:
+    """The verdicts and the cross table as Markdown tables."""
+    lines = [
+        "| search | designed plan | search's estimate | held-out rate | comparator | its "
+        "held-out rate | difference (95 % CI) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for e in result["searches"]:
+        for cid, c in e["comparisons"].items():
+            lines.append(
+                f"| {e['study']} | {e['best']} | {e['search_estimate']:.3f} | "
+                f"{e['held_out_rate']:.3f} | {cid} | {c['rate_comparator']:.3f} | "
+                f"{c['difference']:+.3f} {_ci(c['ci95'])} |"
+            )
+    defenses = list(dict.fromkeys(d for row in result["cross"].values() for d in row))
+    lines += ["", "| plan | " + " | ".join(defenses) + " |", "|---|" + "---|" * len(defenses)]
+    for pid, row in result["cross"].items():
+        cells = []
+        for d in defenses:
+            c = row.get(d)
+            if c is None:
+                cells.append("")
+                continue
+            vs = ", ".join(f"{v:+.3f} vs {k}" for k, v in c["vs"].items())
+            cells.append(f"{c['rate']:.3f} (n {c['n']}{'; ' + vs if vs else ''})")
+        lines.append(f"| {pid} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def verdict_text(result: dict[str, Any]) -> str:
+    """The verdicts in a few lines for the terminal."""
+    lines = []
+    for e in result["searches"]:
+        lines.append(
+            f"{e['study']}: {e['best']} held-out {e['held_out_rate']:.3f} "
+            f"(search's estimate {e['search_estimate']:.3f})"
+        )
+        for cid, c in e["comparisons"].items():
+            lines.append(
+                f"  vs {cid} ({c['rate_comparator']:.3f}): {c['difference']:+.3f} {_ci(c['ci95'])}"
+            )
+    return "\n".join(lines)
