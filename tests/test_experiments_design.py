@@ -215,3 +215,29 @@ def test_help_lists_the_options(capsys):
                  "--study-name", "--sampler", "--popsize", "--parallel", "--backend"):  # fmt: skip
         assert flag in text
     assert set(PARAM_NAMES)  # the 16 numbers the options move
+
+
+@pytest.mark.slow
+def test_search_over_ray_is_the_local_search(searched, tmp_path):
+    """The same seeded search with its kicks on a real (private, 127.0.0.1) Ray
+    instance: the same trials, plans and values as on the local pool."""
+    pytest.importorskip("ray")
+    from fkmujoco.experiments.ray_backend import RayBackend
+
+    full, _ = searched
+    backend = RayBackend(2)
+    try:
+        run_design(_cfg(tmp_path / "ray"), progress=False, backend=backend)
+    finally:
+        backend.close()
+    a, b = _study(full), _study(tmp_path / "ray")
+    key = [
+        (t.number, t.value, t.user_attrs.get(PLAN_ATTR)) for t in a.trials if t.value is not None
+    ]
+    assert key == [(t.number, t.value, t.user_attrs.get(PLAN_ATTR)) for t in b.trials
+                   if t.value is not None]  # fmt: skip
+
+    def played(folder):  # every field of every kick but its wall time
+        return sorted(tuple(v for k, v in r.items() if k != "wall_seconds") for r in _kicks(folder))
+
+    assert played(full) == played(tmp_path / "ray")
