@@ -75,9 +75,15 @@ def draw_plan(ax, plan: Plan, colour: str) -> None:
         ax.text(s[0], s[1], str(k + 1), fontsize=5, ha="center", va="center", color="black")
 
 
-def plans_figure(groups: Mapping[str, Sequence[Plan]], out: str | Path, title: str = "") -> Path:
+def plans_figure(
+    groups: Mapping[str, Sequence[Plan]],
+    out: str | Path,
+    title: str = "",
+    under: Mapping[str, Plan] | None = None,
+) -> Path:
     """One row per group ("designed", "hand-drawn"), one field per plan: setup points
-    (numbered circles) and targets (crosses) for a ball in the quadrant (shaded)."""
+    (numbered circles) and targets (crosses) for a ball in the quadrant (shaded);
+    ``under[plan id]``, if given, is drawn in grey beneath it (a designed plan's base)."""
     plt = _plt()
     cols = max(len(v) for v in groups.values())
     rows = len(groups)
@@ -89,6 +95,8 @@ def plans_figure(groups: Mapping[str, Sequence[Plan]], out: str | Path, title: s
                 ax.axis("off")
                 continue
             _half_field(ax)
+            if under and plans[c].id in under:
+                draw_plan(ax, under[plans[c].id], "0.75")
             draw_plan(ax, plans[c], PLAN_COLOURS[c % len(PLAN_COLOURS)])
             ax.set_title(f"{label}: {plans[c].id}", fontsize=8)
     if title:

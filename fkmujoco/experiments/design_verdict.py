@@ -358,7 +358,12 @@ def _write_plans(
     )
     comps = list({p.id: p for s in searches for p in [s.base]}.values())
     comps += [p for ps in compare.values() for p in ps if p.id not in {c.id for c in comps}]
-    plans_figure({"designed": designed, "hand-drawn": comps}, out / "plans.png")
+    plans_figure(
+        {"designed": designed, "hand-drawn": comps},
+        out / "plans.png",
+        "designed plans (grey: the base each search started from) and the hand-drawn ones",
+        under={s.best.id: s.base for s in searches},
+    )
 
 
 def _atomic(path: Path, text: str) -> None:
