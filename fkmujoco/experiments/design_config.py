@@ -192,7 +192,7 @@ class HeldOutConfig:
 
     designs: str | None = _opt(
         None, _str, "comma-separated folders of finished searches (fkmujoco design --out); "
-        "required", "DIRS",
+        "required", "DIRS", path=True,
     )  # fmt: skip
     kicks: int = _opt(
         960, _whole, "fresh kicks per defense of each search's objective, for its best plan "
@@ -285,6 +285,10 @@ def _check_run_options(cfg: Any) -> None:
         raise UserError(f"--out {cfg.out!r} is a file, not a folder")
 
 
+PATH_LISTS = ("designs",)
+"""Path fields that hold comma-separated paths (each relative to a config file's folder)."""
+
+
 def option_fields(cls: type) -> tuple[dataclasses.Field, ...]:
     """The fields offered as flags and config keys, in the order of ``--help``."""
     return tuple(f for f in dataclasses.fields(cls) if "conv" in f.metadata)
@@ -325,6 +329,9 @@ def _given(
         if m["choices"] and v not in m["choices"]:
             raise UserError(f"unknown {flag(f.name)} {v!r} (choose from {', '.join(m['choices'])})")
         if from_file and m["path"]:
-            v = config_path(config_file, v)
+            if f.name in PATH_LISTS:
+                v = ",".join(config_path(config_file, p.strip()) for p in v.split(","))
+            else:
+                v = config_path(config_file, v)
         given[f.name] = v
     return given
