@@ -68,6 +68,10 @@ def test_search_stores_every_trial_on_common_random_numbers(searched):
     done = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
     assert len(done) == 5
     assert done[0].user_attrs[START_ATTR] == "fk1"  # the hand-drawn plan plays first
+    # a sample that breaks a plan rule is drawn again inside the sampler: no trial of it
+    assert all(t.state != optuna.trial.TrialState.FAIL for t in study.trials)
+    with open(out / "trials.csv", newline="") as fh:
+        assert sum(int(r["rejected"]) for r in csv.DictReader(fh)) > 0  # fk1's close targets
     assert study.user_attrs[SETTINGS_ATTR]["base"]["id"] == "fk1"
     rows = _kicks(out)
     assert len(rows) == 10

@@ -291,7 +291,7 @@ def run_design(
         write_config(
             out / "design.json", {**conf, "runner": runner_token, "environment": environment()}
         )
-        study, made, storage = open_study(url, name, settings)
+        study, made, storage = open_study(url, name, settings, space.rule)
         try:
             if made or not study.get_trials(deepcopy=False):
                 for p in starts:
@@ -336,17 +336,6 @@ class _Search:
         t0 = time.perf_counter()
         for rejected in range(MAX_REJECTIONS):
             trial = self.study.ask()
-            if START_ATTR not in trial.user_attrs:
-                # the sampler's joint sample, checked before its 16 parameters are written
-                # (a rejected sample then costs an ask and a tell, not 18 commits); the
-                # values suggest_float returns below are these same values
-                pre = trial.relative_params
-                if set(pre) == set(PARAM_NAMES):
-                    why = self.space.propose(pre, f"t{trial.number}")[1]
-                    if why is not None:
-                        trial.set_user_attr(ILLEGAL_ATTR, why)
-                        self.study.tell(trial, state=optuna.trial.TrialState.FAIL)
-                        continue
             values = {
                 n: trial.suggest_float(n, lo, hi) for n, (lo, hi) in self.space.bounds().items()
             }
@@ -354,6 +343,7 @@ class _Search:
             if why is None:
                 trial.set_user_attr(RUNNER_ATTR, self.token)
                 trial.set_user_attr(PLAN_ATTR, plan_vector(plan).tolist())
+                rejected += getattr(self.study.sampler, "rejections", {}).pop(trial.number, 0)
                 self.rejected_total += rejected
                 goals = {d: 0 for d, _ in self.objective}
                 start = START_ATTR in trial.user_attrs

@@ -15,10 +15,12 @@ from __future__ import annotations
 
 import json
 import warnings
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 from urllib.parse import urlsplit
+
+import optuna
 
 from fkmujoco.errors import UserError
 
@@ -116,7 +118,6 @@ def _sqlite_pragmas(dbapi_connection: Any, _record: Any) -> None:
 
 
 def _rdb(url: str) -> Any:
-    import optuna
     import sqlalchemy
 
     try:
@@ -140,7 +141,6 @@ def check_study(storage: Any | None, name: str, settings: Mapping[str, Any]) -> 
     other settings (or not by this program). Reads only."""
     if storage is None:
         return False
-    import optuna
 
     try:
         study_id = storage.get_study_id_from_name(name)
@@ -165,29 +165,81 @@ def check_study(storage: Any | None, name: str, settings: Mapping[str, Any]) -> 
     return True
 
 
-def make_sampler(settings: Mapping[str, Any]) -> Any:
-    """The study's sampler from its settings (see docs/design.md for the choice)."""
-    import optuna
+MAX_RESAMPLES = 1000
+"""Samples a sampler may draw for one trial before the search gives up on its space."""
 
+
+def make_sampler(
+    settings: Mapping[str, Any], rule: Callable[[dict[str, float]], str | None] | None = None
+) -> Any:
+    """The study's sampler from its settings (see docs/design.md for the choice), drawing
+    again while ``rule`` names a broken plan rule (:class:`RuledSampler`)."""
     seed = int(settings["seed"]) % (2**32)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
         if settings["sampler"] == "cmaes":
             # the search space is centred on the base plan, so CMA-ES's default mean (the
             # centre) is the base plan and its default step (range / 6) is reach / 3
-            return optuna.samplers.CmaEsSampler(
+            inner = optuna.samplers.CmaEsSampler(
                 seed=seed, popsize=settings.get("popsize"), warn_independent_sampling=False
             )
-        return optuna.samplers.TPESampler(
-            seed=seed, multivariate=True, constant_liar=True, warn_independent_sampling=False
-        )
+        else:
+            inner = optuna.samplers.TPESampler(
+                seed=seed, multivariate=True, constant_liar=True, warn_independent_sampling=False
+            )
+    return inner if rule is None else RuledSampler(inner, rule)
 
 
-def open_study(url: str, name: str, settings: Mapping[str, Any]) -> tuple[Any, bool, Any]:
+class RuledSampler(optuna.samplers.BaseSampler):
+    """A sampler whose joint sample keeps the plan rules: the inner sampler draws
+    again (resampling, the standard constraint handling of evolution strategies)
+    while ``rule(sample)`` names a broken rule, so that a rejected sample costs one
+    draw, not a trial in the store (about 0.1 s of Optuna's storage per trial on
+    this machine). Drawing again is safe for CMA-ES (a second ``sample_relative`` on
+    the same trial restores the same state and draws afresh) and TPE (stateless but
+    for its random state). ``rejections[trial number]`` counts the draws thrown away."""
+
+    def __init__(self, inner: Any, rule: Callable[[dict[str, float]], str | None]) -> None:
+        self.inner, self.rule = inner, rule
+        self.rejections: dict[int, int] = {}
+        self.last_problem: str | None = None
+
+    def infer_relative_search_space(self, study, trial):
+        return self.inner.infer_relative_search_space(study, trial)
+
+    def sample_relative(self, study, trial, search_space):
+        for k in range(MAX_RESAMPLES):
+            params = self.inner.sample_relative(study, trial, search_space)
+            why = self.rule(params) if params else None
+            if why is None:
+                self.rejections[trial.number] = k
+                return params
+            self.last_problem = why
+        self.rejections[trial.number] = MAX_RESAMPLES
+        return params  # still illegal: the search tells it FAIL and names the rule
+
+    def sample_independent(self, study, trial, param_name, param_distribution):
+        return self.inner.sample_independent(study, trial, param_name, param_distribution)
+
+    def before_trial(self, study, trial):
+        self.inner.before_trial(study, trial)
+
+    def after_trial(self, study, trial, state, values):
+        self.inner.after_trial(study, trial, state, values)
+
+    def reseed_rng(self):
+        self.inner.reseed_rng()
+
+
+def open_study(
+    url: str,
+    name: str,
+    settings: Mapping[str, Any],
+    rule: Callable[[dict[str, float]], str | None] | None = None,
+) -> tuple[Any, bool, Any]:
     """The study (made if missing, with ``settings`` stored), whether it was made now,
-    and its storage (for :func:`close_storage`)."""
-    import optuna
-
+    and its storage (for :func:`close_storage`); its sampler draws again while ``rule``
+    names a broken plan rule."""
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     storage = _rdb(url)
     made = not check_study(storage, name, settings)
@@ -195,7 +247,7 @@ def open_study(url: str, name: str, settings: Mapping[str, Any]) -> tuple[Any, b
         storage=storage,
         study_name=name,
         direction="maximize",
-        sampler=make_sampler(settings),
+        sampler=make_sampler(settings, rule),
         load_if_exists=True,
     )
     if made:

@@ -205,6 +205,14 @@ class PlanSpace:
         plan = Plan(plan_id, raw.name, self.base.description, setups, targets)
         return plan, plan_problem(plan, self.field)
 
+    def rule(self, values: Mapping[str, float]) -> str | None:
+        """The plan rule a sample (parameter name -> value) breaks, or None: what a
+        sampler asks before it offers the sample (a sample without every parameter is
+        not judged here)."""
+        if any(n not in values for n in PARAM_NAMES):
+            return None
+        return self.propose(values, "sample")[1]
+
     def check(self, samples: int = 2000, seed: int = 0) -> None:
         """A UserError if no sample of the space is a plan: the centre, then ``samples``
         uniform draws (a space whose centre breaks a rule may still hold plans)."""
