@@ -555,6 +555,7 @@ def write_report(
         "kicks_per_trial": kicks_per_trial,
         "trials": {"target": cfg.trials, **states},
         "kicks": len(done) * kicks_per_trial,
+        "rejected_samples": int(sum(int(r["rejected"]) for r in own)),
         "start": {pid: {"trial": t.number, "value": t.value} for pid, t in starts.items()},
         "best_designed": None
         if best is None
@@ -623,7 +624,8 @@ def report_text(report: dict[str, Any]) -> str:
     """The report as a few lines for the terminal."""
     lines = [
         f"design {report['study_name']}: {report['trials']['complete']} trials finished "
-        f"({report['trials']['fail']} illegal samples rejected), {report['kicks']} kicks",
+        f"({report['rejected_samples']} samples that broke a plan rule drawn again), "
+        f"{report['kicks']} kicks",
     ]
     for pid, s in report["start"].items():
         lines.append(f"  start {pid}: goal rate {s['value']:.3f} (trial {s['trial']})")
