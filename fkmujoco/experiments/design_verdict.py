@@ -336,7 +336,11 @@ def _write_plans(
 
     designed = [s.best for s in searches]
     by_id = {p.id: p for p in plans}
-    by_id.update({s.base.id: s.base for s in searches})
+    for s in searches:  # a base is its numbers (design.json), named as in --plans if there
+        same = s.base.id in by_id and np.array_equal(plan_vector(by_id[s.base.id]),
+                                                      plan_vector(s.base))  # fmt: skip
+        if not same:
+            by_id[s.base.id] = s.base
     by_id.update({p.id: p for p in designed})
     header = (
         "Designed plans (fkmujoco design), one per search, and their held-out goal rates:\n"
