@@ -5,6 +5,7 @@ import csv
 import json
 import shutil
 from collections import Counter
+from pathlib import Path
 
 import numpy as np
 import optuna
@@ -111,6 +112,23 @@ def test_report_figure_and_best_plan_file(searched):
     assert o["trials_measured"] == 5 and o["median_seconds_per_trial"] > 0
     assert 0 < o["median_share_of_trial_kick_time"] < 10
     assert json.loads((out / "report.json").read_text())["study_name"] == "none-from-fk1"
+
+
+def _stamps(folder):
+    """Every file's bytes and mtime (the lock aside: it holds the last run's pid)."""
+    return {
+        p.name: (p.read_bytes(), p.stat().st_mtime_ns)
+        for p in sorted(folder.iterdir())
+        if p.is_file() and p.name != ".lock"
+    }
+
+
+def test_a_finished_search_run_again_plays_nothing_and_changes_no_file(searched):
+    full, report = searched  # run again in its own folder (the report names the store's path)
+    before = _stamps(full)
+    again = run_design(_cfg(full), progress=False)
+    assert _stamps(full) == before
+    assert again["this_run"] == report["this_run"] and again["kicks"] == report["kicks"]
 
 
 class _Interrupting(LocalBackend):
@@ -245,3 +263,28 @@ def test_search_over_ray_is_the_local_search(searched, tmp_path):
         return sorted(tuple(v for k, v in r.items() if k != "wall_seconds") for r in _kicks(folder))
 
     assert played(full) == played(tmp_path / "ray")
+
+
+# ------------------------------------------------------------------ the committed study
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.mark.parametrize("defense", ["time", "angle", "combined"])
+def test_the_committed_searches_are_what_their_configs_make(defense, monkeypatch):
+    """design.json of each committed search (runs/design/search-D) is what its config
+    file makes now, key for key (the runner token and the environment aside), and the
+    Optuna study in it holds the same settings: the search reads, resumes and reports."""
+    from fkmujoco.experiments.design import design_record, search_settings, search_space
+
+    monkeypatch.chdir(ROOT)
+    cfg = DesignConfig.from_options({}, f"runs/design/search-{defense}.toml")
+    assert cfg.out == f"runs/design/search-{defense}" and cfg.plans == "runs/design/hand-drawn.toml"
+    _, base, starts = search_space(cfg)
+    settings = search_settings(cfg, base, starts)
+    saved = json.loads(Path(cfg.out, "design.json").read_text())
+    saved.pop("environment"), saved.pop("runner")
+    assert design_record(cfg, settings) == saved
+    study = optuna.load_study(
+        study_name=cfg.default_study_name(), storage=f"sqlite:///{cfg.out}/study.db"
+    )
+    assert study.user_attrs[SETTINGS_ATTR] == json.loads(json.dumps(settings))

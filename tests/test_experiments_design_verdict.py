@@ -102,6 +102,20 @@ def test_the_team_gets_the_designed_plans_and_the_winners(search, verdict):
     assert (out / "plans.png").stat().st_size > 10_000
 
 
+def test_a_finished_verdict_run_again_plays_nothing_and_changes_no_file(search, verdict, tmp_path):
+    import shutil
+
+    full, res = verdict
+    out = tmp_path / "again"
+    shutil.copytree(full, out)
+    before = {p.name: (p.read_bytes(), p.stat().st_mtime_ns) for p in out.iterdir()
+              if p.is_file() and p.name != ".lock"}  # fmt: skip
+    again = run_held_out(_held(search, out), progress=False)
+    after = {p.name: (p.read_bytes(), p.stat().st_mtime_ns) for p in out.iterdir()
+             if p.is_file() and p.name != ".lock"}  # fmt: skip
+    assert after == before and again == res
+
+
 def test_an_interrupted_verdict_resumes(search, verdict, tmp_path):
     full, res = verdict
     out = tmp_path / "cut"
@@ -130,3 +144,22 @@ def test_bad_input_exits_2_and_writes_nothing(search, flags, message, tmp_path, 
     err = capsys.readouterr().err.strip()
     assert message in err and err.count("\n") == 0
     assert not out.exists()
+
+
+def test_the_committed_verdict_is_what_its_config_makes(monkeypatch):
+    """held-out.json of the committed verdicts (runs/design/held-out) is what
+    runs/design/held-out.toml makes now (its folders relative to the file's), key for
+    key and in order, the environment aside."""
+    from pathlib import Path
+
+    from fkmujoco.experiments.design_verdict import held_out_cells, held_out_record
+
+    root = Path(__file__).resolve().parents[1]
+    monkeypatch.chdir(root)
+    cfg = HeldOutConfig.from_options({}, "runs/design/held-out.toml")
+    assert cfg.design_dirs() == tuple(f"runs/design/search-{d}" for d in
+                                      ("time", "angle", "combined"))  # fmt: skip
+    searches, _, _, cells = held_out_cells(cfg)
+    saved = json.loads(Path(cfg.out, "held-out.json").read_text())
+    saved.pop("environment")
+    assert list(held_out_record(cfg, searches, cells).items()) == list(saved.items())

@@ -6,5 +6,5 @@ Each module has ``register(subparsers)``, which adds its parser and sets
 
 COMMANDS = (
     "demo", "scene", "physics", "bench", "kick", "truth", "replay", "learn", "inspect",
-    "design",
+    "serve", "view", "design",
 )  # fmt: skip

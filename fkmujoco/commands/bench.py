@@ -8,8 +8,13 @@ import statistics
 import time
 
 from fkmujoco.errors import UserError
+from fkmujoco.values import number_arg, whole_arg
 
-PARTS = ("physics", "episode", "learner", "recording")
+MIN_SECONDS = 0.5
+"""s of simulation per physics run at least: the benchmark's warm-up length (30 control
+frames); a shorter run times too little to say anything, and one shorter than a frame
+(1/60 s) has no frame to time at all (``--seconds 1e-300`` divided by zero)."""
+PARTS = ("physics", "episode", "learner", "recording", "ssl")
 EPISODE_CASES = (
     ("fk1", "time", (3.0, 2.0)),
     ("fk3", "combined", (2.5, 1.5)),
@@ -31,10 +36,18 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument(
+        "--out", metavar="FILE.json",
+        help="also write that JSON object, with the environment that measured it, to FILE "
+        "(atomically; checked before anything is measured)",
+    )  # fmt: skip
+    p.add_argument("--force", action="store_true", help="replace the --out file if it exists")
+    p.add_argument(
         "--only", action="append", metavar="PART", help=f"run only these: {', '.join(PARTS)}"
     )
-    p.add_argument("--seconds", type=float, default=5.0, help="sim seconds per physics run")
-    p.add_argument("--episodes", type=int, default=12, help="episodes for the episode figures")
+    p.add_argument("--seconds", type=number_arg, default=5.0, help="sim seconds per physics run")
+    p.add_argument(
+        "--episodes", type=whole_arg, default=12, help="episodes for the episode figures"
+    )
     p.set_defaults(func=run)
 
 
@@ -84,10 +97,14 @@ def run(args: argparse.Namespace) -> int:
     for p in parts:
         if p not in PARTS:
             raise UserError(f"unknown benchmark {p!r} (choose from {', '.join(PARTS)})")
-    if not args.seconds > 0:
-        raise UserError(f"--seconds {args.seconds} must be > 0")
+    if not args.seconds >= MIN_SECONDS:
+        raise UserError(f"--seconds {args.seconds} must be >= {MIN_SECONDS}")
     if args.episodes < 1:
         raise UserError(f"--episodes {args.episodes} must be >= 1")
+    if args.out:
+        from fkmujoco.files import check_output_file
+
+        check_output_file(args.out, "--out", force=args.force)
     out: dict = {}
     trace = None
     if "physics" in parts:
@@ -143,9 +160,21 @@ def run(args: argparse.Namespace) -> int:
                 f"episode (target <= 5 %); per-frame rr.log would take "
                 f"{1e3 * rec['per_frame_log_s']:.0f} ms"
             )
-    if args.json:
+    if "ssl" in parts:
+        from fkmujoco.ssl.bench import bench_ssl, format_ssl
+
+        out["ssl"] = bench_ssl()
+        if not args.json:
+            print(format_ssl(out["ssl"]))
+    if args.json or args.out:
         from fkmujoco.provenance import environment
 
         out["environment"] = environment()  # which MuJoCo, numpy, numba and CPU made these
-        print(json.dumps(out, indent=2, default=float))
+        text = json.dumps(out, indent=2, default=float)
+        if args.json:
+            print(text)
+        if args.out:
+            from fkmujoco.files import write_atomic
+
+            write_atomic(args.out, text + "\n")
     return 0

@@ -1,8 +1,10 @@
 """``fkmujoco design`` (search plans by simulation) and ``fkmujoco held-out`` (their
 verdict on fresh kicks): thin adapters over :mod:`fkmujoco.experiments.design` and
 :mod:`fkmujoco.experiments.design_verdict`. Every option is a field of
-``DesignConfig`` / ``HeldOutConfig`` (flag, help and default come from there) and may
-come from ``--config FILE.toml``; the command line wins.
+``DesignConfig`` / ``HeldOutConfig`` (flag, help and default come from there,
+:mod:`fkmujoco.experiments.config`) and may come from ``--config FILE.toml`` (keys as the
+long flags, at the top level or in a ``[design]`` / ``[held-out]`` table); the command
+line wins.
 """
 
 from __future__ import annotations
@@ -18,8 +20,8 @@ DESIGN_DESCRIPTION = (
     "spots and seeds. Optuna ask-and-tell (CMA-ES by default) over the local pool or Ray; "
     "the study lives in an RDB store (SQLite in --out by default, --storage URL for a "
     "server shared by several machines) and an interrupted search resumes from it. Writes "
-    "kicks.csv, trials.csv, report.json, history.png and best.toml into --out. "
-    "See docs/design.md."
+    "kicks.csv, trials.csv, report.json, history.png and best.toml into --out. Relative "
+    "paths in --config are relative to the config file's folder. See docs/design.md."
 )
 HELD_OUT_DESCRIPTION = (
     "The honest measure of finished searches: each one's best designed plan played on "
@@ -30,26 +32,8 @@ HELD_OUT_DESCRIPTION = (
 )
 
 
-def _add_fields(p: argparse.ArgumentParser, cls: type) -> None:
-    from fkmujoco.experiments.design_config import option_fields
-    from fkmujoco.experiments.learn_config import flag
-
-    p.add_argument("--config", metavar="FILE.toml", help="TOML file of options (flags win)")
-    for f in option_fields(cls):
-        m = f.metadata
-        shown = f.default is None or m["switch"]
-        help_ = m["help"] if shown else f"{m['help']} (default {f.default})"
-        if m["switch"]:
-            p.add_argument(flag(f.name), action="store_true", default=None, help=help_)
-        else:
-            p.add_argument(
-                flag(f.name), dest=f.name, default=None, metavar=m["metavar"], help=help_,
-                choices=m["choices"],
-            )  # fmt: skip
-    p.add_argument("--no-progress", action="store_true", help="no progress bar")
-
-
 def register(subparsers: argparse._SubParsersAction) -> None:
+    from fkmujoco.experiments.config import add_arguments
     from fkmujoco.experiments.design_config import DesignConfig, HeldOutConfig
 
     p = subparsers.add_parser(
@@ -57,28 +41,24 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="search free-kick plans by simulation against a defense (Optuna)",
         description=DESIGN_DESCRIPTION,
     )
-    _add_fields(p, DesignConfig)
+    add_arguments(p, DesignConfig)
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=run_design_command)
     h = subparsers.add_parser(
         "held-out",
         help="the held-out verdict of finished plan searches (fresh kicks, paired)",
         description=HELD_OUT_DESCRIPTION,
     )
-    _add_fields(h, HeldOutConfig)
+    add_arguments(h, HeldOutConfig)
+    h.add_argument("--no-progress", action="store_true", help="no progress bar")
     h.set_defaults(func=run_held_out_command)
-
-
-def _options(args: argparse.Namespace, cls: type) -> dict:
-    from fkmujoco.experiments.design_config import option_fields
-
-    return {f.name: getattr(args, f.name, None) for f in option_fields(cls)}
 
 
 def run_design_command(args: argparse.Namespace) -> int:
     from fkmujoco.experiments.design import report_text, run_design
     from fkmujoco.experiments.design_config import DesignConfig
 
-    cfg = DesignConfig.from_options(_options(args, DesignConfig), args.config)
+    cfg = DesignConfig.from_args(args)
     report = run_design(cfg, progress=not args.no_progress)
     if cfg.json:
         print(json.dumps(report, indent=2))
@@ -91,7 +71,7 @@ def run_held_out_command(args: argparse.Namespace) -> int:
     from fkmujoco.experiments.design_config import HeldOutConfig
     from fkmujoco.experiments.design_verdict import run_held_out, verdict_text
 
-    cfg = HeldOutConfig.from_options(_options(args, HeldOutConfig), args.config)
+    cfg = HeldOutConfig.from_args(args)
     res = run_held_out(cfg, progress=not args.no_progress)
     if cfg.json:
         print(json.dumps(res, indent=2))

@@ -4,33 +4,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import re
-from pathlib import Path
 
-from fkmujoco.errors import UserError
-from fkmujoco.game.defenses.registry import describe_defenses
-from fkmujoco.game.pass_scores import describe_pass_scores
-
-
-def _number(text: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not math.isfinite(v):
-        raise argparse.ArgumentTypeError(f"{text!r} is not a finite number")
-    return v
-
-
-def _seed(text: str) -> int:
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"seed {text!r} is not a whole number") from None
-    if not 0 <= v <= 2**63 - 1:
-        raise argparse.ArgumentTypeError(f"seed {v} must be in [0, 2**63 - 1]")
-    return v
+from fkmujoco.files import check_output_file
+from fkmujoco.game.defenses.registry import DEFENSES
+from fkmujoco.game.pass_scores import PASS_SCORES
+from fkmujoco.game.plan_sets import PLAN_SETS
+from fkmujoco.values import argument, number_arg, whole
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -41,21 +21,28 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "reward 1 if the kicking team scores within 10 s of the kick.",
     )
     p.add_argument("--plan", required=True, help="plan id (fk1..fk6 by default)")
-    p.add_argument("--defense", required=True, help=describe_defenses())
+    p.add_argument("--defense", required=True, help=DEFENSES.describe())
     p.add_argument(
-        "--ball", required=True, nargs=2, type=_number, metavar=("X", "Y"), help="ball spot (m)"
+        "--ball", required=True, nargs=2, type=number_arg, metavar=("X", "Y"), help="ball spot (m)"
     )
-    p.add_argument("--seed", type=_seed, default=0, help="random seed (default 0)")
-    p.add_argument("--plans", metavar="FILE", help="plan file (TOML); default: the built-in six")
+    p.add_argument(
+        "--seed", type=argument(whole, "seed", at_least=0, at_most=2**63 - 1), default=0,
+        help="random seed (default 0)",
+    )  # fmt: skip
+    p.add_argument(
+        "--plans", metavar="NAME|FILE",
+        help=f"plan set ({', '.join(PLAN_SETS)}) or plan file (TOML); default: the draft set",
+    )  # fmt: skip
     p.add_argument("--record", metavar="FILE.rrd", help="write the episode as a Rerun recording")
+    p.add_argument("--force", action="store_true", help="replace the --record file if it exists")
     p.add_argument(
         "--pass-score",
         metavar="NAME",
         default=None,
-        help=f"how the kicker rates its passes: {describe_pass_scores()} (default heuristic)",
+        help=f"how the kicker rates its passes: {PASS_SCORES.describe()} (default heuristic)",
     )
     p.add_argument(
-        "--vision-noise", type=_number, default=0.0, metavar="SIGMA", help="position noise (m)"
+        "--vision-noise", type=number_arg, default=0.0, metavar="SIGMA", help="position noise (m)"
     )
     p.add_argument(
         "--full",
@@ -75,10 +62,8 @@ def run(args: argparse.Namespace) -> int:
     from fkmujoco.game.episode import run_episode
     from fkmujoco.game.plans import load_plans
 
-    if args.record and Path(args.record).is_dir():
-        raise UserError(f"--record {args.record!r} is a folder, not a file")
-    if args.record and not Path(args.record).resolve().parent.is_dir():
-        raise UserError(f"folder for --record {args.record!r} does not exist")
+    if args.record:  # before the kick is played: a refused file costs nothing
+        check_output_file(args.record, "--record", force=args.force)
     plans = load_plans(args.plans)
     result = run_episode(
         args.plan,
@@ -94,7 +79,7 @@ def run(args: argparse.Namespace) -> int:
     if args.record:
         from fkmujoco.recording.episode import write_episode_recording
 
-        write_episode_recording(result.trace, args.record)
+        write_episode_recording(result.trace, args.record, durable=True)
     info = result.info
     if args.json:
         print(json.dumps(info))

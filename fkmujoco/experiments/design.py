@@ -12,13 +12,17 @@ Stores: the Optuna study (:mod:`fkmujoco.experiments.design_store`, SQLite in th
 ``--out`` folder by default) holds trials, values and settings; the folder holds
 ``design.json`` (the options), ``kicks.csv`` (every kick, flushed as it finishes),
 ``trials.csv`` (each trial's optimiser and kick time), ``report.json``,
-``history.png`` and ``best.toml`` (the best designed plan as a plans file). An
-interrupted search loses only the kicks in flight: its own unfinished trials are
-still RUNNING in the store, and the next run plays their missing kicks and tells them.
+``history.png`` and ``best.toml`` (the best designed plan as a plans file), each
+written whole (:mod:`fkmujoco.files`). An interrupted search loses only the kicks in
+flight: its own unfinished trials are still RUNNING in the store, and the next run
+plays their missing kicks and tells them. A search started from a git checkout whose
+tracked files differ from the commit is refused unless ``--allow-dirty``; a finished
+search run again plays nothing and changes no file.
 """
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import time
@@ -45,14 +49,18 @@ from fkmujoco.experiments.design_store import (
     probe_storage,
 )
 from fkmujoco.experiments.progress import progress_bar
-from fkmujoco.experiments.runner import Backend, LocalBackend, default_workers, make_backend
+from fkmujoco.experiments.runner import Backend, default_workers, make_backend
 from fkmujoco.experiments.store import (
+    IGNORED,
     FolderLock,
     Table,
+    check_clean_tree,
     check_config,
     prepare_folder,
+    record_of,
     write_config,
 )
+from fkmujoco.files import write_atomic
 from fkmujoco.game.plan_space import (
     PARAM_NAMES,
     POINT_RESOLUTION,
@@ -63,7 +71,6 @@ from fkmujoco.game.plan_space import (
     plan_vector,
 )
 from fkmujoco.game.plans import DEFENSE_AREA_CLEARANCE, Plan, get_plan, load_plans, plans_toml
-from fkmujoco.provenance import environment
 
 SEARCH_STREAM = 1
 HELD_OUT_STREAM = 2
@@ -199,19 +206,16 @@ def _parse_trial(row: dict) -> dict:
 # ------------------------------------------------------------------ settings
 def search_settings(cfg: DesignConfig, base: Plan, starts: Sequence[Plan]) -> dict[str, Any]:
     """What makes two searches the same search: stored in the study and compared on
-    resume (the budget may grow; workers, backend and store do not change the trials)."""
+    resume (the budget may grow; workers, backend and store do not change the trials).
+    The options of ``cfg``'s ``settings`` group as they are (``cfg.describe()``), the
+    objective and the plans resolved to their numbers, and the rules of the space."""
     return {
         "schema": SETTINGS_SCHEMA,
         "objective": [[d, w] for d, w in cfg.objective()],
         "base": {"id": base.id, "plan": plan_vector(base).tolist()},
         "start": [{"id": p.id, "plan": plan_vector(p).tolist()} for p in starts],
-        "reach": cfg.reach,
-        "kicks": cfg.kicks,
-        "seed": cfg.seed,
+        **cfg.describe()["settings"],
         "spots": {"x": list(SPOT_X), "y": list(SPOT_Y), "design": "sobol"},
-        "sampler": cfg.sampler,
-        "popsize": cfg.popsize,
-        "pass_score": cfg.pass_score,
         "rules": {
             "target_separation": TARGET_SEPARATION,
             "setup_separation": SETUP_SEPARATION,
@@ -237,7 +241,8 @@ class _Trial:
     """A start plan (enqueued), not a sample."""
 
 
-def _space(cfg: DesignConfig) -> tuple[PlanSpace, Plan, list[Plan]]:
+def search_space(cfg: DesignConfig) -> tuple[PlanSpace, Plan, list[Plan]]:
+    """The space of ``cfg`` (checked: it admits a legal plan), its base and start plans."""
     plans = load_plans(cfg.plans)
     base = get_plan(plans, cfg.base)
     space = PlanSpace(base, cfg.reach)
@@ -262,35 +267,31 @@ def run_design(
     """Run (or resume) the search of ``cfg`` until its study has ``cfg.trials`` finished
     trials; write its report, figure and best plan; return the report.
 
-    Every check (options, plans, space, folder, store, study settings) comes before
-    anything is written."""
+    Every check (options, plans, space, git tree, folder, store, study settings) comes
+    before anything is written; a search with nothing left to play writes nothing."""
+    if not isinstance(cfg, DesignConfig):
+        raise UserError(f"run_design needs a DesignConfig, not {cfg!r}")
     cfg.validate()
     objective = cfg.objective()
-    space, base, starts = _space(cfg)
+    space, base, starts = search_space(cfg)
     workers = cfg.workers or default_workers()
-    LocalBackend(workers)  # the same check of --workers for every backend
     name = cfg.default_study_name()
     out = Path(cfg.out or f"runs/design-{name.replace('=', '')}")
     settings = search_settings(cfg, base, starts)
     url = cfg.storage or f"sqlite:///{out / 'study.db'}"
-    conf = {
-        **settings,
-        "study_name": name,
-        "storage": masked(url) if cfg.storage else "OUT/study.db",
-        "trials": cfg.trials,
-    }
+    conf = design_record(cfg, settings)
+    changes = check_clean_tree(cfg.allow_dirty, [out], "a plan search")
     old = check_config(
-        out / "design.json", {**conf, "environment": environment()}, growable=("trials", "runner")
-    )
+        out / "design.json", {**conf, "environment": record_of(changes)},
+        growable=("trials", "runner"),
+    )  # fmt: skip
     check_study(probe_storage(url, will_create=out), name, settings)
-    # ---- from here on, things are written
+    # ---- from here on, things may be written
     out = prepare_folder(out)
     design = kick_design(cfg.seed, cfg.kicks, SEARCH_STREAM)
     with FolderLock(out):
         runner_token = (old or {}).get("runner") or uuid.uuid4().hex
-        write_config(
-            out / "design.json", {**conf, "runner": runner_token, "environment": environment()}
-        )
+        record = {**conf, "runner": runner_token, "environment": record_of(changes)}
         study, made, storage = open_study(url, name, settings, space.rule)
         try:
             if made or not study.get_trials(deepcopy=False):
@@ -299,18 +300,38 @@ def run_design(
                         dict(zip(PARAM_NAMES, plan_vector(p).tolist(), strict=True)),
                         user_attrs={START_ATTR: p.id},
                     )
-            owns = backend is None
-            runner = backend or make_backend(cfg.backend, workers, cfg.address)
             search = _Search(cfg, objective, space, design, study, out, runner_token, workers)
-            try:
-                search.run(runner, progress)
-            finally:
-                if owns:
-                    runner.close()
-            report = write_report(study, cfg, out, search.stats(), name, url)
+            work = search.prepare()
+            if work or old is None or _options(old) != _options(record):
+                write_config(out / "design.json", record)
+            if work:
+                owns = backend is None
+                runner = backend or make_backend(cfg.backend, workers, cfg.address)
+                try:
+                    search.run(runner, progress)
+                finally:
+                    if owns:
+                        runner.close()
+            report = write_report(
+                study, cfg, out, search.stats() if work else None, name, url, changes
+            )
         finally:
             close_storage(storage)
     return report
+
+
+def design_record(cfg: DesignConfig, settings: dict[str, Any]) -> dict[str, Any]:
+    """What ``design.json`` records of a search (the runner token and the environment
+    aside): its ``settings`` and the options recorded at the top level, the study's name
+    as used and its store without a password ("OUT/study.db": the default, in --out)."""
+    storage = masked(cfg.storage) if cfg.storage else "OUT/study.db"
+    recorded = cfg.describe(study_name=cfg.default_study_name(), storage=storage)
+    return {**settings, **{k: v for k, v in recorded.items() if k != "settings"}}
+
+
+def _options(record: dict[str, Any]) -> dict[str, Any]:
+    """A record without what says where it was made (compared to decide a rewrite)."""
+    return {k: v for k, v in json.loads(json.dumps(record)).items() if k not in IGNORED}
 
 
 class _Search:
@@ -430,13 +451,21 @@ class _Search:
         return value
 
     # ------------------------------------------------------------ the loop
+    def prepare(self) -> bool:
+        """Read the folder's tables and this runner's interrupted trials; whether there is
+        anything left to play (an interrupted trial, or fewer finished trials than asked)."""
+        self._done = self.table.read()
+        self._trial_rows = self.trials.read()
+        self._resumed_trials = self._resumed(self._done)
+        return bool(self._resumed_trials) or self._complete() < self.cfg.trials
+
     def run(self, runner: Backend, progress: bool) -> None:
-        done = self.table.read()
-        trial_rows = self.trials.read()
-        self.table.open(done)
-        self.trials.open(trial_rows)
+        """Ask, play and tell until the study has ``cfg.trials`` finished trials (call
+        :meth:`prepare` first)."""
+        self.table.open(self._done)
+        self.trials.open(self._trial_rows)
         try:
-            resumed = self._resumed(done)
+            resumed = self._resumed_trials
             complete = self._complete()
             total = self.cfg.trials * self.kicks_per_trial
             initial = min(total, complete * self.kicks_per_trial + sum(t.kicks for t, _ in resumed))
@@ -524,9 +553,19 @@ def trial_plan(trial: Any, plan_id: str, name: str, description: str = "") -> Pl
 
 
 def write_report(
-    study: Any, cfg: DesignConfig, out: Path, run_stats: dict, name: str, url: str
+    study: Any,
+    cfg: DesignConfig,
+    out: Path,
+    run_stats: dict | None,
+    name: str,
+    url: str,
+    changes: Sequence[str] = (),
 ) -> dict[str, Any]:
-    """report.json, history.png and best.toml of the search so far."""
+    """report.json, history.png and best.toml of the search so far (each written whole).
+
+    ``run_stats`` are the kicks this run played (None: it played none; then the report
+    keeps the last run's ``this_run`` and ``environment``, and a report that would not
+    change is not rewritten, nor its figure and plan file)."""
     import optuna
 
     from fkmujoco.experiments.design_figures import history_figure
@@ -583,18 +622,14 @@ def write_report(
             "attributes and tell, per trial; kick time: the trial's kicks' wall seconds over "
             "the workers (its share of the pool)",
         },
-        "this_run": {
-            **run_stats,
-            "worker_utilisation": (
-                run_stats["kick_seconds"] / (run_stats["kick_wall_seconds"] * run_stats["workers"])
-                if run_stats["kick_wall_seconds"] > 0
-                else None
-            ),
-        },
-        "environment": environment(),
+        "this_run": None if run_stats is None else _run_record(run_stats),
+        "environment": record_of(changes),
     }
-    write_config(out / "report.json", report)
-    if done:
+    old = _read_json(out / "report.json") if run_stats is None else None
+    if old is not None:  # nothing played: what this run would say of itself is not news
+        report.update(this_run=old.get("this_run"), environment=old.get("environment"))
+    written = write_config(out / "report.json", report, if_changed=True)
+    if done and (written or not (out / "history.png").exists()):
         history_figure(
             [t.value for t in done],
             kicks_per_trial,
@@ -614,10 +649,24 @@ def write_report(
             f"{best.number}):\ngoal rate {best.value:.3f} on the search's own kicks, which "
             "overstates it (selection);\nfkmujoco held-out gives the honest measure."
         )
-        tmp = out / "best.toml.tmp"
-        tmp.write_text(plans_toml([plan], header))
-        tmp.replace(out / "best.toml")
+        write_atomic(out / "best.toml", plans_toml([plan], header), if_changed=True)
     return report
+
+
+def _run_record(run_stats: dict[str, Any]) -> dict[str, Any]:
+    wall, busy = run_stats["kick_wall_seconds"], run_stats["kick_seconds"]
+    return {
+        **run_stats,
+        "worker_utilisation": busy / (wall * run_stats["workers"]) if wall > 0 else None,
+    }
+
+
+def _read_json(path: Path) -> dict[str, Any] | None:
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+    return data if isinstance(data, dict) else None
 
 
 def report_text(report: dict[str, Any]) -> str:

@@ -1,4 +1,5 @@
-"""Figures of a plan search: its history, and designed plans beside hand-drawn ones."""
+"""Figures of a plan search: its history, and designed plans beside hand-drawn ones
+(written whole, :func:`fkmujoco.files.save_figure`)."""
 
 from __future__ import annotations
 
@@ -9,7 +10,8 @@ import numpy as np
 
 from fkmujoco.constants import FIELD_2015, FieldGeometry
 from fkmujoco.experiments.design_config import SPOT_X, SPOT_Y
-from fkmujoco.experiments.figures import PLAN_COLOURS, _plt
+from fkmujoco.experiments.figures import PLAN_COLOURS, pyplot
+from fkmujoco.files import save_figure
 from fkmujoco.game.plans import Plan
 
 
@@ -22,7 +24,7 @@ def history_figure(
 ) -> Path:
     """Each finished trial's goal rate and the best so far, against kicks spent (in the
     order the trials finished); the start plans' rates as lines."""
-    plt = _plt()
+    plt = pyplot()
     v = np.asarray(values, dtype=float)
     kicks = kicks_per_trial * np.arange(1, len(v) + 1)
     fig, ax = plt.subplots(figsize=(7.0, 4.0))
@@ -38,8 +40,7 @@ def history_figure(
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="lower right")
     fig.tight_layout()
-    path = Path(out)
-    fig.savefig(path, dpi=120)
+    path = save_figure(fig, out, dpi=120)
     plt.close(fig)
     return path
 
@@ -84,7 +85,7 @@ def plans_figure(
     """One row per group ("designed", "hand-drawn"), one field per plan: setup points
     (numbered circles) and targets (crosses) for a ball in the quadrant (shaded);
     ``under[plan id]``, if given, is drawn in grey beneath it (a designed plan's base)."""
-    plt = _plt()
+    plt = pyplot()
     cols = max(len(v) for v in groups.values())
     rows = len(groups)
     fig, axes = plt.subplots(rows, cols, figsize=(2.5 * cols, 3.0 * rows), squeeze=False)
@@ -102,7 +103,6 @@ def plans_figure(
     if title:
         fig.suptitle(title, fontsize=10)
     fig.tight_layout()
-    path = Path(out)
-    fig.savefig(path, dpi=130)
+    path = save_figure(fig, out, dpi=130)
     plt.close(fig)
     return path

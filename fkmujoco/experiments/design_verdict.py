@@ -14,7 +14,10 @@ flushed; an interrupted verdict resumes), ``verdicts.json`` and ``verdicts.md`` 
 paired differences with 95 % intervals, the search's own estimate beside them),
 ``plans.toml`` (the designed plans, for ``kick``, ``truth`` and ``learn``),
 ``plan-set.toml`` (each search's winner: its designed plan if it beats every comparator
-on the held-out kicks, else the best comparator), and ``plans.png``.
+on the held-out kicks, else the best comparator), and ``plans.png``, each written whole
+(:mod:`fkmujoco.files`). A verdict started from a git checkout whose tracked files
+differ from the commit is refused unless ``--allow-dirty``; a finished verdict run
+again plays nothing and changes no file.
 """
 
 from __future__ import annotations
@@ -39,11 +42,20 @@ from fkmujoco.experiments.design import (
 )
 from fkmujoco.experiments.design_config import HeldOutConfig
 from fkmujoco.experiments.progress import progress_bar
-from fkmujoco.experiments.runner import Backend, LocalBackend, default_workers, make_backend
-from fkmujoco.experiments.store import FolderLock, Table, check_config, prepare_folder, write_config
+from fkmujoco.experiments.runner import Backend, default_workers, make_backend
+from fkmujoco.experiments.store import (
+    FolderLock,
+    Table,
+    check_clean_tree,
+    check_config,
+    prepare_folder,
+    record_of,
+    write_config,
+)
+from fkmujoco.files import write_atomic
+from fkmujoco.game.defenses.registry import DEFENSES
 from fkmujoco.game.plan_space import plan_from_vector, plan_vector
 from fkmujoco.game.plans import Plan, get_plan, load_plans, plans_toml
-from fkmujoco.provenance import environment
 
 HELD_OUT_FIELDS = ("plan",) + KICK_FIELDS[1:]
 Z95 = 1.959963984540054
@@ -84,8 +96,6 @@ def read_search(folder: str | Path) -> Searched:
 
 def parse_compare(text: str | None, plans: Sequence[Plan]) -> dict[str, list[Plan]]:
     """ "angle=pr3,time=fk4" as {defense: [plans]} from ``plans``."""
-    from fkmujoco.game.defenses.registry import defense_name
-
     out: dict[str, list[Plan]] = {}
     for part in (text or "").split(","):
         if not part.strip():
@@ -93,7 +103,7 @@ def parse_compare(text: str | None, plans: Sequence[Plan]) -> dict[str, list[Pla
         d, sep, pid = part.partition("=")
         if not sep or not pid.strip():
             raise UserError(f"--compare {text!r}: {part!r} is not DEFENSE=PLAN")
-        out.setdefault(defense_name(d), []).append(get_plan(list(plans), pid.strip()))
+        out.setdefault(DEFENSES.key(d), []).append(get_plan(list(plans), pid.strip()))
     return out
 
 
@@ -161,41 +171,24 @@ def _rate(a: np.ndarray) -> dict[str, float]:
 def run_held_out(
     cfg: HeldOutConfig, progress: bool = True, backend: Backend | None = None
 ) -> dict[str, Any]:
-    """Play every missing held-out kick into ``cfg.out``, then write the verdicts."""
+    """Play every missing held-out kick into ``cfg.out``, then write the verdicts.
+
+    Every check (options, searches, plans, git tree, folder) comes before anything is
+    written; a verdict with nothing left to play writes nothing new (the files are
+    rewritten only if what they say changed, keeping the last run's ``new_kicks``,
+    ``wall_seconds`` and ``environment``)."""
+    if not isinstance(cfg, HeldOutConfig):
+        raise UserError(f"run_held_out needs a HeldOutConfig, not {cfg!r}")
     cfg.validate()
-    searches = [read_search(f) for f in cfg.design_dirs()]
-    if len({s.pass_score for s in searches}) != 1:
-        raise UserError("--designs: the searches were played with different pass scores")
-    plans = load_plans(cfg.plans) if cfg.plans else load_plans()
-    compare = parse_compare(cfg.compare, plans)
+    searches, compare, plans, cells = held_out_cells(cfg)
     workers = cfg.workers or default_workers()
-    LocalBackend(workers)
-    cells = _cells(searches, compare, cfg.kicks, cfg.cross_kicks)
     out = Path(cfg.out)
-    conf = {
-        "kicks": cfg.kicks,
-        "cross_kicks": cfg.cross_kicks,
-        "seed": cfg.seed,
-        "stream": HELD_OUT_STREAM,
-        "pass_score": searches[0].pass_score,
-        "searches": [
-            {
-                "folder": str(s.folder),
-                "study": s.name,
-                "best": s.best.id,
-                "best_plan": plan_vector(s.best).tolist(),
-                "base": s.base.id,
-            }
-            for s in searches
-        ],  # fmt: skip
-        "cells": [[c.plan.id, c.defense, c.kicks] for c in cells],
-        "environment": environment(),
-    }
-    check_config(out / "held-out.json", conf)
+    changes = check_clean_tree(cfg.allow_dirty, [out], "a held-out verdict")
+    conf = held_out_record(cfg, searches, cells) | {"environment": record_of(changes)}
+    old = check_config(out / "held-out.json", conf)
     out = prepare_folder(out)
     design = kick_design(cfg.seed, cfg.kicks, HELD_OUT_STREAM)
     with FolderLock(out):
-        write_config(out / "held-out.json", conf)
         table = Table(out / "kicks.csv", HELD_OUT_FIELDS, _parse)
         done = table.read()
         have = {(r["plan"], r["defense"], r["kick"]) for r in done}
@@ -206,34 +199,100 @@ def run_held_out(
             for c in cells
             if k < c.kicks and (c.plan.id, c.defense, k) not in have
         ]  # fmt: skip
-        table.open(done)
+        if tasks or old is None:
+            write_config(out / "held-out.json", conf)
         t0 = time.perf_counter()
-        try:
-            if tasks:
-                runner = backend or make_backend(cfg.backend, workers, cfg.address)
-                total = sum(c.kicks for c in cells)
-                bar = progress_bar(total, "held-out", "kick", progress, total - len(tasks))
-                try:
-                    init = (searches[0].pass_score,)
-                    for row in runner.run(init_design_worker, init, play_design_kick, tasks):
-                        row["plan"] = row.pop("trial")
-                        table.append(row)
-                        bar.update(1)
-                finally:
-                    bar.close()
-                    if backend is None:
-                        runner.close()
-        finally:
-            table.close()
-        rows = table.read()
+        rows = done
+        if tasks:
+            rows = _play(cfg, tasks, table, done, cells, searches, workers, progress, backend)
         result = verdicts(searches, compare, cells, rows)
-        result.update(
-            new_kicks=len(tasks), wall_seconds=time.perf_counter() - t0, environment=environment()
-        )
-        write_config(out / "verdicts.json", result)
-        (out / "verdicts.md").write_text(verdict_markdown(result))
-        _write_plans(out, searches, result, plans, compare)
+        last = None if tasks else _read_json(out / "verdicts.json")
+        if last is not None:  # nothing played: keep what the last run said of itself
+            result.update({k: last.get(k) for k in ("new_kicks", "wall_seconds", "environment")})
+        else:
+            result.update(
+                new_kicks=len(tasks),
+                wall_seconds=time.perf_counter() - t0,
+                environment=record_of(changes),
+            )
+        changed = write_config(out / "verdicts.json", result, if_changed=True)
+        write_atomic(out / "verdicts.md", verdict_markdown(result), if_changed=True)
+        _write_plans(out, searches, result, plans, compare, figure=changed)
     return result
+
+
+def held_out_record(
+    cfg: HeldOutConfig, searches: Sequence[Searched], cells: Sequence[Cell]
+) -> dict[str, Any]:
+    """What ``held-out.json`` records (the environment aside): the options that decide
+    the kicks, the searches as read (folder, study, best plan and its numbers, base) and
+    every (plan, defense, kicks) cell played."""
+    return cfg.describe(
+        stream=HELD_OUT_STREAM,
+        pass_score=searches[0].pass_score,
+        searches=[
+            {
+                "folder": str(s.folder),
+                "study": s.name,
+                "best": s.best.id,
+                "best_plan": plan_vector(s.best).tolist(),
+                "base": s.base.id,
+            }
+            for s in searches
+        ],
+        cells=[[c.plan.id, c.defense, c.kicks] for c in cells],
+    )
+
+
+def held_out_cells(cfg: HeldOutConfig) -> tuple[list[Searched], dict, list[Plan], list[Cell]]:
+    """The searches of ``cfg`` (read from their folders), its comparators, the plans of
+    ``--plans`` and the cells to play: everything a verdict needs before a kick."""
+    searches = [read_search(f) for f in cfg.design_dirs()]
+    if len({s.pass_score for s in searches}) != 1:
+        raise UserError("--designs: the searches were played with different pass scores")
+    plans = load_plans(cfg.plans)
+    compare = parse_compare(cfg.compare, plans)
+    return searches, compare, plans, _cells(searches, compare, cfg.kicks, cfg.cross_kicks)
+
+
+def _play(
+    cfg: HeldOutConfig,
+    tasks: list[tuple],
+    table: Table,
+    done: list[dict],
+    cells: Sequence[Cell],
+    searches: Sequence[Searched],
+    workers: int,
+    progress: bool,
+    backend: Backend | None,
+) -> list[dict]:
+    """Play ``tasks`` into ``table`` (each row flushed as it comes); every row after."""
+    table.open(done)
+    try:
+        runner = backend or make_backend(cfg.backend, workers, cfg.address)
+        total = sum(c.kicks for c in cells)
+        bar = progress_bar(total, "held-out", "kick", progress, total - len(tasks))
+        try:
+            init = (searches[0].pass_score,)
+            for row in runner.run(init_design_worker, init, play_design_kick, tasks):
+                row["plan"] = row.pop("trial")
+                table.append(row)
+                bar.update(1)
+        finally:
+            bar.close()
+            if backend is None:
+                runner.close()
+    finally:
+        table.close()
+    return table.read()
+
+
+def _read_json(path: Path) -> dict[str, Any] | None:
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+    return data if isinstance(data, dict) else None
 
 
 def _parse(row: dict) -> dict:
@@ -331,7 +390,10 @@ def _write_plans(
     result: dict,
     plans: Sequence[Plan],
     compare: dict[str, list[Plan]],
+    figure: bool = True,
 ) -> None:
+    """plans.toml, plan-set.toml (each rewritten only if it changes) and, with
+    ``figure`` or when it is missing, plans.png."""
     from fkmujoco.experiments.design_figures import plans_figure
 
     designed = [s.best for s in searches]
@@ -350,16 +412,19 @@ def _write_plans(
             for e in result["searches"]
         )
     )
-    _atomic(out / "plans.toml", plans_toml(designed, header))
+    write_atomic(out / "plans.toml", plans_toml(designed, header), if_changed=True)
     winners = list(dict.fromkeys(_winner(e, searches, compare) for e in result["searches"]))
-    _atomic(
+    write_atomic(
         out / "plan-set.toml",
         plans_toml(
             [by_id[w] for w in winners],
             "Each search's winner on the held-out kicks: its designed plan if it beats every\n"
             "comparator there (paired difference > 0), else the best comparator.",
         ),
+        if_changed=True,
     )
+    if not (figure or not (out / "plans.png").exists()):
+        return
     comps = list({p.id: p for s in searches for p in [s.base]}.values())
     comps += [p for ps in compare.values() for p in ps if p.id not in {c.id for c in comps}]
     plans_figure(
@@ -368,12 +433,6 @@ def _write_plans(
         "designed plans (grey: the base each search started from) and the hand-drawn ones",
         under={s.best.id: s.base for s in searches},
     )
-
-
-def _atomic(path: Path, text: str) -> None:
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(text)
-    tmp.replace(path)
 
 
 def _ci(c: Sequence[float]) -> str:

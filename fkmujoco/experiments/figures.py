@@ -14,11 +14,13 @@ from pathlib import Path
 import numpy as np
 
 from fkmujoco.constants import FIELD_2015, FieldGeometry
+from fkmujoco.files import save_figure
 
 PLAN_COLOURS = ("#e41a1c", "#377eb8", "#4daf4a", "#984ea3", "#ff7f00", "#a6cee3", "#f781bf")
 
 
-def _plt():
+def pyplot():
+    """matplotlib's pyplot on the Agg backend (no display needed), for the package's figures."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -74,7 +76,7 @@ def figure5(
     step: float = 0.1,
 ) -> Path:
     """``maps``: defense -> (points (N, 2), rbar (N, plans), plan ids)."""
-    plt = _plt()
+    plt = pyplot()
     n = len(maps)
     fig, axes = plt.subplots(1, n, figsize=(4.6 * n, 4.3), squeeze=False)
     plans: Sequence[str] = ()
@@ -101,15 +103,14 @@ def figure5(
     )
     fig.suptitle("Optimal free-kick plan by ball position (intensity = sqrt(expected reward))")
     fig.tight_layout(rect=(0, 0.12, 1, 0.95))
-    path = Path(out)
-    fig.savefig(path, dpi=120)
+    path = save_figure(fig, out, dpi=120)
     plt.close(fig)
     return path
 
 
 def figure6(results: Mapping[str, Mapping], out: str | Path, title: str = "") -> Path:
     """``results``: defense -> the learner's results.json (regret/optimal/chosen curves)."""
-    plt = _plt()
+    plt = pyplot()
     n = len(results)
     fig, axes = plt.subplots(1, n, figsize=(4.6 * n, 3.6), squeeze=False, sharey=True)
     top = 0.0
@@ -136,8 +137,7 @@ def figure6(results: Mapping[str, Mapping], out: str | Path, title: str = "") ->
     if title:
         fig.suptitle(title)
     fig.tight_layout()
-    path = Path(out)
-    fig.savefig(path, dpi=120)
+    path = save_figure(fig, out, dpi=120)
     plt.close(fig)
     return path
 

@@ -1,4 +1,5 @@
-"""The built-in pass scores (:mod:`fkmujoco.game.pass_scores` is their registry)."""
+"""The built-in pass scores (:mod:`fkmujoco.game.pass_scores` is their registry, which
+names them by import path: this module imports it, never the other way round)."""
 
 from __future__ import annotations
 
@@ -12,7 +13,7 @@ import numpy as np
 
 from fkmujoco.errors import UserError
 from fkmujoco.game.pass_scores import CALIBRATED_PATH, HEURISTIC, TIME_CLIP, TIME_TERMS
-from fkmujoco.game.receiver_choice import ANGLE_HALF, TIME_SCALE, _sigmoid
+from fkmujoco.game.receiver_choice import ANGLE_HALF, TIME_SCALE, sigmoid
 
 
 class HeuristicPassScore:
@@ -24,8 +25,8 @@ class HeuristicPassScore:
     def score(self, terms: Mapping[str, np.ndarray]) -> np.ndarray:
         angle = terms["open_angle"]
         return (
-            _sigmoid(terms["lane"] / TIME_SCALE)
-            * _sigmoid(terms["slack"] / TIME_SCALE)
+            sigmoid(terms["lane"] / TIME_SCALE)
+            * sigmoid(terms["slack"] / TIME_SCALE)
             * angle
             / (angle + ANGLE_HALF)
             * terms["shot_quality"]
@@ -57,7 +58,7 @@ class SplineLogisticPassScore:
     """P(goal | the pass's terms) = sigmoid(intercept + sum_f spline_f(term_f)): an
     additive logistic model, one cubic B-spline per term (``knots[f]``, the weights
     ``coef[f]``), the time margins clipped to +-``clip`` s first; 0 for a point the pass
-    cannot reach. Fitted by :mod:`fkmujoco.experiments.pass_calibration` (scikit-learn's
+    cannot reach. Fitted by the repository's ``studies/pass_calibration.py`` (scikit-learn's
     ``SplineTransformer`` and ``LogisticRegression``); each term's effect is smooth, so
     the argmax moves gradually with the play, and the value is a goal probability that
     can be checked against kicks."""
@@ -125,8 +126,8 @@ class SplineLogisticPassScore:
             )
         except FileNotFoundError as exc:
             raise UserError(
-                f"no calibrated pass score at {p}: run "
-                "python -m fkmujoco.experiments.pass_calibration"
+                f"no calibrated pass score at {p}: fit one with "
+                "python -m studies.pass_calibration fit (in the repository)"
             ) from exc
         except (KeyError, TypeError, ValueError) as exc:
             raise UserError(f"{p}: not a pass score model ({exc!r})") from exc
@@ -134,6 +135,22 @@ class SplineLogisticPassScore:
 
 def _rows(values: Sequence[Sequence[float]]) -> tuple[tuple[float, ...], ...]:
     return tuple(tuple(float(v) for v in row) for row in values)
+
+
+_LOADED: dict[tuple[str, int], SplineLogisticPassScore] = {}
+
+
+def calibrated_pass_score() -> SplineLogisticPassScore:
+    """The packaged model ("calibrated"), read once per version of its file (every
+    episode asks for it; the model is immutable, so one object serves them all)."""
+    try:
+        key = (str(CALIBRATED_PATH), CALIBRATED_PATH.stat().st_mtime_ns)
+    except FileNotFoundError:
+        return SplineLogisticPassScore.from_json(CALIBRATED_PATH)  # its one-line error
+    if key not in _LOADED:
+        _LOADED.clear()
+        _LOADED[key] = SplineLogisticPassScore.from_json(CALIBRATED_PATH)
+    return _LOADED[key]
 
 
 class UniformPassScore:

@@ -32,13 +32,13 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
 
 from fkmujoco.constants import FIELD_2015, ROBOT, RULES, FieldGeometry
 from fkmujoco.errors import UserError
+from fkmujoco.game.plan_sets import PLAN_SETS, is_plan_set, packaged
 from fkmujoco.geometry import distance_to_defense_area, mirror_y
 
 try:  # Python >= 3.11
@@ -94,6 +94,24 @@ class Plan:
     setups: np.ndarray
     """(RECEIVERS, 2), for a ball with y >= 0."""
     targets: np.ndarray
+
+    def digest(self) -> str:
+        """``sha256:`` and the hex digest of the plan's definition, what decides its
+        kicks: the canonical JSON of its id and its receivers' setup and target points
+        (floats by value, so ``3`` and ``3.0`` are one point; the name and description
+        do not count). A truth study records it per plan (``truth.json``'s
+        ``plan_hashes``), so that a plan edited under a study is caught, not mixed in."""
+        import hashlib
+        import json
+
+        points = [
+            {"setup": [float(v) for v in s], "target": [float(v) for v in t]}
+            for s, t in zip(np.asarray(self.setups), np.asarray(self.targets), strict=True)
+        ]
+        text = json.dumps(
+            {"id": self.id, "receivers": points}, sort_keys=True, separators=(",", ":")
+        )
+        return "sha256:" + hashlib.sha256(text.encode()).hexdigest()
 
     def for_ball(self, ball_xy: np.ndarray, field: FieldGeometry = FIELD_2015) -> ConcretePlan:
         """Mirror for y < 0 and repair points that the ball position makes illegal."""
@@ -159,7 +177,8 @@ def _repair(
 # loading
 # ----------------------------------------------------------------------
 def default_plans_path() -> Path:
-    return Path(str(resources.files("fkmujoco") / "data" / "plans.toml"))
+    """The package's plan file: the set no ``plans`` means (named "default")."""
+    return packaged("plans.toml")
 
 
 _DEFAULT_CACHE: dict[tuple, list[Plan]] = {}
@@ -270,10 +289,14 @@ def load_plans(
 ) -> list[Plan]:
     """A plan set, checked, in the order given: the one way to get plans.
 
-    ``path`` is None (the package's plans.toml), a TOML file of the schema above, or
-    plans built in code: :class:`Plan` objects or tables like a file's ``[[plan]]``
-    (``{"id": ..., "name": ..., "receivers": [{"setup": [x, y], "target": [x, y]},
-    ...]}``), checked exactly as a file's plans are."""
+    ``path`` is None (the package's plans.toml), the name of a plan set
+    (:data:`~fkmujoco.game.plan_sets.PLAN_SETS`: "default", "principled", a script's), a
+    TOML file of the schema above, or plans built in code: :class:`Plan` objects or
+    tables like a file's ``[[plan]]`` (``{"id": ..., "name": ..., "receivers":
+    [{"setup": [x, y], "target": [x, y]}, ...]}``), checked exactly as a file's plans
+    are."""
+    if is_plan_set(path):
+        path = list(PLAN_SETS.build(str(path)))
     if path is not None and not isinstance(path, (str, Path)):
         return parse_plans({"plan": [_table(t) for t in path]}, "plans given in code", field)
     p = default_plans_path() if path is None else Path(path)

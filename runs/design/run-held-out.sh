@@ -30,7 +30,9 @@ t.close()
 print(f"reused {len(rows)} committed kicks of {sorted({r['plan'] for r in rows})} against {d}")
 PY
   fi
-  .venv/bin/fkmujoco truth --defense "$d" --plans runs/design/held-out/plan-set.toml \
-    --kicks-per-plan 960 --grid 0.5 --seed 0 --out "$out" --no-progress
+  # the study ran the equivalent flags: --defense "$d" --plans runs/design/held-out/plan-set.toml
+  # --kicks-per-plan 960 --grid 0.5 --seed 0 --out "$out" (tests/test_experiments_config.py
+  # holds the config to the committed truth.json)
+  .venv/bin/fkmujoco truth --config "runs/design/truth-$d.toml" --no-progress
 done
 echo "== done $(date -u +%FT%TZ)"
