@@ -12,6 +12,8 @@ summary and figures), ``pass_calibration`` (the pass score fitted to outcomes),
 step of ``runs/paper/reproduce.sh``), ``early_stop`` (does stopping at the referee's
 decision change a reward), ``compare_kickers`` (two kickers' truth maps side by side),
 ``learn_surrogate`` (GP-UCB on another plan set's maps), ``receiver_marking`` (is the
-kicker's receiver marked, before the kick and in flight); ``stats`` and ``_cli`` are
-what they share.
+kicker's receiver marked, before the kick and in flight), ``ideal_bounds`` and
+``positive_family`` (the ideal-learner bound beside every control, the positive-control
+family), ``design_learning`` (the learners on the plan set the simulator designed);
+``stats``, ``window`` and ``_cli`` are what they share.
 """
