@@ -26,6 +26,8 @@ ROOT = Path(__file__).resolve().parents[1]
 STUDY = ["--defense", "none", "--kicks-per-plan", "2", "--grid", "1", "--x-range", "2", "3",
          "--y-range", "2", "2", "--workers", "1", "--no-progress"]  # fmt: skip
 LEARN = ["learn", "--runs", "1", "--kicks", "2", "--no-progress"]
+DESIGN = ["design", "--defense", "none", "--base", "fk1", "--kicks", "1", "--trials", "1",
+          "--workers", "1", "--no-progress"]  # fmt: skip
 
 
 def git(repo: Path, *args: str) -> str:
@@ -104,6 +106,9 @@ def test_a_dirty_checkout_is_refused_before_anything_is_written(checkout, two_pl
     learn = fkmujoco(checkout, *LEARN, "--out", str(tmp_path / "L"))
     assert learn.returncode == 2 and "fkmujoco/constants.py" in learn.stderr
     assert not (tmp_path / "L").exists()
+    design = fkmujoco(checkout, *DESIGN, "--out", str(tmp_path / "D"))
+    assert design.returncode == 2 and "fkmujoco/constants.py" in design.stderr
+    assert "before a plan search" in design.stderr and not (tmp_path / "D").exists()
 
 
 def test_an_untracked_file_is_no_change(checkout, study, two_plans_file, tmp_path):
@@ -123,6 +128,11 @@ def test_allow_dirty_starts_and_the_record_names_the_changes(checkout, tmp_path)
     env = json.loads((tmp_path / "L" / "run.json").read_text())["environment"]
     assert env["commit"].endswith("+dirty")
     assert env["changes"] == ["fkmujoco/constants.py"] and env["changed_files"] == 1
+    done = fkmujoco(checkout, *DESIGN, "--out", str(tmp_path / "D"), "--allow-dirty")
+    assert done.returncode == 0, done.stderr
+    for name in ("design.json", "report.json"):
+        env = json.loads((tmp_path / "D" / name).read_text())["environment"]
+        assert env["commit"].endswith("+dirty") and env["changes"] == ["fkmujoco/constants.py"]
 
 
 def test_the_studys_own_tracked_files_do_not_count(checkout, study, two_plans_file):

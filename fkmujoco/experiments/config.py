@@ -98,6 +98,9 @@ class Kind:
     switch: bool = False
     nargs: int | None = None
     table: bool = False
+    separator: str | None = None
+    """Text holding several values joined by this (a config file's relative paths
+    are then made relative to its folder one by one)."""
 
 
 def _typed(types: tuple[type, ...], what: str, then: Callable[[Any], Any] = lambda v: v):
@@ -120,6 +123,9 @@ NUMBER = Kind("a number", number, _typed((int, float), "a number", number))
 TEXT = Kind("a string", str, _typed((str,), "a string"))
 PATH = Kind("a path", str, _typed((str,), "a path"))
 """Text that is a path: relative to the config file's folder when it comes from one."""
+PATHS = Kind("comma-separated paths", str, _typed((str,), "comma-separated paths"), separator=",")
+"""Text that is paths joined by commas ("a,b"), each relative to the config file's folder
+when it comes from one."""
 SWITCH = Kind("true or false", lambda v: v, _typed((bool,), "true or false"), switch=True)
 PAIR = Kind(
     "two numbers",
@@ -159,7 +165,7 @@ def option(
     (a dict) is copied for each config."""
     meta = dict(
         kind=kind, help=help, metavar=metavar, choices=choices, required=required,
-        path=kind is PATH if path is None else path, flag=flag, aliases=aliases,
+        path=kind in (PATH, PATHS) if path is None else path, flag=flag, aliases=aliases,
         bounds=dict(at_least=at_least, at_most=at_most, above=above), record=record,
         omit_default=omit_default,
     )  # fmt: skip
@@ -276,7 +282,9 @@ def read_config(cls: type[Config], path: str | Path) -> dict[str, Any]:
         spelled[f.name] = key
         v = check_option(f, value, f"{where}: {key}")
         if f.metadata["path"] and isinstance(v, str) and _is_path(f, v):
-            v = config_path(path, v)
+            sep = f.metadata["kind"].separator
+            parts = [p.strip() for p in v.split(sep)] if sep else [v]
+            v = (sep or "").join(config_path(path, p) if p else p for p in parts)
         out[f.name] = v
     return out
 
