@@ -21,7 +21,7 @@ $(STAMP): pyproject.toml uv.lock bootstrap.lock
 	$(BIN)/python -m compileall -q fkmujoco
 	touch $(STAMP)
 
-.PHONY: run test lint slow bench upgrade test-latest
+.PHONY: run test lint slow bench upgrade validated test-latest
 run: $(STAMP)
 	$(BIN)/fkmujoco demo
 
@@ -45,8 +45,14 @@ bench: $(STAMP)
 # and rerun or replay the study (docs/reports/reproduction.md) before committing.
 upgrade: $(STAMP)
 	$(BIN)/uv lock --upgrade
+	$(MAKE) validated
 	$(BIN)/uv export -q --no-hashes --all-extras --format requirements-txt | grep -E '^uv==' \
 	  | $(BIN)/uv pip compile -q --universal --generate-hashes --no-header - -o bootstrap.lock
+
+# The versions the package says it was validated on (fkmujoco/data/validated.json,
+# shipped; every command warns when the installed ones differ): copied from uv.lock
+validated: $(STAMP)
+	$(BIN)/python -c "from fkmujoco.provenance import write_validated; write_validated('uv.lock')"
 
 # The test suite on the newest releases of the day (ignoring uv.lock), in a
 # venv of its own, so that the next breaking release is seen before users see it.

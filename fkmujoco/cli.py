@@ -1,14 +1,31 @@
-"""``fkmujoco`` command line: sub-commands, one-line errors, no tracebacks."""
+"""``fkmujoco`` command line: sub-commands, one-line errors, no tracebacks.
+
+Every error that ends a run is one line and an exit code of
+:class:`fkmujoco.errors.Exit` (docs/robustness.md). Ctrl-C and SIGTERM stop a run the
+same way (finished results are kept; the same command resumes); a second one while
+the first is being handled exits at once.
+"""
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
+import os
+import signal
 import sys
-from collections.abc import Sequence
+import threading
+from collections.abc import Iterator, Sequence
 
 from fkmujoco.commands import COMMANDS
-from fkmujoco.errors import SimulationError, UserError
+from fkmujoco.errors import (
+    ClusterError,
+    Exit,
+    SimulationError,
+    UserError,
+    WorkerLost,
+    os_error_line,
+)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -61,22 +78,79 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+class _Stop:
+    """Ctrl-C and SIGTERM while a command runs: the first raises KeyboardInterrupt
+    (the run stops as on Ctrl-C, keeping what it finished), a second one exits at once,
+    without waiting for anything (worker processes die with their parent)."""
+
+    def __init__(self) -> None:
+        self.signal: int | None = None
+
+    def __call__(self, signum: int, frame: object) -> None:
+        if self.signal is not None:
+            os.write(2, b"fkmujoco: interrupted again: exiting now\n")
+            os._exit(128 + signum)
+        self.signal = signum
+        raise KeyboardInterrupt
+
+
+@contextlib.contextmanager
+def _stop_signals() -> Iterator[_Stop]:
+    """Install :class:`_Stop` for SIGINT and SIGTERM (in the main thread; a signal that
+    was ignored when the process started stays ignored), and restore the handlers after
+    a run that got neither (after one that did, the process is ending: a second signal
+    must still exit at once while the interpreter shuts down)."""
+    stop = _Stop()
+    if threading.current_thread() is not threading.main_thread():
+        yield stop
+        return
+    old = {}
+    for sig, default in (
+        (signal.SIGINT, signal.default_int_handler),
+        (signal.SIGTERM, signal.SIG_DFL),
+    ):
+        current = signal.getsignal(sig)
+        if current is default:
+            old[sig] = current
+            signal.signal(sig, stop)
+    try:
+        yield stop
+    finally:
+        if stop.signal is None:
+            for sig, handler in old.items():
+                signal.signal(sig, handler)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # --help, or a usage error already printed on one line
         return int(exc.code or 0)
-    try:
-        return int(args.func(args) or 0)
-    except UserError as exc:
-        print(f"fkmujoco: error: {exc}", file=sys.stderr)
-        return 2
-    except SimulationError as exc:
-        print(f"fkmujoco: simulation error: {exc}", file=sys.stderr)
-        return 3
-    except KeyboardInterrupt:
-        print("fkmujoco: interrupted", file=sys.stderr)
-        return 130
-    except BrokenPipeError:
-        return 0
+    from fkmujoco.provenance import check_validated
+
+    check_validated()
+    with _stop_signals() as stop:
+        try:
+            return int(args.func(args) or 0)
+        except UserError as exc:
+            print(f"fkmujoco: error: {exc}", file=sys.stderr)
+            return Exit.BAD_INPUT
+        except SimulationError as exc:
+            print(f"fkmujoco: simulation error: {exc}", file=sys.stderr)
+            return Exit.SIMULATION
+        except (WorkerLost, ClusterError) as exc:
+            print(f"fkmujoco: error: {exc}", file=sys.stderr)
+            return exc.exit_code
+        except KeyboardInterrupt:
+            if stop.signal == signal.SIGTERM:
+                print("fkmujoco: terminated (SIGTERM); finished results are kept", file=sys.stderr)
+                return Exit.TERMINATED
+            print("fkmujoco: interrupted", file=sys.stderr)
+            return Exit.INTERRUPTED
+        except BrokenPipeError:
+            return Exit.OK
+        except OSError as exc:  # the disk, the folder: one line with the cause
+            code, line = os_error_line(exc)
+            print(f"fkmujoco: error: {line}", file=sys.stderr)
+            return code

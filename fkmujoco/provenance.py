@@ -6,21 +6,35 @@ Every result file (``truth.json``, ``run.json``, ``summary.json``,
 ``environment``, so that a study that promises bit-for-bit replay says which
 MuJoCo build (and which numpy, numba, scikit-learn) it promises it for.
 :func:`differences` names what differs between two of them; ``fkmujoco
-replay`` prints that as a warning and still compares.
+replay`` prints that as a warning and still compares, and :func:`same_physics` says
+whether a replay may expect every kick bit for bit.
+
+The versions the package was validated on (``fkmujoco physics``, the identity test,
+the committed studies) are those of the lock, ``uv.lock``, copied at release into
+``fkmujoco/data/validated.json`` (:func:`validated_from_lock`; ``make validated``
+writes it, a test holds it equal to the lock). Every command compares the installed
+ones with it at start (:func:`check_validated`) and says in one line when they differ.
 """
 
 from __future__ import annotations
 
 import functools
+import json
 import platform
 import subprocess
+import sys
+import tomllib
 from collections.abc import Mapping
-from importlib import metadata
+from importlib import metadata, resources
 from pathlib import Path
 
 PACKAGES = ("mujoco", "dm-control", "numpy", "scikit-learn", "numba", "rerun-sdk")
 """The packages whose versions are recorded: those that change an episode (the
 physics, the compiled control), a learner (the GPs) or a recording."""
+
+VALIDATED_PACKAGES = ("mujoco", "dm-control", "numba")
+"""The packages whose version decides an episode bit for bit: the physics, the model
+loader, the compiled control kernels."""
 
 _SOURCE = Path(__file__).resolve().parent
 
@@ -98,3 +112,71 @@ def differences(recorded: Mapping, current: Mapping | None = None) -> list[str]:
         if recorded.get(key) != current.get(key):
             out.append(f"{key}: {recorded.get(key)} -> {current.get(key)}")
     return out
+
+
+def same_physics(recorded: Mapping, current: Mapping | None = None) -> bool:
+    """Whether an episode recorded under ``recorded`` must come out bit for bit the same
+    under ``current`` (default: here): the same Python, package versions, CPU model and
+    C library. The kernel's release (the rest of ``platform``) does not round numbers."""
+    current = environment() if current is None else current
+    if recorded.get("python") != current.get("python") or recorded.get("cpu") != current.get("cpu"):
+        return False
+    if (recorded.get("packages") or {}) != (current.get("packages") or {}):
+        return False
+    return _libc(recorded.get("platform")) == _libc(current.get("platform"))
+
+
+def _libc(platform_text: object) -> str:
+    """The C library of a ``platform.platform()`` string ("glibc2.36"), "" if none."""
+    text = str(platform_text or "")
+    return text.rsplit("-with-", 1)[1] if "-with-" in text else ""
+
+
+# ---------------------------------------------------------------- validated versions
+def validated_from_lock(lock_text: str) -> dict[str, str]:
+    """The versions of :data:`VALIDATED_PACKAGES` in a ``uv.lock`` file's text."""
+    packages = tomllib.loads(lock_text).get("package", [])
+    found = {p["name"]: p["version"] for p in packages if p.get("name") in VALIDATED_PACKAGES}
+    missing = [n for n in VALIDATED_PACKAGES if n not in found]
+    if missing:
+        raise ValueError(f"the lock has no {', '.join(missing)}")
+    return {n: found[n] for n in VALIDATED_PACKAGES}
+
+
+def write_validated(lock: str | Path, out: str | Path | None = None) -> Path:
+    """Write ``fkmujoco/data/validated.json`` (or ``out``) from the lock file ``lock``."""
+    path = Path(out) if out is not None else _SOURCE / "data" / "validated.json"
+    text = json.dumps({"packages": validated_from_lock(Path(lock).read_text())}, indent=2)
+    path.write_text(text + "\n")
+    return path
+
+
+def validated() -> dict[str, str]:
+    """The versions the package was validated on (its shipped ``validated.json``)."""
+    text = (resources.files("fkmujoco") / "data" / "validated.json").read_text()
+    return dict(json.loads(text)["packages"])
+
+
+def unvalidated(installed: Mapping[str, str] | None = None) -> list[str]:
+    """``name installed (validated on V)`` for each validated package whose installed
+    version differs; [] when all match."""
+    want = validated()
+    have = installed if installed is not None else {n: package_version(n) for n in want}
+    return [f"{n} {have.get(n)} (validated on {v})" for n, v in want.items() if have.get(n) != v]
+
+
+def check_validated() -> None:
+    """Say in one line on stderr when the installed physics is not the validated one.
+
+    Episodes are then the installed versions' own: a replay of a committed study is
+    checked statistically, not kick for kick (docs/robustness.md)."""
+    try:
+        diff = unvalidated()
+    except (OSError, ValueError, KeyError):
+        return  # a damaged install is reported by what it breaks, not here
+    if diff:
+        print(
+            f"fkmujoco: warning: installed {', '.join(diff)}: episodes may differ from the "
+            "validated ones and the committed studies (docs/robustness.md)",
+            file=sys.stderr,
+        )

@@ -1,4 +1,7 @@
-"""``fkmujoco replay``: replay kicks of a finished truth study; exit 1 if any differs."""
+"""``fkmujoco replay``: replay kicks of a finished truth study and say whether it
+reproduces: kick for kick on the machine and versions that made it (exit 1 if a kick
+differs), statistically elsewhere (exit 4 if the goal rates disagree); exit codes in
+:mod:`fkmujoco.errors`."""
 
 from __future__ import annotations
 
@@ -7,7 +10,11 @@ import json
 import os
 import sys
 
+from fkmujoco.errors import Exit
 from fkmujoco.values import whole_arg
+
+SHOWN_ELSEWHERE = 10
+"""Differing kicks listed when they are expected to differ (another CPU or versions)."""
 
 
 def _cell(v: str) -> str:
@@ -21,12 +28,26 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="replay kicks of a truth study and check they come out the same",
         description="Replay a random sample of the kicks in a truth study folder (its "
         "truth.json and kicks.csv) at their seeds, and check that each comes out with "
-        "the same reward, outcome, kick time, end time, receiver and violations. Also "
-        "prints the replay's speed per kick. Exit code 1 if any kick differs.",
+        "the same reward, outcome, kick time, end time, receiver and violations. On "
+        "another CPU or other versions than the study recorded, kicks need not replay "
+        "bit for bit: the replay then also compares the goal rates per plan and spot "
+        "with the study's (McNemar's exact test on the paired kicks, Holm and a pooled "
+        "test) and says whether the study reproduces within noise. Also prints the "
+        "replay's speed per kick. Exit code 1 if a kick differs where it must not, 4 if "
+        "the goal rates are statistically inconsistent, 2 for bad input.",
     )
     p.add_argument("folder", help="a truth study folder, e.g. runs/paper/truth-time")
     p.add_argument("--kicks", type=whole_arg, default=100, metavar="N", help="kicks (default 100)")
     p.add_argument("--seed", type=whole_arg, default=0, help="which kicks are drawn (default 0)")
+    p.add_argument(
+        "--per-cell", type=whole_arg, default=None, metavar="N",
+        help="replay N kicks of every (plan, spot) instead of --kicks drawn from all",
+    )  # fmt: skip
+    p.add_argument(
+        "--statistics", action="store_true",
+        help="compare the goal rates statistically even on the machine and versions that "
+        "made the study (done anyway elsewhere)",
+    )  # fmt: skip
     p.add_argument(
         "--workers", type=whole_arg, default=os.cpu_count() or 1, metavar="K",
         help="processes (default: all cores)",
@@ -40,8 +61,9 @@ def run(args: argparse.Namespace) -> int:
     from fkmujoco.experiments.replay import replay_study
 
     report = replay_study(
-        args.folder, args.kicks, args.seed, args.workers, progress=not args.no_progress
-    )
+        args.folder, args.kicks, args.seed, args.workers, progress=not args.no_progress,
+        per_cell=args.per_cell, statistics=True if args.statistics else None,
+    )  # fmt: skip
     if report.environment_differences is None:
         print(
             f"fkmujoco: warning: {args.folder} recorded no environment; the study may have "
@@ -62,15 +84,41 @@ def run(args: argparse.Namespace) -> int:
             f"replayed kicks identical (of {report.kicks_in_study} in the study), "
             f"{report.wall_seconds:.0f} s on {report.workers} worker(s)"
         )
-        for d in report.differing:
+        shown = report.differing if report.same_physics else report.differing[:SHOWN_ELSEWHERE]
+        for d in shown:
             fields = ", ".join(
                 f"{k} {_cell(str(v['study']))} -> {_cell(v['replay'])}"
                 for k, v in d.items()
                 if isinstance(v, dict)
             )
             print(f"  differs: {d['plan']} at ({d['x']:g}, {d['y']:g}) seed {d['seed']}: {fields}")
+        if len(shown) < len(report.differing):
+            print(f"  ... and {len(report.differing) - len(shown)} more differing kicks (--json)")
         print(
             f"  speed: median {report.sim_over_wall_per_kick_median:.1f}x real time per kick "
             f"and worker (10th percentile {report.sim_over_wall_per_kick_p10:.1f}x)"
         )
-    return 1 if report.differing else 0
+        if not report.same_physics:
+            print(
+                "  made on another CPU or other versions: kicks need not replay bit for bit, "
+                "their goal rates must agree"
+            )
+        a = report.agreement
+        if a is not None:
+            print(
+                f"  goal rates: {a.verdict}; {a.lost} replayed kicks lost a goal, {a.gained} "
+                f"gained one (sign test p = {a.sign_p_value:.3g})"
+            )
+            for c in a.holm_differing:
+                print(f"  differs: {c['plan']} at ({c['x']:g}, {c['y']:g}), p = {c['p_value']:.2g}")
+    return exit_code(report)
+
+
+def exit_code(report) -> int:
+    """1: a kick differs where every kick must replay (same CPU and versions); 4: the
+    goal rates are statistically inconsistent; 0 otherwise (:class:`~fkmujoco.errors.Exit`)."""
+    if report.same_physics and report.differing:
+        return Exit.DIFFERS
+    if report.agreement is not None and not report.agreement.consistent:
+        return Exit.INCONSISTENT
+    return Exit.OK

@@ -10,23 +10,32 @@ would otherwise have to rerun, and how a user checks that a machine
 reproduces the committed figures. The replay's own speed (sim-time / wall-time
 per kick, per worker) is reported too: with ``workers`` equal to the cores it
 is the per-core speed under the study's load.
+
+Elsewhere (another CPU, or other versions than the study's ``truth.json`` records,
+:func:`~fkmujoco.provenance.same_physics`) kicks are not expected to replay bit for
+bit, and the replay also answers whether the study reproduces within noise: the
+replayed goal rates per (plan, spot) against the study's
+(:mod:`fkmujoco.experiments.agreement`). ``per_cell`` replays that many kicks of every
+cell, for a test with power in each.
 """
 
 from __future__ import annotations
 
 import json
 import random
-import statistics
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
+from statistics import median
 
 from fkmujoco.errors import UserError
+from fkmujoco.experiments.agreement import Agreement, agreement
 from fkmujoco.experiments.progress import progress_bar
 from fkmujoco.experiments.runner import Backend, LocalBackend
-from fkmujoco.experiments.truth import init_worker, play_kick, read_kicks
+from fkmujoco.experiments.truth import init_worker, kick_key, play_kick, read_kicks
 from fkmujoco.game.pass_scores import HEURISTIC, PASS_SCORES
-from fkmujoco.provenance import differences
+from fkmujoco.game.plan_sets import is_plan_set
+from fkmujoco.provenance import differences, environment, same_physics
 
 COMPARED = ("reward", "outcome", "kick_time", "end_time", "receiver", "violations")
 """The kick table's fields a replay must reproduce exactly (wall time aside)."""
@@ -51,13 +60,23 @@ class ReplayReport:
     environment_differences: list[str] | None = None
     """What differs between the study's recorded environment and this one
     (``provenance.differences``); None when the study recorded none."""
+    same_physics: bool = True
+    """Whether the study was made on this CPU model and these versions, so that every
+    kick must replay bit for bit (:func:`~fkmujoco.provenance.same_physics`)."""
+    agreement: Agreement | None = None
+    """The statistical comparison, made elsewhere or when asked for."""
+    environment: dict | None = None
+    """Where the replay ran (``provenance.environment``)."""
 
     @property
     def identical(self) -> int:
         return self.replayed - len(self.differing)
 
     def as_json(self) -> dict:
-        return {**asdict(self), "identical": self.identical}
+        out = {**asdict(self), "identical": self.identical}
+        if self.agreement is not None:
+            out["agreement"] = self.agreement.as_json()
+        return out
 
 
 def _init_replay_worker(
@@ -74,6 +93,39 @@ def _text(v: object) -> str:
     return "" if v is None else str(v)
 
 
+def study_plans(plans_file: str | None, conf: dict, folder: Path) -> str | None:
+    """The study's plans as this process finds them: a relative plan file is relative to
+    the folder the study was run from (recorded in its environment), else to the study
+    folder or the current one; a UserError naming it when none holds it."""
+    if plans_file is None or is_plan_set(plans_file) or Path(plans_file).is_absolute():
+        return plans_file
+    ran_in = (conf.get("environment") or {}).get("cwd")
+    bases = [Path(ran_in)] if isinstance(ran_in, str) else []
+    for base in (*bases, folder, Path.cwd()):
+        if (base / plans_file).is_file():
+            return str(base / plans_file)
+    where = f"the folder it was run from ({ran_in}), " if bases else ""
+    raise UserError(
+        f"{folder / 'truth.json'}: its plans file {plans_file!r} is found neither in "
+        f"{where}the study folder nor here; run the replay from the folder the study "
+        "was run from"
+    )
+
+
+def _sample(rows: list[dict], kicks: int, per_cell: int | None, seed: int) -> list[dict]:
+    """``kicks`` kicks drawn from the study, or ``per_cell`` of every (plan, spot)."""
+    rng = random.Random(seed)
+    if per_cell is None:
+        return rng.sample(rows, min(kicks, len(rows)))
+    cells: dict[tuple, list[dict]] = {}
+    for r in rows:
+        cells.setdefault(kick_key(r["plan"], r["x"], r["y"], 0)[:3], []).append(r)
+    out = []
+    for key in sorted(cells):
+        out += rng.sample(cells[key], min(per_cell, len(cells[key])))
+    return out
+
+
 def replay_study(
     folder: str | Path,
     kicks: int = 100,
@@ -81,8 +133,12 @@ def replay_study(
     workers: int = 1,
     progress: bool = False,
     backend: Backend | None = None,
+    per_cell: int | None = None,
+    statistics: bool | None = None,
 ) -> ReplayReport:
-    """Replay ``kicks`` kicks drawn (by ``seed``) from the study in ``folder``."""
+    """Replay ``kicks`` kicks drawn (by ``seed``) from the study in ``folder`` (or
+    ``per_cell`` kicks of each (plan, spot)). ``statistics``: compare the goal rates
+    statistically (None: when the study was made on another CPU or versions)."""
     out = Path(folder)
     conf_path, table = out / "truth.json", out / "kicks.csv"
     if not conf_path.is_file() or not table.is_file():
@@ -91,18 +147,27 @@ def replay_study(
         raise UserError(f"--kicks {kicks!r} must be a whole number >= 1")
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise UserError(f"--seed {seed!r} must be a whole number >= 0")
-    runner = backend or LocalBackend(workers)
+    if per_cell is not None and (
+        isinstance(per_cell, bool) or not isinstance(per_cell, int) or per_cell < 1
+    ):
+        raise UserError(f"--per-cell {per_cell!r} must be a whole number >= 1")
     try:
         conf = json.loads(conf_path.read_text())
         defense, plans_file = conf["defense"], conf.get("plans_file")
         pass_score = PASS_SCORES.key(conf.get("pass_score", HEURISTIC))
         recorded = conf.get("environment")
+        plans_file = study_plans(plans_file, conf, out)
     except (ValueError, KeyError, TypeError, AttributeError, UnicodeDecodeError) as exc:
         raise UserError(f"{conf_path}: not a truth study configuration ({exc})") from None
+    from fkmujoco.game.plans import load_plans
+
+    load_plans(plans_file)  # a plan file that does not load is one line, before any worker
+    same = recorded is not None and same_physics(recorded)
     rows = read_kicks(table)
     if not rows:
         raise UserError(f"{table} has no finished kick to replay")
-    chosen = random.Random(seed).sample(rows, min(kicks, len(rows)))
+    runner = backend or LocalBackend(workers)
+    chosen = _sample(rows, kicks, per_cell, seed)
     tasks = [(r["plan"], r["x"], r["y"], r["rep"], int(r["seed"])) for r in chosen]
     t0 = time.perf_counter()
     by_task: dict[tuple, dict] = {}
@@ -125,8 +190,14 @@ def replay_study(
             differing.append({**where, **diff})
         speeds.append(new["sim_seconds"] / max(new["wall_seconds"], 1e-9))
     speeds.sort()
+    compared = None
+    if statistics or (statistics is None and not same):
+        compared = agreement(
+            (old["plan"], old["x"], old["y"], old["reward"], new["reward"])
+            for old, new in zip(chosen, results, strict=True)
+        )
     return ReplayReport(
         str(folder), defense, len(rows), len(results), differing,
-        statistics.median(speeds), speeds[len(speeds) // 10], workers, wall,
-        None if recorded is None else differences(recorded),
+        median(speeds), speeds[len(speeds) // 10], workers, wall,
+        None if recorded is None else differences(recorded), same, compared, environment(),
     )  # fmt: skip

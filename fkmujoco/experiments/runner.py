@@ -6,17 +6,28 @@ runs them (local processes, a Ray cluster) and yields each result as it
 finishes, so the caller appends it to its store at once: an interruption loses
 only what was in flight. Every worker process calls ``init(*init_args)`` once
 (building a simulator costs more than most kicks), then ``work`` per task.
+
+A local worker process never outlives the run that started it: it dies with its
+parent (``kill -9``, the out-of-memory killer, a second Ctrl-C), so that no orphan
+keeps playing kicks, holding memory or the folder's lock (docs/robustness.md). A
+worker that dies is :class:`~fkmujoco.errors.WorkerLost` (one line, its cause); an
+error in ``init`` reaches the caller as the error itself, raised by the first task.
 """
 
 from __future__ import annotations
 
 import importlib
 import os
+import signal
+import sys
+import threading
+import time
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Protocol
 
-from fkmujoco.errors import UserError
+from fkmujoco.errors import UserError, WorkerLost
 
 BACKENDS = ("local", "ray")
 MAX_WORKERS = 1024
@@ -25,6 +36,81 @@ operating system lets one pool start)."""
 IN_FLIGHT_PER_WORKER = 4
 """Tasks queued per worker: enough to keep it busy, few enough that an
 interrupt leaves little in flight."""
+PARENT_POLL_SECONDS = 0.5
+"""How often a worker checks that its parent still runs (where the kernel cannot be
+asked to signal it, and as a second line where it can)."""
+PR_SET_PDEATHSIG = 1
+"""Linux prctl(2) option: the signal a process gets when the thread that made it ends."""
+
+
+# ---------------------------------------------------------------- worker processes
+def die_with_parent(parent: int, kernel: bool = True) -> None:
+    """End this process when process ``parent`` ends.
+
+    On Linux the kernel is asked to send SIGKILL (``prctl(PR_SET_PDEATHSIG)``; it fires
+    when the *thread* that started this process ends, so ``kernel`` is only for a
+    process started by its parent's main thread); everywhere a daemon thread polls
+    the parent id, which changes when the parent is gone (the orphan is adopted)."""
+    if kernel and sys.platform.startswith("linux"):
+        import ctypes
+
+        try:
+            libc = ctypes.CDLL(None, use_errno=True)
+            libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+        except (OSError, AttributeError):
+            pass  # the polling thread below still ends it
+    if os.getppid() != parent:  # the parent ended before the kernel was asked
+        os._exit(1)
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(PARENT_POLL_SECONDS)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="fkmujoco-parent-watch", daemon=True).start()
+
+
+_INIT_FAILURE: list[BaseException] = []
+"""The error of this worker's ``init``, raised again by its every task."""
+
+
+def start_worker(parent: int, kernel: bool, init: Callable[..., None], init_args: tuple) -> None:
+    """A local pool's initializer: tie the process to its parent, leave Ctrl-C and
+    SIGTERM to the parent (a forked worker inherits its handlers), run ``init``.
+
+    An error in ``init`` is kept and raised by the first task, so that the caller sees
+    that error (a bad plan file is a one-line UserError) instead of the pool's
+    ``BrokenProcessPool``."""
+    die_with_parent(parent, kernel)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    try:
+        init(*init_args)
+    except Exception as exc:
+        _INIT_FAILURE.append(exc)
+
+
+def run_task(work: Callable[[Any], dict], task: Any) -> dict:
+    """One task in a local worker (``work(task)``), or the worker's ``init`` error."""
+    if _INIT_FAILURE:
+        raise _INIT_FAILURE[0]
+    return work(task)
+
+
+def _how_it_ended(processes: Sequence[Any]) -> str:
+    """Why a pool broke: the first worker that ended by itself, by signal or exit code
+    (the others are stopped by the pool with SIGTERM once one has died)."""
+    for p in processes:
+        p.join(timeout=1.0)
+    codes = [p.exitcode for p in processes if p.exitcode not in (None, 0, -signal.SIGTERM)]
+    if not codes:
+        return "it ended abruptly"
+    code = codes[0]
+    if code < 0:
+        name = signal.Signals(-code).name
+        why = ", as the out-of-memory killer does" if -code == signal.SIGKILL else ""
+        return f"it was killed by {name}{why}"
+    return f"it exited with code {code}"
 
 
 class Backend(Protocol):
@@ -82,7 +168,7 @@ class LocalBackend:
 
         def refill() -> None:
             for task in it:
-                pending.add(pool.submit(work, task))
+                pending.add(pool.submit(run_task, work, task))
                 if len(pending) >= limit:
                     break
 
@@ -92,7 +178,15 @@ class LocalBackend:
             while pending:
                 finished, pending = wait(pending, return_when=FIRST_COMPLETED)
                 for fut in finished:
-                    yield fut.result()
+                    try:
+                        result = fut.result()
+                    except BrokenProcessPool:
+                        how = _how_it_ended(self._processes())
+                        raise WorkerLost(
+                            f"a worker process died ({how}); the finished results are kept: "
+                            "run the same command again to resume"
+                        ) from None
+                    yield result
                 refill()
             finished_all = self._idle = True
         finally:  # on Ctrl-C, an error or an early close: drop what is queued, do not wait
@@ -113,19 +207,35 @@ class LocalBackend:
             import multiprocessing as mp
 
             mp_context = mp.get_context(self.context)
+        # the kernel's parent-death signal only for workers started by the main thread
+        # (it fires when the starting thread ends; the pool starts them in ``submit``)
+        kernel = threading.current_thread() is threading.main_thread()
         self._pool = ProcessPoolExecutor(
-            self.workers, mp_context=mp_context, initializer=init, initargs=init_args
+            self.workers,
+            mp_context=mp_context,
+            initializer=start_worker,
+            initargs=(os.getpid(), kernel, init, init_args),
         )
         self._key = key
         return self._pool
 
+    def _processes(self) -> list[Any]:
+        """The pool's worker processes (``multiprocessing.Process``), [] if unknown."""
+        procs = getattr(self._pool, "_processes", None)  # no public accessor before 3.14
+        return list(procs.values()) if isinstance(procs, dict) else []
+
     def close(self) -> None:
         """Stop the workers (they are kept between calls of ``run`` otherwise)."""
         if self._pool is not None:
+            busy = not self._idle
+            procs = self._processes() if busy else []
             # an idle pool is waited for (cheap): Python 3.11's exit hook would otherwise
             # race its closing wakeup pipe and print an ignored OSError's traceback; a
             # busy one (Ctrl-C, an error) is not, so that an interrupt stops at once
-            self._pool.shutdown(wait=self._idle, cancel_futures=True)
+            self._pool.shutdown(wait=not busy, cancel_futures=True)
+            for proc in procs:  # their tasks in flight are dropped anyway: stop them now
+                if proc.is_alive():
+                    proc.terminate()
             self._pool = self._key = None
 
     def __del__(self) -> None:

@@ -175,12 +175,59 @@ class Table:
             self._fh = self._writer = None
 
 
+_HELD_LOCKS: set[int] = set()
+"""Descriptors of the folder locks this process holds (closed in a forked child)."""
+
+
+def _close_locks_in_child() -> None:
+    """In a forked child (a pool worker): close the parent's lock descriptors, which
+    would otherwise keep the folder locked after the parent dies. Closed, not
+    unlocked: ``flock(LOCK_UN)`` here would release the parent's lock too."""
+    for fd in list(_HELD_LOCKS):
+        try:
+            os.close(fd)
+        except OSError:
+            pass
+    _HELD_LOCKS.clear()
+
+
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(after_in_child=_close_locks_in_child)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True  # someone else's process
+    return True
+
+
+def _holders(path: Path) -> list[int]:
+    """Processes with ``path`` open (Linux ``/proc``; [] elsewhere or unknown)."""
+    target = os.path.realpath(path)
+    out = []
+    for proc in Path("/proc").glob("[0-9]*"):
+        try:
+            if any(os.path.realpath(fd) == target for fd in (proc / "fd").iterdir()):
+                out.append(int(proc.name))
+        except OSError:
+            continue
+    return sorted(p for p in out if p != os.getpid())
+
+
 class FolderLock:
     """An exclusive lock on an output folder for the life of one run.
 
     A second run into the same folder is refused with a one-line UserError,
     instead of both playing every missing kick. The lock is the kernel's
-    (``flock``), so it is released when the process ends, however it ends.
+    (``flock``), so it is released when the process ends, however it ends; it is not
+    inherited: the descriptor is closed on exec and in a forked child (a pool worker
+    of an interrupted run must not keep the folder locked). The file holds the owner's
+    process id while it runs and is emptied when it ends, so a run that finds another's
+    id in it (killed, crashed) says in one line that it takes the lock over.
     """
 
     def __init__(self, folder: str | Path) -> None:
@@ -189,33 +236,61 @@ class FolderLock:
 
     def __enter__(self) -> FolderLock:
         path = self.folder / ".lock"
-        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+        fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_CLOEXEC, 0o644)
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError:
-            try:
-                pid = os.read(fd, 32).decode().strip() or "?"
-            except OSError:
-                pid = "?"
+            owner = self._owner(fd)
             os.close(fd)
+            if owner is not None and not _alive(owner):
+                held = ", ".join(map(str, _holders(path))) or "?"
+                raise UserError(
+                    f"{self.folder} is locked by process {held}, left over from run {owner}, "
+                    "which is gone; stop it or use another --out"
+                ) from None
             raise UserError(
-                f"{self.folder} is in use by another run (process {pid}); "
+                f"{self.folder} is in use by another run (process {owner or '?'}); "
                 "wait for it to finish or use another --out"
             ) from None
+        owner = self._owner(fd)
+        if owner is not None and owner != os.getpid() and not _alive(owner):
+            warn(
+                f"{self.folder}: run {owner} ended without releasing it (killed or "
+                "crashed); this run takes its lock over"
+            )
+        os.lseek(fd, 0, os.SEEK_SET)
         os.ftruncate(fd, 0)
         os.write(fd, f"{os.getpid()}\n".encode())
         self._fd = fd
+        _HELD_LOCKS.add(fd)
         return self
+
+    @staticmethod
+    def _owner(fd: int) -> int | None:
+        """The process id the lock file names, None if none."""
+        try:
+            os.lseek(fd, 0, os.SEEK_SET)
+            text = os.read(fd, 32).decode().strip()
+            return int(text) if text else None
+        except (OSError, ValueError, UnicodeDecodeError):
+            return None
 
     def __exit__(self, *exc: object) -> None:
         if self._fd is not None:
+            _HELD_LOCKS.discard(self._fd)
+            try:
+                os.ftruncate(self._fd, 0)  # a clean end: no owner left named
+            except OSError:
+                pass
             fcntl.flock(self._fd, fcntl.LOCK_UN)
             os.close(self._fd)
             self._fd = None
 
 
 def prepare_folder(folder: str | Path, flag: str = "--out") -> Path:
-    """An output folder that exists or can be made; a file there is a UserError."""
+    """An output folder that exists or can be made, and can be written to; a file
+    there is a UserError, a read-only folder the OSError of a first write (one line
+    at the command line, before anything is played)."""
     out = Path(folder)
     if out.exists() and not out.is_dir():
         raise UserError(f"{flag} {str(out)!r} is a file, not a folder")
@@ -223,4 +298,19 @@ def prepare_folder(folder: str | Path, flag: str = "--out") -> Path:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise UserError(f"{flag} {str(out)!r}: cannot create it ({exc.strerror})") from None
+    check_writable(out)
     return out
+
+
+def check_writable(folder: str | Path) -> None:
+    """Raise the OSError a file written in ``folder`` would raise (read-only file
+    system, permissions), by writing a nameless temporary file there."""
+    import tempfile
+
+    try:
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError as exc:
+        if exc.filename is None:
+            exc.filename = str(folder)
+        raise

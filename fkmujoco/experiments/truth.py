@@ -167,8 +167,9 @@ def read_kicks(path: str | Path) -> list[dict]:
 def study_config(cfg: TruthConfig, plans: Sequence[str]) -> dict:
     """What ``truth.json`` holds: the options that decide the kicks (the config's
     record, :meth:`~fkmujoco.experiments.config.Config.describe`), the plan ids and the
-    environment."""
-    return {**cfg.describe(plans=list(plans)), "environment": environment()}
+    environment, with the folder the study was run from (a relative ``--plans`` is
+    relative to it: ``fkmujoco replay`` finds the plans from anywhere)."""
+    return {**cfg.describe(plans=list(plans)), "environment": {**environment(), "cwd": os.getcwd()}}
 
 
 def run_truth(
