@@ -66,6 +66,10 @@ def run(args: argparse.Namespace) -> int:
         raise UserError(f"--record {args.record!r} is a folder, not a file")
     if args.record and not Path(args.record).resolve().parent.is_dir():
         raise UserError(f"folder for --record {args.record!r} does not exist")
+    if args.record:
+        from fkmujoco.experiments.store import check_writable
+
+        check_writable(Path(args.record).resolve().parent)  # before the kick is played
     plans = load_plans(args.plans)
     result = run_episode(
         args.plan,

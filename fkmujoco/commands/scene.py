@@ -36,6 +36,9 @@ def run(args: argparse.Namespace) -> int:
         raise UserError(f"--out {str(out)!r} is a folder, not a file")
     if not out.parent.is_dir():
         raise UserError(f"folder {str(out.parent)!r} for --out does not exist")
+    from fkmujoco.experiments.store import check_writable
+
+    check_writable(out.parent)
     out.write_text(scene_xml(SceneOptions(field=FIELDS[args.field])))
     print(f"wrote {out}")
     return 0

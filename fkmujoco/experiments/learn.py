@@ -164,9 +164,20 @@ def _parse_record(row: dict) -> KickRecord:
     )
 
 
-def record_table(path: str | Path) -> Table:
-    """``records.csv``: every kick of every run, one row each."""
-    return Table(path, RECORD_FIELDS, _parse_record)
+TABLE_FIELDS = (*RECORD_FIELDS, "worker_versions")
+"""``records.csv``'s columns: a kick record, and the versions and CPU of the Ray worker
+that played it when a run admits mixed workers (``--allow-mixed``; empty otherwise)."""
+
+
+def record_table(path: str | Path, parse: Callable[[dict], Any] = _parse_record) -> Table:
+    """``records.csv``: every kick of every run, one row each (the header before
+    ``worker_versions`` still read)."""
+    return Table(path, TABLE_FIELDS, parse, legacy=(RECORD_FIELDS,))
+
+
+def _parse_row(row: dict) -> tuple[KickRecord, dict]:
+    """A row checked as a record, and kept as written (its ``worker_versions`` too)."""
+    return _parse_record(row), row
 
 
 def load_records(path: str | Path) -> dict[int, list[KickRecord]]:
@@ -219,7 +230,7 @@ def _number_episodes(source: Any, cfg: LearnConfig, run: int, kick: int) -> None
 def _run_parallel(
     cfg: LearnConfig,
     history: dict[int, list[KickRecord]],
-    on_kick: Callable[[KickRecord], None],
+    on_kick: Callable[[KickRecord, str], None],
     backend: Backend,
 ) -> dict[int, list[KickRecord]]:
     """Runs spread over processes, in rounds of one part per unfinished run.
@@ -242,7 +253,7 @@ def _run_parallel(
             for row in part["records"]:
                 rec = KickRecord(**row)
                 done[rec.run].append(rec)
-                on_kick(rec)
+                on_kick(rec, part.get("worker_versions", ""))
 
 
 # ---------------------------------------------------------------- the experiment
@@ -265,8 +276,10 @@ def run_learning(
 ) -> LearnResult:
     """Play every missing kick of the experiment; write its store if ``config.out``.
 
-    ``backend`` runs the runs in parallel (default: local processes when
-    ``config.workers > 1`` and there is more than one run)."""
+    ``backend`` runs the runs in parallel (default: a Ray cluster with ``config.backend``
+    "ray", for any number of runs; local processes when ``config.workers > 1`` and there
+    is more than one run). A cluster that does not answer is one line before anything
+    is written."""
     from threadpoolctl import threadpool_limits
 
     from fkmujoco.experiments.progress import progress_bar
@@ -275,6 +288,13 @@ def run_learning(
     cfg.validate()
     built = build(cfg)
     conf = describe(cfg, built)
+    runner = backend
+    if runner is None and cfg.backend == "ray":
+        from fkmujoco.experiments.runner import make_backend
+
+        runner = make_backend("ray", cfg.workers, cfg.address, cfg.connect_timeout, cfg.allow_mixed)
+    if runner is not None:
+        runner.connect()
     out = prepare_folder(cfg.out) if cfg.out else None
     lock = FolderLock(out) if out is not None else None
     if lock is not None:
@@ -287,10 +307,13 @@ def run_learning(
             if records.exists() and not run_json.exists():
                 raise UserError(f"--out {str(out)!r} holds records.csv but no run.json")
             saved = check_config(run_json, {**conf, "environment": environment()})
-            history = load_records(records) if saved is not None else {}
+            rows = record_table(records, _parse_row).read() if saved is not None else []
+            rows.sort(key=lambda pair: pair[0].run)  # stable: each run's kicks in order
+            for rec, _ in rows:
+                history.setdefault(rec.run, []).append(rec)
             write_config(run_json, {**conf, "environment": environment()})
             table = record_table(records)
-            table.open(rec.as_dict() for r in sorted(history) for rec in history[r])
+            table.open(row for _, row in rows)
         log = None
         if cfg.record:
             from fkmujoco.experiments.learn_log import ExperimentLog
@@ -302,20 +325,15 @@ def run_learning(
         total = cfg.runs * cfg.kicks
         bar = progress_bar(total, f"learn {cfg.policy}", "kick", progress, had)
 
-        def on_kick(rec: KickRecord) -> None:
+        def on_kick(rec: KickRecord, worker_versions: str = "") -> None:
             if table is not None:
-                table.append(rec.as_dict())
+                table.append({**rec.as_dict(), "worker_versions": worker_versions})
             if log is not None:
                 log(rec)
             bar.update(1)
 
         try:
-            runner = backend
-            if runner is None and cfg.backend == "ray":
-                from fkmujoco.experiments.runner import make_backend
-
-                runner = make_backend("ray", cfg.workers, cfg.address)
-            if cfg.runs > 1 and (cfg.workers > 1 or runner is not None):
+            if runner is not None or (cfg.runs > 1 and cfg.workers > 1):
                 runner = runner or LocalBackend(cfg.workers, context="spawn")
                 try:
                     done = _run_parallel(cfg, history, on_kick, runner)
@@ -332,7 +350,9 @@ def run_learning(
             bar.close()
             if table is not None:
                 table.close()
-        result = {**conf, **exp.summary()}
+        result = {**conf, **exp.summary(), "environment": environment()}
+        if runner is not None and runner.environments:  # a cluster's: what actually ran
+            result["worker_environments"] = runner.environments
         if log is not None:
             log.finish(result)
         if out is not None:

@@ -30,7 +30,14 @@ from fkmujoco.experiments.config import (
     Config,
     option,
 )
-from fkmujoco.experiments.runner import MAX_WORKERS, address_option, backend_option, check_address
+from fkmujoco.experiments.runner import (
+    MAX_WORKERS,
+    address_option,
+    allow_mixed_option,
+    backend_option,
+    check_address,
+    connect_timeout_option,
+)
 from fkmujoco.game.defenses.registry import DEFENSES
 from fkmujoco.learning.registry import POLICIES
 
@@ -167,6 +174,8 @@ class LearnConfig(Config):
     )  # fmt: skip
     backend: str = backend_option("the runs (with --workers > 1 or on a cluster)")
     address: str | None = address_option()
+    connect_timeout: float = connect_timeout_option()
+    allow_mixed: bool = allow_mixed_option()
     sim: Mapping[str, Any] = option(
         {},
         TABLE,
@@ -178,7 +187,7 @@ class LearnConfig(Config):
     # ------------------------------------------------------------ checking it
     def check(self) -> None:
         """The rules between options (each was checked alone before)."""
-        check_address(self.backend, self.address)
+        check_address(self.backend, self.address, self.allow_mixed)
         if self.prior_map is not None and self.prior_mean is not None:
             raise UserError("give --prior-mean or --prior-map, not both")
         if self.source == "sim" and not self.defense:
@@ -199,6 +208,9 @@ class LearnConfig(Config):
                 raise UserError(f"--record {self.record!r} is a folder, not a file")
             if not Path(self.record).resolve().parent.is_dir():
                 raise UserError(f"folder for --record {self.record!r} does not exist")
+            from fkmujoco.experiments.store import check_writable
+
+            check_writable(Path(self.record).resolve().parent)
         if self.source == "sim":
             _check_sim_options(self.sim)
 

@@ -25,16 +25,36 @@ machine whose only interface is the loopback Ray binds to it), and shuts it down
 at the end; an address joins an existing cluster (``ray start --head`` on
 one machine, ``ray start --address HEAD:6379`` on the others) and leaves it running.
 Ray is imported here only, so the package runs without it.
+
+**Failing fast.** An address is checked before anything is written
+(:meth:`RayBackend.connect`): the name must resolve, the port must answer, and answer
+as a gRPC server (Ray's GCS) does, each within ``connect_timeout`` seconds, and Ray
+must then join within it too; otherwise one line
+(:class:`~fkmujoco.errors.ClusterError`). Ray is joined from a helper thread, so that
+Ctrl-C and SIGTERM stop a command that waits for it.
+
+**One physics.** Every actor reports its environment (package versions, CPU,
+:func:`~fkmujoco.provenance.environment`) when its set-up is done, before its first
+task. An actor whose environment differs from the driver's
+(:func:`~fkmujoco.provenance.same_physics`) stops the sweep with one line naming its
+node and what differs, unless ``allow_mixed``: then every result carries
+``worker_versions``, that actor's versions and CPU, which the kick tables record.
 """
 
 from __future__ import annotations
 
+import logging
 import os
+import socket
+import threading
+import time
 from collections import deque
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
-from fkmujoco.errors import UserError
+from fkmujoco.errors import ClusterError, UserError, WorkerLost
+from fkmujoco.experiments.runner import CONNECT_TIMEOUT
+from fkmujoco.provenance import VALIDATED_PACKAGES, differences, environment, same_physics
 
 IN_FLIGHT_PER_WORKER = 2
 """Tasks queued at each actor: one playing, one waiting, so an actor never idles on
@@ -44,6 +64,18 @@ START_TIMEOUT = 600.0
 has no free CPU (or cannot start workers) and the sweep stops with an error."""
 RAY_ENV = {"RAY_USAGE_STATS_ENABLED": "0", "RAY_DISABLE_DOCKER_CPU_WARNING": "1"}
 """Set before Ray starts: no usage statistics (no network), no container warning."""
+HTTP2_PREFACE = b"PRI * HTTP/2.0\r\n\r\nSM\r\n\r\n" + b"\x00\x00\x00\x04\x00\x00\x00\x00\x00"
+"""What a gRPC client sends first (RFC 9113 3.4: the preface and an empty SETTINGS
+frame); a gRPC server, as Ray's GCS is, answers with a SETTINGS frame (type 4)."""
+SETTINGS_FRAME = 4
+
+
+def worker_versions(env: dict) -> str:
+    """An environment as a kick row's ``worker_versions`` cell: the validated packages'
+    versions and the CPU ("mujoco=4.2.0 dm-control=1.0.53 numba=0.68.1 cpu=AMD EPYC")."""
+    packages = env.get("packages") or {}
+    parts = [f"{n}={packages.get(n, '?')}" for n in VALIDATED_PACKAGES]
+    return " ".join([*parts, f"cpu={env.get('cpu', '?')}"])
 
 
 class _Worker:
@@ -52,24 +84,141 @@ class _Worker:
     def __init__(self, init: Callable[..., None], init_args: tuple) -> None:
         init(*init_args)
 
-    def ready(self) -> int:
-        """Its process id, once the set-up is done."""
-        return os.getpid()
+    def ready(self) -> tuple[int, str, dict]:
+        """Its process id, node address and environment, once the set-up is done."""
+        import ray
+
+        return os.getpid(), ray.util.get_node_ip_address(), environment()
 
     def run(self, work: Callable[[Any], dict], task: Any) -> dict:
         return work(task)
 
 
+def _host_port(address: str) -> tuple[str, int]:
+    """``host:port`` of a cluster address ("ray://" and "auto" resolved as Ray does)."""
+    text = address.strip()
+    if text.startswith("ray://"):
+        text = text[len("ray://") :]
+    if text == "auto":
+        try:
+            from ray._private.services import canonicalize_bootstrap_address
+
+            found = canonicalize_bootstrap_address("auto")
+        except Exception:  # Ray's own lookup: a missing or stale cluster file
+            found = None
+        if not found:
+            raise ClusterError("--address auto: no Ray cluster was started on this machine")
+        text = found
+    host, sep, port = text.rpartition(":")
+    if not sep or not host or not port.isdigit() or not 0 < int(port) < 65536:
+        raise UserError(f"--address {address!r} is not host:port (or auto)")
+    return host.strip("[]"), int(port)
+
+
+def _in_time(what: Callable[[], Any], timeout: float | None) -> tuple[bool, Any]:
+    """Run ``what`` in a helper thread, waiting at most ``timeout`` s (None: as long as
+    it takes) in a way Ctrl-C and SIGTERM interrupt; (finished, its value). Its error is
+    raised here."""
+    box: dict[str, Any] = {}
+
+    def target() -> None:
+        try:
+            box["value"] = what()
+        except BaseException as exc:  # handed to the waiting thread
+            box["error"] = exc
+
+    thread = threading.Thread(target=target, name="fkmujoco-ray-connect", daemon=True)
+    thread.start()
+    thread.join(timeout)
+    if thread.is_alive():
+        return False, None
+    if "error" in box:
+        raise box["error"]
+    return True, box.get("value")
+
+
+def probe(address: str, timeout: float = CONNECT_TIMEOUT) -> None:
+    """Check that a gRPC server (a Ray cluster's GCS) answers at ``address`` within
+    ``timeout`` s, without Ray: a ClusterError naming what failed otherwise."""
+    host, port = _host_port(address)
+    deadline = time.monotonic() + timeout
+    try:
+        done, infos = _in_time(
+            lambda: socket.getaddrinfo(host, port, type=socket.SOCK_STREAM), timeout
+        )
+    except socket.gaierror as exc:
+        raise ClusterError(
+            f"--address {address!r}: cannot resolve {host!r} ({exc.strerror})"
+        ) from None
+    if not done:
+        raise ClusterError(f"--address {address!r}: {host!r} did not resolve in {timeout:g} s")
+    last = "no address"
+    for family, kind, proto, _, where in infos:
+        left = deadline - time.monotonic()
+        if left <= 0:
+            break
+        try:
+            with socket.socket(family, kind, proto) as sock:
+                sock.settimeout(left)
+                sock.connect(where)
+                sock.sendall(HTTP2_PREFACE)
+                head = b""
+                while len(head) < 9:
+                    chunk = sock.recv(9 - len(head))
+                    if not chunk:
+                        break
+                    head += chunk
+        except ConnectionRefusedError:
+            last = "connection refused: nothing listens there"
+            continue
+        except TimeoutError:
+            last = f"no answer within {timeout:g} s (--connect-timeout)"
+            continue
+        except OSError as exc:
+            last = exc.strerror or str(exc)
+            continue
+        if len(head) == 9 and head[3] == SETTINGS_FRAME:
+            return
+        shown = head[:16].decode("latin-1").splitlines()[0] if head else "nothing"
+        raise ClusterError(
+            f"--address {address!r} is not a Ray cluster: it answered {shown!r}, not gRPC "
+            "(give the head's GCS address, printed by ray start --head, port 6379 by default)"
+        )
+    raise ClusterError(f"--address {address!r}: {last}")
+
+
+class _NoThreadWarning(logging.Filter):
+    """Ray's warning that a driver joined from a helper thread sets no SIGTERM handler:
+    fkmujoco's own handler stops it (docs/robustness.md)."""
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        return "SIGTERM handler is not set" not in record.getMessage()
+
+
 class RayBackend:
     """``run(init, init_args, work, tasks)`` over ``workers`` Ray actors."""
 
-    def __init__(self, workers: int, address: str | None = None) -> None:
+    def __init__(
+        self,
+        workers: int,
+        address: str | None = None,
+        connect_timeout: float = CONNECT_TIMEOUT,
+        allow_mixed: bool = False,
+    ) -> None:
         if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
             raise UserError(f"workers {workers!r} must be a whole number >= 1")
         if address is not None and (not isinstance(address, str) or not address.strip()):
             raise UserError(f"Ray address {address!r} must be host:port or 'auto'")
+        if isinstance(connect_timeout, bool) or not isinstance(connect_timeout, (int, float)):
+            raise UserError(f"--connect-timeout {connect_timeout!r} is not a number")
+        if not connect_timeout > 0:
+            raise UserError(f"--connect-timeout {connect_timeout!r} must be > 0")
         self.workers = workers
         self.address = address
+        self.connect_timeout = float(connect_timeout)
+        self.allow_mixed = allow_mixed
+        self.environments: list[dict] = []
+        """The distinct environments of the actors that played (what actually ran)."""
         self.restarts = 0
         """Actors replaced after dying, over this backend's sweeps."""
         self.worker_pids: list[int] = []
@@ -81,6 +230,13 @@ class RayBackend:
         self._started = False  # whether this backend started the Ray instance
 
     # ------------------------------------------------------------------ ray
+    def connect(self) -> None:
+        """Join the cluster at ``address`` now, or fail in one line within
+        ``connect_timeout`` (called before a run writes anything). A private Ray
+        instance (no address) is started by the first sweep instead."""
+        if self.address is not None:
+            self._connect()
+
     def _connect(self):
         """Ray, initialised; whether this backend started it (and must shut it down)."""
         for k, v in RAY_ENV.items():
@@ -91,16 +247,30 @@ class RayBackend:
             raise UserError("--backend ray needs Ray: pip install 'ray>=2.40'") from None
         if ray.is_initialized():
             return ray
+        if self.address is not None:
+            probe(self.address, self.connect_timeout)
         kw: dict[str, Any] = dict(include_dashboard=False, log_to_driver=False)
+        if self.address is None:
+            kw["num_cpus"] = self.workers
+        else:
+            kw["address"] = self.address
+        quiet = _NoThreadWarning()
+        ray_log = logging.getLogger("ray._private.worker")
+        ray_log.addFilter(quiet)
         try:
-            if self.address is None:
-                ray.init(num_cpus=self.workers, **kw)
-            else:
-                ray.init(address=self.address, **kw)
+            timeout = None if self.address is None else self.connect_timeout
+            done, _ = _in_time(lambda: ray.init(**kw), timeout)
         except Exception as exc:  # Ray raises bare Exceptions (a node too slow to start)
             where = "a local Ray instance" if self.address is None else self.address
             first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-            raise UserError(f"cannot start or join Ray at {where}: {first}") from None
+            raise ClusterError(f"cannot start or join Ray at {where}: {first}") from None
+        finally:
+            ray_log.removeFilter(quiet)
+        if not done:
+            raise ClusterError(
+                f"--address {self.address!r} answered but Ray did not join it within "
+                f"{self.connect_timeout:g} s (--connect-timeout)"
+            )
         self._started = True
         return ray
 
@@ -123,6 +293,22 @@ class RayBackend:
                 ray.shutdown()
         self._started = False
 
+    def _admit(self, node: str, env: dict) -> str:
+        """Check a ready actor's environment against the driver's (see the module);
+        its ``worker_versions`` cell."""
+        if env not in self.environments:
+            self.environments.append(env)
+        if not same_physics(env):
+            diff = "; ".join(differences(environment(), env)) or "another environment"
+            if not self.allow_mixed:
+                raise ClusterError(
+                    f"the Ray worker on node {node} runs another physics than this driver "
+                    f"({diff}); its kicks would not be this study's: install the same "
+                    "versions there, or give --allow-mixed (every kick row then records "
+                    "its worker's versions)"
+                )
+        return worker_versions(env)
+
     # ------------------------------------------------------------------ run
     def run(
         self,
@@ -141,6 +327,7 @@ class RayBackend:
         pending: dict[Any, tuple[Any, Any]] = {}  # task ref -> (actor, task)
         booting: dict[Any, Any] = {}  # ready ref -> actor
         load: dict[Any, int] = {}
+        tags: dict[Any, str] = {}  # actor -> its worker_versions (with allow_mixed)
         deaths = 0  # actors lost since the last finished task
         key = (init, init_args)
         if self._key == key:  # the last sweep's actors, already set up the same way
@@ -172,7 +359,7 @@ class RayBackend:
                 return
             deaths += 1
             if deaths > 2 * self.workers + 2:
-                raise UserError(
+                raise WorkerLost(
                     f"{deaths} Ray workers died in a row without finishing a task; "
                     "see the Ray logs (ray status, /tmp/ray/session_latest/logs)"
                 )
@@ -206,12 +393,13 @@ class RayBackend:
                 if ref in booting:
                     a = booting.pop(ref)
                     try:
-                        pid = ray.get(ref)
+                        pid, node, env = ray.get(ref)
                     except ray.exceptions.RayActorError:
                         lose(a)
                         continue
                     except ray.exceptions.RayTaskError as exc:
                         raise _cause(exc) from None  # init itself failed: as locally
+                    tags[a] = self._admit(node, env)
                     actors[a] = None
                     self.worker_pids.append(pid)
                     continue
@@ -226,6 +414,8 @@ class RayBackend:
                     raise _cause(exc) from None
                 load[a] -= 1
                 deaths = 0
+                if self.allow_mixed and isinstance(result, dict):
+                    result = {**result, "worker_versions": tags.get(a, "")}
                 yield result
             finished = True
         finally:

@@ -30,6 +30,10 @@ from typing import Any, Protocol
 from fkmujoco.errors import UserError, WorkerLost
 
 BACKENDS = ("local", "ray")
+CONNECT_TIMEOUT = 10.0
+"""s: how long a cluster address may take to answer (``--connect-timeout``'s default;
+the Ray backend's own constant, kept here so that ``--help`` imports no Ray)."""
+MAX_CONNECT_TIMEOUT = 3600.0
 MAX_WORKERS = 1024
 """More processes than any one machine has cores is a typo (and more than the
 operating system lets one pool start)."""
@@ -114,6 +118,11 @@ def _how_it_ended(processes: Sequence[Any]) -> str:
 
 
 class Backend(Protocol):
+    def connect(self) -> None:
+        """Make sure the workers can be reached, or fail in one line: called before a
+        run writes anything (a local pool: nothing to check)."""
+        ...
+
     def run(
         self,
         init: Callable[..., None],
@@ -150,6 +159,11 @@ class LocalBackend:
             raise UserError(f"--workers {workers!r} must be in [1, {MAX_WORKERS}]")
         self.workers = workers
         self.context = context
+        self.environments: list[dict] = []
+        """Where the tasks ran: none recorded, the workers are this process's forks."""
+
+    def connect(self) -> None:
+        """Nothing to reach: the workers start with the first ``run``."""
 
     def run(
         self,
@@ -247,8 +261,16 @@ def default_workers() -> int:
     return os.cpu_count() or 1
 
 
-def make_backend(name: str, workers: int, address: str | None = None) -> Backend:
-    """The backend called ``name``: "local" (processes here) or "ray" (a cluster)."""
+def make_backend(
+    name: str,
+    workers: int,
+    address: str | None = None,
+    connect_timeout: float | None = None,
+    allow_mixed: bool = False,
+) -> Backend:
+    """The backend called ``name``: "local" (processes here) or "ray" (a cluster, joined
+    within ``connect_timeout`` s, default 10; ``allow_mixed``: admit workers of other
+    versions, docs/scaling.md)."""
     if name == "local":
         return LocalBackend(workers)
     if name == "ray":
@@ -258,7 +280,8 @@ def make_backend(name: str, workers: int, address: str | None = None) -> Backend
             if exc.name not in ("fkmujoco.experiments.ray_backend", "ray"):
                 raise
             raise UserError(f"backend 'ray' is not available ({exc.name} is missing)") from None
-        return module.RayBackend(workers, address)
+        timeout = module.CONNECT_TIMEOUT if connect_timeout is None else connect_timeout
+        return module.RayBackend(workers, address, timeout, allow_mixed)
     raise UserError(f"unknown backend {name!r} (choose from {', '.join(BACKENDS)})")
 
 
@@ -282,7 +305,32 @@ def address_option() -> Any:
     )  # fmt: skip
 
 
-def check_address(backend: str, address: str | None) -> None:
-    """An ``--address`` means a Ray cluster: refused with any other backend."""
+def connect_timeout_option() -> Any:
+    """The ``--connect-timeout`` option: how long a cluster address may take to answer."""
+    from fkmujoco.experiments.config import NUMBER, option
+
+    return option(
+        CONNECT_TIMEOUT, NUMBER, "with --address: seconds the cluster may take to answer and "
+        "join before the run stops, in one line and before anything is written", "S",
+        above=0, at_most=MAX_CONNECT_TIMEOUT, record=None,
+    )  # fmt: skip
+
+
+def allow_mixed_option() -> Any:
+    """The ``--allow-mixed`` option: admit cluster workers of other versions or CPUs."""
+    from fkmujoco.experiments.config import SWITCH, option
+
+    return option(
+        False, SWITCH, "with --backend ray: admit workers whose MuJoCo, dm-control, numba "
+        "or CPU differ from this driver's (refused otherwise); every kick row then records "
+        "its worker's versions", record=None,
+    )  # fmt: skip
+
+
+def check_address(backend: str, address: str | None, allow_mixed: bool = False) -> None:
+    """An ``--address`` (and ``--allow-mixed``) mean a Ray cluster: refused with any
+    other backend."""
     if address is not None and backend != "ray":
         raise UserError(f"--address {address!r} needs --backend ray")
+    if allow_mixed and backend != "ray":
+        raise UserError("--allow-mixed needs --backend ray")

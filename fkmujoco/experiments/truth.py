@@ -13,6 +13,7 @@ figures; ``empirical.csv`` the raw goal rate per (spot, plan) with its count.
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import os
 import signal
@@ -55,9 +56,16 @@ KICK_FIELDS = (
     "min_defender_distance",
     "sim_seconds",
     "wall_seconds",
+    "worker_versions",
 )
-LEGACY_KICK_FIELDS = tuple(f for f in KICK_FIELDS if f != "phase")
-"""The table before it had ``phase`` (runs/paper/): still read, with ``phase`` empty."""
+"""``worker_versions``: empty, or (a Ray study with ``--allow-mixed``) the versions and
+CPU of the worker that played the kick (``ray_backend.worker_versions``)."""
+LEGACY_KICK_FIELDS = (
+    tuple(f for f in KICK_FIELDS if f not in ("phase", "worker_versions")),
+    tuple(f for f in KICK_FIELDS if f != "worker_versions"),
+)
+"""The table's older headers, still read (a missing field is empty): before ``phase``
+(runs/paper/) and before ``worker_versions``."""
 
 
 def kick_seed(base: int, plan_index: int, spot_index: int, rep: int) -> int:
@@ -136,6 +144,7 @@ def kick_row(plan: str, x: float, y: float, rep: int, seed: int, r: dict) -> dic
         "min_defender_distance": min(dist) if dist else "",
         "sim_seconds": round(r["sim_seconds"], 4),
         "wall_seconds": round(r["wall_seconds"], 4),
+        "worker_versions": "",
     }
 
 
@@ -155,7 +164,7 @@ def _parse_kick(row: dict) -> dict:
 
 def kick_table(path: str | Path) -> Table:
     """The study's table of kicks, one row per finished kick (``KICK_FIELDS``)."""
-    return Table(path, KICK_FIELDS, _parse_kick, legacy=(LEGACY_KICK_FIELDS,))
+    return Table(path, KICK_FIELDS, _parse_kick, legacy=LEGACY_KICK_FIELDS)
 
 
 def read_kicks(path: str | Path) -> list[dict]:
@@ -198,8 +207,14 @@ def run_truth(
         LocalBackend(workers)  # the same check of --workers for every backend
     plans = [p.id for p in load_plans(cfg.plans_file)]
     spots = cfg.spots()
+    made = backend is None  # made here: its workers end with the sweep
+    runner = backend or make_backend(
+        cfg.backend, workers or default_workers(), cfg.address, cfg.connect_timeout,
+        cfg.allow_mixed,
+    )  # fmt: skip
+    runner.connect()  # a cluster that does not answer: one line, before anything is written
     out = prepare_folder(out_dir)
-    with FolderLock(out):
+    with FolderLock(out), contextlib.closing(runner) if made else contextlib.nullcontext():
         conf_path = out / "truth.json"
         conf = study_config(cfg, plans)
         check_config(conf_path, conf, growable=("kicks_per_plan",))
@@ -220,10 +235,6 @@ def run_truth(
             if tasks:
                 if cfg.record_dir:
                     Path(cfg.record_dir).mkdir(parents=True, exist_ok=True)
-                made = backend is None  # made here: its workers end with the sweep
-                runner = backend or make_backend(
-                    cfg.backend, workers or default_workers(), cfg.address
-                )
                 bar = progress_bar(
                     len(have) + len(tasks), f"truth {cfg.defense}", "kick", progress, len(have)
                 )
@@ -247,6 +258,8 @@ def run_truth(
             wall_seconds=time.perf_counter() - t0,
             environment=environment(),
         )
+        if runner.environments:  # a cluster's workers: what actually ran the kicks
+            summary["worker_environments"] = runner.environments
         write_config(out / "summary.json", summary)
     return summary
 

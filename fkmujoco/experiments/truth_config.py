@@ -19,7 +19,14 @@ from typing import TYPE_CHECKING, ClassVar
 from fkmujoco.constants import FIELD_2015
 from fkmujoco.errors import UserError
 from fkmujoco.experiments.config import NUMBER, PAIR, PATH, SWITCH, TEXT, WHOLE, Config, option
-from fkmujoco.experiments.runner import MAX_WORKERS, address_option, backend_option, check_address
+from fkmujoco.experiments.runner import (
+    MAX_WORKERS,
+    address_option,
+    allow_mixed_option,
+    backend_option,
+    check_address,
+    connect_timeout_option,
+)
 from fkmujoco.game.defenses.registry import DEFENSES
 from fkmujoco.game.pass_scores import HEURISTIC, PASS_SCORES
 from fkmujoco.game.plan_sets import PLAN_SETS
@@ -78,6 +85,8 @@ class TruthConfig(Config):
     )  # fmt: skip
     backend: str = backend_option("the kicks")
     address: str | None = address_option()
+    connect_timeout: float = connect_timeout_option()
+    allow_mixed: bool = allow_mixed_option()
     out: str | None = option(None, PATH, "output folder (default runs/truth-D)", "DIR", record=None)
     json: bool = option(False, SWITCH, "print the summary as JSON", record=None)
 
@@ -86,7 +95,7 @@ class TruthConfig(Config):
         for flag, (lo, hi) in (("--x-range", self.x_range), ("--y-range", self.y_range)):
             if lo > hi:
                 raise UserError(f"{flag} {lo!r} {hi!r}: LO must be <= HI")
-        check_address(self.backend, self.address)
+        check_address(self.backend, self.address, self.allow_mixed)
         if not len(self.spots()):
             raise UserError(
                 f"the grid (step {self.grid_step}, x {self.x_range}, y {self.y_range}) has no "
