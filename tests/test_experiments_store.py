@@ -1,6 +1,8 @@
 """The one result store and the runner: torn lines, named differences, the lock."""
 
 import json
+import os
+import signal
 import subprocess
 import sys
 
@@ -77,3 +79,37 @@ def test_config_json_roundtrip(tmp_path):
     write_config(p, {"x": (1, 2)})
     assert json.loads(p.read_text()) == {"x": [1, 2]}
     check_config(p, {"x": (1, 2)})
+
+
+def test_a_forked_child_does_not_keep_the_folder_locked_and_a_stale_lock_is_taken_over(
+    tmp_path, capsys
+):
+    """A run killed with its pool workers still alive (an older fkmujoco's orphans, or
+    any forked child) must not leave the folder locked: the child closes the lock it
+    inherited, and the next run takes the lock over, saying so in one line."""
+    code = (
+        "import os, sys, time\n"
+        "from fkmujoco.experiments.store import FolderLock\n"
+        f"FolderLock({str(tmp_path)!r}).__enter__()\n"
+        "child = os.fork()\n"
+        "if child == 0:\n"
+        "    time.sleep(60); os._exit(0)\n"
+        "print(os.getpid(), child, flush=True)\n"
+        "os._exit(0)  # killed: no clean release\n"
+    )
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    dead, child = map(int, run.stdout.split())
+    try:
+        assert os.path.exists(f"/proc/{child}") or sys.platform != "linux"  # still running
+        with FolderLock(tmp_path):
+            pass
+        err = capsys.readouterr().err.splitlines()
+        assert err == [
+            f"fkmujoco: warning: {tmp_path}: run {dead} ended without releasing it (killed or "
+            "crashed); this run takes its lock over"
+        ]
+        with FolderLock(tmp_path):  # a clean release names no owner
+            pass
+        assert capsys.readouterr().err == ""
+    finally:
+        os.kill(child, signal.SIGKILL)

@@ -19,7 +19,7 @@ ray = pytest.importorskip("ray")
 from ray.cluster_utils import Cluster  # noqa: E402
 
 from fkmujoco.errors import UserError  # noqa: E402
-from fkmujoco.experiments.ray_backend import RAY_ENV, RayBackend  # noqa: E402
+from fkmujoco.experiments.ray_backend import RAY_ENV, RayBackend, worker_versions  # noqa: E402
 from fkmujoco.experiments.truth import TruthConfig, init_worker, kick_seed, play_kick  # noqa: E402
 
 # the workers unpickle this module's functions by value (tests/ is not on their path)
@@ -197,3 +197,85 @@ def test_truth_on_ray_resumes_an_interrupted_sweep_like_the_local_one(
         summary = run_truth(cfg, on_ray, progress=False, backend=backend)
     assert summary["new_kicks"] == len(want) - 1
     assert _table(table) == want
+
+
+# ------------------------------------------------------------------ one physics
+def _other_mujoco(folder: Path, version: str = "9.9.9") -> Path:
+    """A folder that, first on a worker's PYTHONPATH, makes the worker's package
+    metadata report another MuJoCo: what a node started from another install reports."""
+    info = folder / f"mujoco-{version}.dist-info"
+    info.mkdir(parents=True)
+    (info / "METADATA").write_text(f"Metadata-Version: 2.1\nName: mujoco\nVersion: {version}\n")
+    return folder
+
+
+@pytest.fixture
+def mixed_node(cluster, tmp_path):
+    """A third node whose workers report mujoco 9.9.9; removed after the test."""
+    fake = _other_mujoco(tmp_path / "other-install")
+    node = _start(lambda: cluster.add_node(num_cpus=1, env_vars={"PYTHONPATH": str(fake)}))
+    cluster.wait_for_nodes()
+    yield node
+    cluster.remove_node(node)
+
+
+def barrier_init(folder: str, workers: int) -> None:
+    os.environ[_MARKER], os.environ[_KILL_AT] = folder, str(workers)
+    (Path(folder) / str(os.getpid())).write_text("")
+
+
+def versions_work(task: int) -> dict:
+    """The worker's MuJoCo, once every worker has been set up (so that each plays)."""
+    import time
+    from importlib import metadata
+
+    folder, workers = Path(os.environ[_MARKER]), int(os.environ[_KILL_AT])
+    t0 = time.monotonic()
+    while len(list(folder.iterdir())) < workers and time.monotonic() - t0 < 300:
+        time.sleep(0.05)
+    return {"task": task, "mujoco": metadata.version("mujoco")}
+
+
+def test_a_worker_of_another_physics_is_refused_or_recorded(mixed_node, tmp_path):
+    """Three actors on three one-CPU nodes: one lands on the node that reports another
+    MuJoCo. It is refused before it plays a task; with allow_mixed it plays, and every
+    result names its worker's versions."""
+    from fkmujoco.errors import ClusterError
+    from fkmujoco.provenance import package_version
+
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    args = (str(tmp_path / "a"), 3)
+    with closing(RayBackend(workers=3)) as backend:
+        with pytest.raises(ClusterError, match=r"runs another physics than this driver.*"
+                           r"mujoco: \S+ -> 9\.9\.9.*--allow-mixed"):  # fmt: skip
+            for row in backend.run(barrier_init, args, versions_work, list(range(30))):
+                assert row["mujoco"] != "9.9.9"  # no task ran on the refused worker
+    args = (str(tmp_path / "b"), 3)
+    with closing(RayBackend(workers=3, allow_mixed=True)) as backend:
+        rows = list(backend.run(barrier_init, args, versions_work, list(range(30))))
+    assert sorted(r["task"] for r in rows) == list(range(30))
+    for r in rows:  # each row names the versions of the worker that played it
+        assert r["worker_versions"].startswith(f"mujoco={r['mujoco']} dm-control=")
+    assert {r["mujoco"] for r in rows} == {"9.9.9", package_version("mujoco")}
+    assert len(backend.environments) == 2
+
+
+def test_a_mixed_study_records_each_kicks_worker_versions(mixed_node, two_plans_file, tmp_path):
+    import csv
+    import json
+
+    from fkmujoco.experiments.truth import run_truth
+
+    cfg = TruthConfig(
+        defense="none", kicks_per_plan=6, grid_step=1.0, x_range=(1.0, 3.0),
+        y_range=(1.0, 2.0), plans_file=str(two_plans_file), backend="ray", allow_mixed=True,
+    )  # fmt: skip
+    with closing(RayBackend(workers=3, allow_mixed=True)) as backend:
+        run_truth(cfg, tmp_path / "study", progress=False, backend=backend)
+    with open(tmp_path / "study" / "kicks.csv", newline="") as fh:
+        cells = {r["worker_versions"] for r in csv.DictReader(fh)}
+    assert cells and all(c.startswith("mujoco=") and " cpu=" in c for c in cells)
+    summary = json.loads((tmp_path / "study" / "summary.json").read_text())
+    recorded = {worker_versions(e) for e in summary["worker_environments"]}
+    assert cells <= recorded  # every kick's worker is one the summary lists

@@ -31,10 +31,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "the same reward, outcome, kick time, end time, receiver and violations. On "
         "another CPU or other versions than the study recorded, kicks need not replay "
         "bit for bit: the replay then also compares the goal rates per plan and spot "
-        "with the study's (McNemar's exact test on the paired kicks, Holm and a pooled "
-        "test) and says whether the study reproduces within noise. Also prints the "
-        "replay's speed per kick. Exit code 1 if a kick differs where it must not, 4 if "
-        "the goal rates are statistically inconsistent, 2 for bad input.",
+        "with the study's (McNemar's exact test on the paired kicks; a sign test, a "
+        "pooled test and Holm over the cells) and says whether the study reproduces "
+        "within noise. Also prints the replay's speed per kick. Exit code 1 if a kick "
+        "differs where it must not, 4 if the goal rates are statistically inconsistent, 2 "
+        "for bad input.",
     )
     p.add_argument("folder", help="a truth study folder, e.g. runs/paper/truth-time")
     p.add_argument("--kicks", type=whole_arg, default=100, metavar="N", help="kicks (default 100)")
@@ -105,10 +106,7 @@ def run(args: argparse.Namespace) -> int:
             )
         a = report.agreement
         if a is not None:
-            print(
-                f"  goal rates: {a.verdict}; {a.lost} replayed kicks lost a goal, {a.gained} "
-                f"gained one (sign test p = {a.sign_p_value:.3g})"
-            )
+            print(f"  goal rates: {a.verdict}")
             for c in a.holm_differing:
                 print(f"  differs: {c['plan']} at ({c['x']:g}, {c['y']:g}), p = {c['p_value']:.2g}")
     return exit_code(report)

@@ -16,19 +16,21 @@ out the same carry no evidence either way (they are what pairing buys: a test th
 ignored it, such as Fisher's on the two rates, would count them as noise and lose
 power).
 
-The verdict combines two tests over the N cells, each at half the level (Bonferroni),
-so that a consistent replay is called inconsistent with probability at most ``alpha``:
+The verdict combines three tests, each at a third of the level (Bonferroni), so
+that a consistent replay is called inconsistent with probability at most ``alpha``:
 
-* **Holm** over the N per-cell p-values: catches one cell that moved a lot;
+* **sign**: all ``lost`` against all ``gained`` (exact binomial, two-sided): catches a
+  goal rate that moved the same way everywhere (a change of friction, of the kicker),
+  and has power even when each cell holds one replayed kick (``--kicks``);
 * **pooled**: ``T = sum over cells of (lost - gained)^2 / (lost + gained)``, the sum
   of the per-cell McNemar statistics, with its exact null distribution (each cell's
   ``lost`` Binomial(n, 1/2), independent) estimated from ``draws`` seeded draws:
-  catches many cells that moved a little, in either direction.
+  catches many cells that moved a little, in either direction (``--per-cell``);
+* **Holm** over the N per-cell p-values: catches one cell that moved a lot.
 
 ``K of N cells within their 95 % interval`` counts the cells whose own test does not
 reject at 5 % (unadjusted: about 5 % of the cells of a consistent replay fall outside,
-fewer since the exact test is conservative). The overall change of the goal rate,
-all lost against all gained (an exact sign test), is reported too, as information.
+fewer since the exact test is conservative).
 """
 
 from __future__ import annotations
@@ -69,18 +71,18 @@ class Agreement:
     within: int
     """Cells whose own test does not reject at 5 %."""
     holm_differing: list[dict]
-    """Cells that differ after Holm's correction at alpha / 2: plan, x, y, p-value."""
+    """Cells that differ after Holm's correction at alpha / 3: plan, x, y, p-value."""
     pooled_statistic: float
     pooled_p_value: float
     lost: int
     gained: int
     sign_p_value: float
-    """All lost against all gained: whether the goal rate moved overall (information)."""
+    """All lost against all gained: whether the goal rate moved overall."""
     consistent: bool
     test: str = field(
         default="McNemar's exact test per (plan, spot) cell on the paired kicks; verdict: "
-        "Holm over the cells and the pooled sum of McNemar statistics (exact null by "
-        "simulation), each at alpha/2"
+        "the sign test of all changed kicks, the pooled sum of McNemar statistics (exact "
+        "null by simulation) and Holm over the cells, each at alpha/3"
     )
 
     @property
@@ -88,9 +90,11 @@ class Agreement:
         n = len(self.cells)
         head = "statistically consistent" if self.consistent else "statistically INCONSISTENT"
         return (
-            f"{head}: {self.within} of {n} cells within their 95 % interval; pooled test "
-            f"p = {self.pooled_p_value:.3g}, {len(self.holm_differing)} cell(s) differ after "
-            f"Holm (alpha {self.alpha:g}, each test at {self.alpha / 2:g})"
+            f"{head}: {self.within} of {n} cells within their 95 % interval; "
+            f"{self.lost} replayed kicks lost a goal, {self.gained} gained one (sign test "
+            f"p = {self.sign_p_value:.3g}), pooled test p = {self.pooled_p_value:.3g}, "
+            f"{len(self.holm_differing)} cell(s) differ after Holm (each test at "
+            f"{self.alpha / 3:.3g}, overall {self.alpha:g})"
         )
 
     def as_json(self) -> dict:
@@ -159,7 +163,8 @@ def agreement(
             )
         )  # fmt: skip
     p = [c.p_value for c in cells]
-    rejected = holm(p, alpha / 2)
+    level = alpha / 3  # three tests, Bonferroni
+    rejected = holm(p, level)
     statistic, pooled_p = pooled_test([(c.lost, c.gained) for c in cells], seed=seed)
     lost, gained = sum(c.lost for c in cells), sum(c.gained for c in cells)
     differing = [
@@ -167,6 +172,7 @@ def agreement(
         for c, r in zip(cells, rejected, strict=True)
         if r
     ]
+    sign_p = mcnemar_p(lost, gained)
     return Agreement(
         cells=cells,
         alpha=alpha,
@@ -176,6 +182,6 @@ def agreement(
         pooled_p_value=pooled_p,
         lost=lost,
         gained=gained,
-        sign_p_value=mcnemar_p(lost, gained),
-        consistent=not differing and pooled_p >= alpha / 2,
+        sign_p_value=sign_p,
+        consistent=not differing and pooled_p >= level and sign_p >= level,
     )

@@ -203,10 +203,8 @@ class LocalBackend:
                     yield result
                 refill()
             finished_all = self._idle = True
-        finally:  # on Ctrl-C, an error or an early close: drop what is queued, do not wait
+        finally:  # on Ctrl-C, an error or an early close: stop the workers, do not wait
             if not finished_all:
-                for fut in pending:
-                    fut.cancel()
                 self.close()
 
     def _pool_for(self, init: Callable[..., None], init_args: tuple) -> ProcessPoolExecutor:
@@ -245,9 +243,12 @@ class LocalBackend:
             procs = self._processes() if busy else []
             # an idle pool is waited for (cheap): Python 3.11's exit hook would otherwise
             # race its closing wakeup pipe and print an ignored OSError's traceback; a
-            # busy one (Ctrl-C, an error) is not, so that an interrupt stops at once
-            self._pool.shutdown(wait=not busy, cancel_futures=True)
-            for proc in procs:  # their tasks in flight are dropped anyway: stop them now
+            # busy one (Ctrl-C, an error) is not, and its workers are stopped at once
+            # (their tasks are dropped). Its futures are not cancelled: the pool fails
+            # them when it sees its workers gone, and failing a cancelled one raises in
+            # its thread (InvalidStateError, Python 3.11)
+            self._pool.shutdown(wait=not busy, cancel_futures=not busy)
+            for proc in procs:
                 if proc.is_alive():
                     proc.terminate()
             self._pool = self._key = None

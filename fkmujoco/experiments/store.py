@@ -297,6 +297,10 @@ def prepare_folder(folder: str | Path, flag: str = "--out") -> Path:
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
+        from fkmujoco.errors import NOT_WRITABLE
+
+        if exc.errno in NOT_WRITABLE:
+            raise  # a read-only place: the command line's own line and exit code
         raise UserError(f"{flag} {str(out)!r}: cannot create it ({exc.strerror})") from None
     check_writable(out)
     return out
