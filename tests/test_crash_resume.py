@@ -277,3 +277,30 @@ def test_every_exit_code_is_in_the_one_table_and_on_the_robustness_page():
         assert f"| {int(code)} | {meaning} |" in page, code
     assert set(EXIT_CODES) == set(Exit)
     assert int(Exit.DIFFERS) == 1 and int(Exit.BAD_INPUT) == 2  # the contracts of before
+
+
+@pytest.mark.slow
+def test_kill_9_of_a_learning_run_ends_its_simulator_workers(tmp_path):
+    """learn's pool (spawned, a simulator of about 300 MB each) dies with its parent."""
+    out = tmp_path / "learn"
+    argv = _cmd("learn", "--source", "sim", "--defense", "none", "--runs", "2", "--kicks", "4",
+                "--workers", "2", "--out", str(out), "--no-progress")  # fmt: skip
+    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    t0 = time.monotonic()
+    while not (out / "records.csv").exists() or (out / "records.csv").read_text().count("\n") < 2:
+        assert proc.poll() is None and time.monotonic() - t0 < 600, proc.communicate()
+        time.sleep(0.1)
+    workers = [p for p in _children(proc.pid) if "resource_tracker" not in _cmdline(p)]
+    assert len(workers) == 2
+    proc.kill()
+    proc.communicate()
+    assert _still_running(workers) == []
+    again = subprocess.run(argv, capture_output=True, text=True, timeout=900)
+    assert again.returncode == 0 and "takes its lock over" in again.stderr
+
+
+def _cmdline(pid: int) -> str:
+    try:
+        return Path(f"/proc/{pid}/cmdline").read_bytes().decode(errors="replace")
+    except OSError:
+        return ""

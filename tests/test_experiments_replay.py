@@ -114,3 +114,70 @@ def test_other_options_are_named(study, two_plans_file):
     )  # fmt: skip
     with pytest.raises(UserError, match="seed was 0, now 7"):
         run_truth(cfg, study, workers=1, progress=False)
+
+
+def _made_elsewhere(folder, cpu="Another CPU @ 1.00GHz"):
+    conf = json.loads((folder / "truth.json").read_text())
+    conf["environment"]["cpu"] = cpu
+    (folder / "truth.json").write_text(json.dumps(conf))
+
+
+def test_elsewhere_the_replay_says_whether_the_goal_rates_agree(study, tmp_path, capsys):
+    """A study made on another CPU: kicks need not replay bit for bit; the replay
+    compares the goal rates per (plan, spot) and passes when they agree."""
+    other = tmp_path / "other"
+    shutil.copytree(study, other)
+    _made_elsewhere(other)
+    argv = ["replay", str(other), "--per-cell", "5", "--workers", "1", "--no-progress"]
+    assert main([*argv, "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["same_physics"] is False and out["replayed"] == 2
+    agree = out["agreement"]
+    assert agree["consistent"] and len(agree["cells"]) == 2
+    assert agree["verdict"].startswith("statistically consistent: 2 of 2 cells within their 95 %")
+    assert "McNemar" in agree["test"] and out["environment"]["cpu"] != "Another CPU @ 1.00GHz"
+    assert main(argv) == 0
+    text = capsys.readouterr().out
+    assert "made on another CPU or other versions" in text and "goal rates: statistically" in text
+
+
+@pytest.fixture(scope="module")
+def study16(two_plans_file, tmp_path_factory):
+    # 2 plans x 1 spot x 8 repetitions = 16 kicks: enough for a verdict
+    cfg = TruthConfig(
+        defense="time", kicks_per_plan=8, grid_step=1.0, x_range=(2.5, 2.5),
+        y_range=(1.5, 1.5), plans_file=str(two_plans_file),
+    )  # fmt: skip
+    out = tmp_path_factory.mktemp("study16")
+    run_truth(cfg, out, workers=2, progress=False)
+    return out
+
+
+def test_goal_rates_that_moved_are_inconsistent_exit_4_and_kicks_that_differ_here_exit_1(
+    study16, tmp_path, capsys
+):
+    """The study's rewards changed all one way (as a physics that scores more would):
+    made here, a differing kick is exit 1 as always; made elsewhere, the goal rates are
+    statistically inconsistent, exit 4."""
+    moved = tmp_path / "moved"
+    shutil.copytree(study16, moved)
+    table = moved / "kicks.csv"
+    with open(table, newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    goals = sum(r["reward"] == "1" for r in rows)
+    to = "1" if goals <= len(rows) / 2 else "0"  # at least 8 kicks change, the same way
+    for r in rows:
+        r["reward"] = to
+    with open(table, "w", newline="") as fh:
+        w = csv.DictWriter(fh, list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    argv = ["replay", str(moved), "--per-cell", "8", "--workers", "2", "--json"]
+    assert main(argv) == 1  # here: every kick must come out the same
+    capsys.readouterr()
+    _made_elsewhere(moved)
+    assert main(argv) == 4
+    agree = json.loads(capsys.readouterr().out)["agreement"]
+    assert not agree["consistent"] and agree["sign_p_value"] < 0.05 / 3
+    assert agree["verdict"].startswith("statistically INCONSISTENT")
+    assert main([*argv, "--statistics"]) == 4  # asked for, and still elsewhere

@@ -143,7 +143,10 @@ def pooled_test(changed: list[tuple[int, int]], draws: int = DRAWS, seed: int = 
 
 
 def agreement(
-    pairs: Iterable[tuple[str, float, float, int, int]], alpha: float = ALPHA, seed: int = 0
+    pairs: Iterable[tuple[str, float, float, int, int]],
+    alpha: float = ALPHA,
+    seed: int = 0,
+    draws: int = DRAWS,
 ) -> Agreement:
     """Compare replayed kicks with the study's: ``pairs`` of (plan, x, y, study reward,
     replay reward), one per replayed kick."""
@@ -165,7 +168,7 @@ def agreement(
     p = [c.p_value for c in cells]
     level = alpha / 3  # three tests, Bonferroni
     rejected = holm(p, level)
-    statistic, pooled_p = pooled_test([(c.lost, c.gained) for c in cells], seed=seed)
+    statistic, pooled_p = pooled_test([(c.lost, c.gained) for c in cells], draws, seed)
     lost, gained = sum(c.lost for c in cells), sum(c.gained for c in cells)
     differing = [
         {"plan": c.plan, "x": c.x, "y": c.y, "p_value": c.p_value}
