@@ -133,9 +133,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     with _stop_signals() as stop:
         try:
             return int(args.func(args) or 0)
-        except UserError as exc:
+        except UserError as exc:  # bad input (2), or a folder not writable (7)
             print(f"fkmujoco: error: {exc}", file=sys.stderr)
-            return Exit.BAD_INPUT
+            return exc.exit_code
         except SimulationError as exc:
             print(f"fkmujoco: simulation error: {exc}", file=sys.stderr)
             return Exit.SIMULATION

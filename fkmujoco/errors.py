@@ -62,6 +62,13 @@ class UserError(ValueError):
     exit_code = Exit.BAD_INPUT
 
 
+class NotWritable(UserError):
+    """An output folder or file that cannot be written to (a read-only file system,
+    permissions): found before anything is played, exit 7."""
+
+    exit_code = Exit.NOT_WRITABLE
+
+
 class SimulationError(RuntimeError):
     """MuJoCo went unstable (NaN, warning); the episode's result is void."""
 

@@ -1,6 +1,13 @@
 """Fixtures shared by several test modules."""
 
+import os
+
 import pytest
+
+# The suite's studies are throwaway, and a checkout being edited is dirty: the studies
+# it starts (in this process and in the commands it runs) do not refuse a dirty tree.
+# tests/test_robustness_dirty.py unsets it to test the refusal.
+os.environ["FKMUJOCO_ALLOW_DIRTY"] = "1"
 
 TWO_PLANS = """
 schema = 1
@@ -33,3 +40,17 @@ def two_plans_file(tmp_path_factory):
     path = tmp_path_factory.mktemp("plans") / "two.toml"
     path.write_text(TWO_PLANS)
     return path
+
+
+@pytest.fixture
+def one_line_error(capsys):
+    """Call a study's ``main(argv)`` that must refuse its input: exit status 2 and one
+    line on stderr (no traceback), which is returned."""
+
+    def call(main, argv):
+        status = main(argv)
+        err = capsys.readouterr().err
+        assert status == 2 and err.count("\n") == 1 and "Traceback" not in err, err
+        return err
+
+    return call

@@ -244,9 +244,9 @@ def test_a_read_only_folder_is_one_line_before_anything_is_played(
         r = _read_only(ro, argv)
         assert r.returncode == Exit.NOT_WRITABLE, (what, r.stderr)
         (line,) = _lines(r.stderr)
-        assert line.startswith("fkmujoco: error: cannot write ") and str(ro) in line, what
+        assert line.startswith("fkmujoco: error: ") and str(ro) in line, what
         assert "Read-only file system" in line or "Permission denied" in line, what
-        assert r.stdout == "" or what == "demo", (what, r.stdout)  # nothing was played
+        assert r.stdout == "", (what, r.stdout)  # nothing was played
     assert {p.name: p.read_bytes() for p in (ro / "study").iterdir()} == before
 
 

@@ -32,7 +32,7 @@ def test_defaults_are_the_classes_own():
     assert POLICIES["linucb"].beta_for(None) == P.DEFAULT_LINUCB_ALPHA
     assert POLICIES["gp-ucb"].beta_for(0.3) == 0.3
     assert POLICIES["ucb1"].beta_for(0.3) is None
-    assert [n for n in POLICIES if POLICIES[n].needs_truth] == ["best-fixed", "oracle"]
+    assert [n for n in POLICIES if POLICIES[n].needs_truth] == ["best-fixed", "oracle", "ideal"]
     assert "linucb: alpha, 1.0" in beta_help() and "gp-ucb: 1.0" in beta_help()
 
 

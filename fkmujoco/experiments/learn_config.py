@@ -38,6 +38,7 @@ from fkmujoco.experiments.runner import (
     check_address,
     connect_timeout_option,
 )
+from fkmujoco.files import check_writable_folder
 from fkmujoco.game.defenses.registry import DEFENSES
 from fkmujoco.learning.registry import POLICIES
 
@@ -159,8 +160,13 @@ class LearnConfig(Config):
         "exists)", record=None,
     )  # fmt: skip
     record: str | None = option(
-        None, PATH, "write the experiment as a Rerun recording (.rrd)", "FILE", record=None
-    )
+        None, PATH, "write the experiment as a Rerun recording (.rrd): every kick of the "
+        "store, rebuilt whole when it grows, never rewritten smaller", "FILE", record=None,
+    )  # fmt: skip
+    force: bool = option(
+        False, SWITCH, "replace a --record file that holds another experiment or more kicks",
+        record=None,
+    )  # fmt: skip
     record_episodes: str | None = option(
         None,
         PATH,
@@ -176,6 +182,10 @@ class LearnConfig(Config):
     address: str | None = address_option()
     connect_timeout: float = connect_timeout_option()
     allow_mixed: bool = allow_mixed_option()
+    allow_dirty: bool = option(
+        False, SWITCH, "with --out or --record: start even if tracked files of the git "
+        "checkout differ from its commit (run.json then names them)", record=None,
+    )  # fmt: skip
     sim: Mapping[str, Any] = option(
         {},
         TABLE,
@@ -208,9 +218,7 @@ class LearnConfig(Config):
                 raise UserError(f"--record {self.record!r} is a folder, not a file")
             if not Path(self.record).resolve().parent.is_dir():
                 raise UserError(f"folder for --record {self.record!r} does not exist")
-            from fkmujoco.experiments.store import check_writable
-
-            check_writable(Path(self.record).resolve().parent)
+            check_writable_folder(Path(self.record).resolve().parent, f"--record {self.record!r}")
         if self.source == "sim":
             _check_sim_options(self.sim)
 

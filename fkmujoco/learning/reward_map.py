@@ -49,6 +49,7 @@ class RewardMap:
     source: str = "<memory>"
     _index: dict[tuple[float, float], int] = field(init=False, repr=False)
     _interp: list = field(init=False, repr=False, default_factory=list)
+    _hull: list = field(init=False, repr=False, default_factory=list)
 
     def __post_init__(self) -> None:
         pts = np.asarray(self.points, dtype=float).reshape(-1, 2)
@@ -118,12 +119,23 @@ class RewardMap:
             return None, tree
 
     def contains(self, spots: np.ndarray) -> np.ndarray:
-        """Which spots lie inside the convex hull of the points (continuous spot draws)."""
+        """Which spots lie inside the convex hull of the points (continuous spot draws).
+
+        The triangulation is built once per map: ContinuousSpots asks at every draw, and
+        a qhull run per draw cost more than the learner's decision."""
         spots = np.asarray(spots, dtype=float).reshape(-1, 2)
+        if not self._hull:
+            try:
+                self._hull.append(Delaunay(self.points))
+            except (QhullError, ValueError):
+                self._hull.append(None)
+        tri = self._hull[0]
         try:
-            return Delaunay(self.points).find_simplex(spots) >= 0
-        except (QhullError, ValueError):
-            return np.zeros(len(spots), dtype=bool)
+            if tri is not None:
+                return tri.find_simplex(spots) >= 0
+        except ValueError:
+            pass
+        return np.zeros(len(spots), dtype=bool)
 
     def best(self, spot: Sequence[float] | np.ndarray) -> tuple[str, float]:
         r = self.rbar(spot)
@@ -138,8 +150,12 @@ class RewardMap:
     def to_csv(
         self, path: str | Path, point_format: str = ".6g", value_format: str = ".6g"
     ) -> None:
-        """The map in its CSV format (the one writer of it); formats of x, y and rbar."""
-        with open(path, "w", newline="") as fh:
+        """The map in its CSV format (the one writer of it); formats of x, y and rbar.
+        Written atomically (:func:`fkmujoco.files.atomic_open`): a reader or a crash
+        sees the old map or the new one, never part of one."""
+        from fkmujoco.files import atomic_open
+
+        with atomic_open(path, "w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow(REQUIRED_COLUMNS)
             for (x, y), row in zip(self.points, self.values, strict=True):
