@@ -24,6 +24,7 @@ and physics included).
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
 import re
 import secrets
@@ -31,7 +32,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import IO
 
-from fkmujoco.errors import UserError
+from fkmujoco.errors import NotWritable, UserError
 
 _TEMP = re.compile(r"^\..+\.[0-9a-f]{8}\.tmp(\.[^.]+)?$")
 """The names :func:`temporary_name` makes (``.map.csv.1a2b3c4d.tmp.csv``)."""
@@ -221,14 +222,25 @@ def remove_stale_temporaries(folder: str | Path) -> list[Path]:
 
 
 def check_writable_folder(folder: str | Path, what: str) -> None:
-    """A UserError naming ``what`` when ``folder`` is missing, not a folder, or cannot
-    be written to (a new file and a rename into it are what a result needs)."""
+    """A UserError naming ``what`` when ``folder`` is missing or not a folder, and a
+    :class:`~fkmujoco.errors.NotWritable` (exit 7) with the cause when it cannot be
+    written to (a new file and a rename into it are what a result needs)."""
     f = Path(folder)
     if not f.is_dir():
         raise UserError(f"folder {str(f)!r} for {what} does not exist")
     # access(2) answers for this process's user, and with EROFS on a read-only mount
     if not os.access(f, os.W_OK | os.X_OK):
-        raise UserError(f"folder {str(f)!r} for {what} is not writable")
+        raise NotWritable(f"folder {str(f)!r} for {what} is not writable ({_why(f)})")
+
+
+def _why(folder: Path) -> str:
+    """Why ``folder`` cannot be written to: a read-only file system, or permissions."""
+    try:
+        if os.statvfs(folder).f_flag & os.ST_RDONLY:
+            return os.strerror(errno.EROFS)
+    except (OSError, AttributeError):
+        pass
+    return os.strerror(errno.EACCES)
 
 
 def check_output_file(path: str | Path, flag: str, *, force: bool = False) -> Path:

@@ -22,7 +22,7 @@ from pathlib import Path
 import pytest
 
 from fkmujoco.cli import main
-from fkmujoco.errors import UserError
+from fkmujoco.errors import Exit, UserError
 from fkmujoco.experiments.learn import LearnConfig, load_records, run_learning
 from fkmujoco.experiments.store import FolderLock, Table
 from fkmujoco.experiments.truth import TruthConfig, run_truth
@@ -300,8 +300,9 @@ def test_a_read_only_folder_is_refused_before_anything_is_played(tmp_path, args)
     folder = tmp_path / "ro"
     folder.mkdir()
     done = _read_only(folder, *[a.format(d=folder) for a in args])
-    assert done.returncode == 2, done.stderr
-    assert "is not writable" in done.stderr and done.stderr.count("\n") == 1
+    assert done.returncode == Exit.NOT_WRITABLE, done.stderr  # 7: fkmujoco.errors
+    assert "is not writable (Read-only file system)" in done.stderr
+    assert done.stderr.count("\n") == 1
     assert done.stdout == "" and not list(folder.iterdir())
 
 

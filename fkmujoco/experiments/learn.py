@@ -166,9 +166,20 @@ def _parse_record(row: dict) -> KickRecord:
     )
 
 
-def record_table(path: str | Path) -> Table:
-    """``records.csv``: every kick of every run, one row each."""
-    return Table(path, RECORD_FIELDS, _parse_record)
+TABLE_FIELDS = (*RECORD_FIELDS, "worker_versions")
+"""``records.csv``'s columns: a kick record, and the versions and CPU of the Ray worker
+that played it when a run admits mixed workers (``--allow-mixed``; empty otherwise)."""
+
+
+def record_table(path: str | Path, parse: Callable[[dict], Any] = _parse_record) -> Table:
+    """``records.csv``: every kick of every run, one row each (the header before
+    ``worker_versions`` still read)."""
+    return Table(path, TABLE_FIELDS, parse, legacy=(RECORD_FIELDS,))
+
+
+def _parse_row(row: dict) -> tuple[KickRecord, dict]:
+    """A row checked as a record, and kept as written (its ``worker_versions`` too)."""
+    return _parse_record(row), row
 
 
 def load_records(path: str | Path) -> dict[int, list[KickRecord]]:
@@ -221,7 +232,7 @@ def _number_episodes(source: Any, cfg: LearnConfig, run: int, kick: int) -> None
 def _run_parallel(
     cfg: LearnConfig,
     history: dict[int, list[KickRecord]],
-    on_kick: Callable[[KickRecord], None],
+    on_kick: Callable[[KickRecord, str], None],
     backend: Backend,
 ) -> dict[int, list[KickRecord]]:
     """Runs spread over processes, in rounds of one part per unfinished run.
@@ -244,7 +255,7 @@ def _run_parallel(
             for row in part["records"]:
                 rec = KickRecord(**row)
                 done[rec.run].append(rec)
-                on_kick(rec)
+                on_kick(rec, part.get("worker_versions", ""))
 
 
 # ---------------------------------------------------------------- the experiment
@@ -267,13 +278,14 @@ def run_learning(
 ) -> LearnResult:
     """Play every missing kick of the experiment; write its store if ``config.out``.
 
-    ``backend`` runs the runs in parallel (default: local processes when
-    ``config.workers > 1`` and there is more than one run). Everything is checked
-    before anything is written: the options, the git tree when the run records
-    anything (``config.allow_dirty``), the saved records (each kick once, in order, of
-    this experiment) and an existing ``--record`` file (:func:`recording_wanted`). A
-    run with nothing to play changes no file; its recording, if asked for, is written
-    only when the file does not hold every kick yet."""
+    ``backend`` runs the runs in parallel (default: a Ray cluster with ``config.backend``
+    "ray", for any number of runs; local processes when ``config.workers > 1`` and
+    there is more than one run). Everything is checked before anything is written: the
+    options, the cluster (one line within ``config.connect_timeout``), the git tree when
+    the run records anything (``config.allow_dirty``), the saved records (each kick
+    once, in order, of this experiment) and an existing ``--record`` file
+    (:func:`recording_wanted`). A run with nothing to play changes no file; its
+    recording, if asked for, is written only when the file does not hold every kick yet."""
     from threadpoolctl import threadpool_limits
 
     from fkmujoco.experiments.progress import progress_bar
@@ -287,6 +299,13 @@ def run_learning(
     writes = bool(cfg.out or cfg.record or cfg.record_episodes)
     outputs = [cfg.out] if cfg.out else []
     changes = check_clean_tree(cfg.allow_dirty, outputs, "a learning experiment") if writes else []
+    runner = backend
+    if runner is None and cfg.backend == "ray":
+        from fkmujoco.experiments.runner import make_backend
+
+        runner = make_backend("ray", cfg.workers, cfg.address, cfg.connect_timeout, cfg.allow_mixed)
+    if runner is not None:
+        runner.connect()  # a cluster that does not answer: one line, nothing written yet
     out = prepare_folder(cfg.out) if cfg.out else None
     lock = FolderLock(out) if out is not None else None
     if lock is not None:
@@ -295,6 +314,7 @@ def run_learning(
     log = None
     try:
         history: dict[int, list[KickRecord]] = {}
+        saved_rows: dict[int, list[dict]] = {}
         table = None
         saved: dict[str, Any] | None = None
         record = {**conf, "environment": record_of(changes)}
@@ -303,11 +323,12 @@ def run_learning(
             if records.exists() and not run_json.exists():
                 raise UserError(f"--out {str(out)!r} holds records.csv but no run.json")
             saved = check_config(run_json, record)
-            table = record_table(records)
-            rows = table.read() if saved is not None else []
-            check_records(table, rows, cfg.runs, cfg.kicks, built.plans)
-            for rec in rows:
+            table = record_table(records, _parse_row)
+            pairs = table.read() if saved is not None else []
+            check_records(table, [rec for rec, _ in pairs], cfg.runs, cfg.kicks, built.plans)
+            for rec, row in pairs:
                 history.setdefault(rec.run, []).append(rec)
+                saved_rows.setdefault(rec.run, []).append(row)  # as written: worker_versions
         had = sum(len(v) for v in history.values())
         held = recording_held(cfg, conf, had, total) if cfg.record else None  # checked first
         if out is not None and (saved is None or had < total):
@@ -323,23 +344,18 @@ def run_learning(
                 for rec in history[r]:
                     log(rec)
         if table is not None and had < total:
-            table.open(rec.as_dict() for r in sorted(history) for rec in history[r])
+            table.open(row for r in sorted(saved_rows) for row in saved_rows[r])
         bar = progress_bar(total, f"learn {cfg.policy}", "kick", progress, had)
 
-        def on_kick(rec: KickRecord) -> None:
+        def on_kick(rec: KickRecord, worker_versions: str = "") -> None:
             if table is not None:
-                table.append(rec.as_dict())
+                table.append({**rec.as_dict(), "worker_versions": worker_versions})
             if log is not None:
                 log(rec)
             bar.update(1)
 
         try:
-            runner = backend
-            if runner is None and cfg.backend == "ray":
-                from fkmujoco.experiments.runner import make_backend
-
-                runner = make_backend("ray", cfg.workers, cfg.address)
-            if cfg.runs > 1 and (cfg.workers > 1 or runner is not None):
+            if runner is not None or (cfg.runs > 1 and cfg.workers > 1):
                 runner = runner or LocalBackend(cfg.workers, context="spawn")
                 try:
                     done = _run_parallel(cfg, history, on_kick, runner)
@@ -357,6 +373,8 @@ def run_learning(
             if table is not None:
                 table.close()
         result = {**conf, **exp.summary()}
+        if runner is not None and runner.environments:  # a cluster's: what actually ran
+            result["worker_environments"] = runner.environments
         if log is not None:
             log.finish(result)
             log = None

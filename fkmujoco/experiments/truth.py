@@ -18,6 +18,7 @@ conflicting are refused), every file but the append-only table is written atomic
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import json
 import os
@@ -74,9 +75,16 @@ KICK_FIELDS = (
     "min_defender_distance",
     "sim_seconds",
     "wall_seconds",
+    "worker_versions",
 )
-LEGACY_KICK_FIELDS = tuple(f for f in KICK_FIELDS if f != "phase")
-"""The table before it had ``phase`` (runs/paper/): still read, with ``phase`` empty."""
+"""``worker_versions``: empty, or (a Ray study with ``--allow-mixed``) the versions and
+CPU of the worker that played the kick (``ray_backend.worker_versions``)."""
+LEGACY_KICK_FIELDS = (
+    tuple(f for f in KICK_FIELDS if f not in ("phase", "worker_versions")),
+    tuple(f for f in KICK_FIELDS if f != "worker_versions"),
+)
+"""The table's older headers, still read (a missing field is empty): before ``phase``
+(runs/paper/) and before ``worker_versions``."""
 
 
 # ------------------------------------------------------------------ workers
@@ -156,6 +164,7 @@ def kick_row(plan: str, x: float, y: float, rep: int, seed: int, r: dict) -> dic
         "min_defender_distance": min(dist) if dist else "",
         "sim_seconds": round(r["sim_seconds"], 4),
         "wall_seconds": round(r["wall_seconds"], 4),
+        "worker_versions": "",
     }
 
 
@@ -170,7 +179,7 @@ def _parse_kick(row: dict) -> dict:
 
 def kick_table(path: str | Path) -> Table:
     """The study's table of kicks, one row per finished kick (``KICK_FIELDS``)."""
-    return Table(path, KICK_FIELDS, _parse_kick, legacy=(LEGACY_KICK_FIELDS,))
+    return Table(path, KICK_FIELDS, _parse_kick, legacy=LEGACY_KICK_FIELDS)
 
 
 def read_kicks(path: str | Path) -> list[dict]:
@@ -185,8 +194,10 @@ def study_config(
     """What ``truth.json`` holds: the options that decide the kicks (the config's
     record, :meth:`~fkmujoco.experiments.config.Config.describe`), the plan ids, the
     hash of each plan's definition (:meth:`~fkmujoco.game.plans.Plan.digest`) and the
-    environment (with the changed files of a dirty checkout, ``changes``). ``plans``
-    are the study's plans, or their ids in ``cfg.plans_file``."""
+    environment (with the changed files of a dirty checkout, ``changes``, and the folder
+    the study was run from: a relative ``--plans`` is relative to it, so ``fkmujoco
+    replay`` finds the plans from anywhere). ``plans`` are the study's plans, or their
+    ids in ``cfg.plans_file``."""
     from fkmujoco.game.plans import get_plan, load_plans
 
     if any(isinstance(p, str) for p in plans):
@@ -197,7 +208,7 @@ def study_config(
         **cfg.describe(
             plans=[p.id for p in chosen], plan_hashes={p.id: p.digest() for p in chosen}
         ),
-        "environment": record_of(changes),
+        "environment": {**record_of(changes), "cwd": os.getcwd()},
     }
 
 
@@ -255,9 +266,15 @@ def run_truth(
     plans = [p.id for p in plan_set]
     spots = cfg.spots()
     changes = check_clean_tree(cfg.allow_dirty, [out_dir], "a truth study")
+    made = backend is None  # made here: its workers end with the sweep
+    runner = backend or make_backend(
+        cfg.backend, workers or default_workers(), cfg.address, cfg.connect_timeout,
+        cfg.allow_mixed,
+    )  # fmt: skip
+    runner.connect()  # a cluster that does not answer: one line, before anything is written
     out = prepare_folder(out_dir)
     t0 = time.perf_counter()
-    with FolderLock(out):
+    with FolderLock(out), contextlib.closing(runner) if made else contextlib.nullcontext():
         conf_path = out / "truth.json"
         table = kick_table(out / "kicks.csv")
         done = table.read()
@@ -287,17 +304,22 @@ def run_truth(
             write_config(conf_path, record)
         rows = done
         if tasks:
-            rows = _play(cfg, tasks, table, done, len(have), workers, progress, backend)
+            rows = _play(cfg, tasks, table, done, len(have), progress, runner)
+            if made:
+                runner.close()  # its workers are not needed for the maps
         summary = None if tasks else _current_summary(out, rows, plans)
         if summary is not None:
             return {**summary, "new_kicks": 0, "wall_seconds": time.perf_counter() - t0,
                     "maps_written": False}  # fmt: skip
 
         def describe(maps: dict) -> dict:
-            return {
+            described = {
                 **maps, "defense": cfg.defense, "kicks": len(rows), "new_kicks": len(tasks),
                 "wall_seconds": time.perf_counter() - t0, "environment": record_of(changes),
             }  # fmt: skip
+            if runner.environments:  # a cluster's workers: what actually played the kicks
+                described["worker_environments"] = runner.environments
+            return described
 
         summary = write_maps(rows, plans, spots, out, describe)
     return {**summary, "maps_written": True}
@@ -309,17 +331,15 @@ def _play(
     table: Table,
     done: list[dict],
     had: int,
-    workers: int | None,
     progress: bool,
-    backend: Backend | None,
+    runner: Backend,
 ) -> list[dict]:
-    """Play ``tasks`` into ``table`` (each row flushed as it comes); every row after."""
+    """Play ``tasks`` on ``runner`` into ``table`` (each row flushed as it comes); every
+    row after."""
     table.open(done)  # a torn line is dropped before appending
     try:
         if cfg.record_dir:
             Path(cfg.record_dir).mkdir(parents=True, exist_ok=True)
-        made = backend is None  # made here: its workers end with the sweep
-        runner = backend or make_backend(cfg.backend, workers or default_workers(), cfg.address)
         bar = progress_bar(had + len(tasks), f"truth {cfg.defense}", "kick", progress, had)
         try:
             init_args = (cfg.defense, cfg.plans_file, cfg.record_dir, cfg.pass_score)
@@ -328,8 +348,6 @@ def _play(
                 bar.update(1)
         finally:
             bar.close()
-            if made:
-                runner.close()
     finally:
         table.close()
     return table.read()
