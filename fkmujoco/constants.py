@@ -98,6 +98,12 @@ FIELD_DIV_B = FieldGeometry(
 """Current Division B: 0.3 m run-off, 2 m x 1 m rectangular defense area."""
 FIELDS = {"2015": FIELD_2015, "divb": FIELD_DIV_B}
 
+BROADCAST_CAMERA = "broadcast"
+"""The scene's fixed television camera (``physics/scene.py`` places it), from which the
+Gymnasium environments' ``rgb_array`` frames are rendered."""
+FRAME_WIDTH, FRAME_HEIGHT = 640, 360
+"""Pixels of an ``rgb_array`` frame by default: 16:9, the aspect the camera is framed for."""
+
 
 # --------------------------------------------------------------------------
 # Rules (2015)
@@ -126,6 +132,8 @@ class Rules:
 
 
 RULES = Rules()
+MAX_BALL_SPEED_DIV_B = 6.5
+"""m/s: today's legal ball speed (Division B rules); the 2015 rules' is ``Rules.max_ball_speed``."""
 
 
 # --------------------------------------------------------------------------

@@ -6,26 +6,42 @@ Every result file (``truth.json``, ``run.json``, ``summary.json``,
 ``environment``, so that a study that promises bit-for-bit replay says which
 MuJoCo build (and which numpy, numba, scikit-learn) it promises it for.
 :func:`differences` names what differs between two of them; ``fkmujoco
-replay`` prints that as a warning and still compares.
+replay`` prints that as a warning and still compares, and :func:`same_physics` says
+whether a replay may expect every kick bit for bit.
+
+The versions the package was validated on (``fkmujoco physics``, the identity test,
+the committed studies) are those of the lock, ``uv.lock``, copied at release into
+``fkmujoco/data/validated.json`` (:func:`validated_from_lock`; ``make validated``
+writes it, a test holds it equal to the lock). Every command compares the installed
+ones with it at start (:func:`check_validated`) and says in one line when they differ.
 """
 
 from __future__ import annotations
 
 import functools
+import json
 import platform
 import subprocess
+import sys
+import tomllib
 from collections.abc import Mapping
-from importlib import metadata
+from importlib import metadata, resources
 from pathlib import Path
 
 PACKAGES = ("mujoco", "dm-control", "numpy", "scikit-learn", "numba", "rerun-sdk")
 """The packages whose versions are recorded: those that change an episode (the
 physics, the compiled control), a learner (the GPs) or a recording."""
 
+VALIDATED_PACKAGES = ("mujoco", "dm-control", "numba")
+"""The packages whose version decides an episode bit for bit: the physics, the model
+loader, the compiled control kernels."""
+
 _SOURCE = Path(__file__).resolve().parent
 
 
-def _version(name: str) -> str:
+def package_version(name: str) -> str:
+    """The installed version of the distribution ``name``, read from its metadata
+    (nothing is imported), or "not installed"."""
     try:
         return metadata.version(name)
     except metadata.PackageNotFoundError:
@@ -43,25 +59,58 @@ def cpu_model() -> str:
     return platform.processor() or platform.machine()
 
 
-def commit() -> str:
-    """The git commit of the package's source, with ``+dirty`` for uncommitted
-    changes; ``unknown`` for an installed wheel (no repository beside it)."""
+def _git(args: list[str], cwd: Path) -> subprocess.CompletedProcess:
+    return subprocess.run(["git", *args], cwd=cwd, capture_output=True, text=True, timeout=10)
+
+
+def tracked_changes(source: Path = _SOURCE) -> list[str] | None:
+    """The repository-relative paths of tracked files that differ from the commit (in
+    the work tree or the index: modified, deleted, staged), for the git repository whose
+    tracked tree holds ``source``; None when there is no such repository (an installed
+    wheel, or a copy of the package inside an ignored folder of a checkout, such as a
+    virtual environment's site-packages, which is not that checkout's source).
+
+    Untracked files are not changes: a study's new outputs, scratch files and caches do
+    not make the tree dirty. The whole tree counts, not only the package: a config
+    under runs/ that differs from the commit changes what a study does."""
     try:
-        head = subprocess.run(
-            ["git", "rev-parse", "HEAD"], cwd=_SOURCE, capture_output=True, text=True, timeout=5
+        top = _git(["rev-parse", "--show-toplevel"], source)
+        if top.returncode != 0:
+            return None
+        if not _git(["ls-files", "--", "."], source).stdout.strip():
+            return None  # inside a checkout, but not its tracked source
+        status = _git(
+            ["status", "--porcelain=v1", "-z", "--untracked-files=no"], Path(top.stdout.strip())
         )
-        if head.returncode != 0:
-            return "unknown"
-        dirty = subprocess.run(
-            ["git", "status", "--porcelain", "--untracked-files=no", "--", "."],
-            cwd=_SOURCE.parent,
-            capture_output=True,
-            text=True,
-            timeout=5,
-        )
-        return head.stdout.strip() + ("+dirty" if dirty.stdout.strip() else "")
+        if status.returncode != 0:
+            return None
+    except (OSError, subprocess.SubprocessError):
+        return None
+    out = []
+    entries = iter(status.stdout.split("\0"))
+    for entry in entries:
+        if not entry:
+            continue
+        out.append(entry[3:])
+        if entry[0] in "RC":  # a rename or copy: the next field is its origin
+            next(entries, None)
+    return out
+
+
+def commit(source: Path = _SOURCE) -> str:
+    """The git commit of the package's source, with ``+dirty`` when tracked files differ
+    from it (:func:`tracked_changes`; untracked files do not count); ``unknown`` when
+    the source is not a checkout's tracked tree (an installed wheel)."""
+    changes = tracked_changes(source)
+    if changes is None:
+        return "unknown"
+    try:
+        head = _git(["rev-parse", "HEAD"], source)
     except (OSError, subprocess.SubprocessError):
         return "unknown"
+    if head.returncode != 0:
+        return "unknown"
+    return head.stdout.strip() + ("+dirty" if changes else "")
 
 
 @functools.cache
@@ -72,7 +121,7 @@ def environment() -> dict[str, object]:
     study runs, and asking git per kick would cost more than the kick)."""
     return {
         "python": platform.python_version(),
-        "packages": {name: _version(name) for name in PACKAGES},
+        "packages": {name: package_version(name) for name in PACKAGES},
         "cpu": cpu_model(),
         "platform": platform.platform(),
         "commit": commit(),
@@ -96,3 +145,71 @@ def differences(recorded: Mapping, current: Mapping | None = None) -> list[str]:
         if recorded.get(key) != current.get(key):
             out.append(f"{key}: {recorded.get(key)} -> {current.get(key)}")
     return out
+
+
+def same_physics(recorded: Mapping, current: Mapping | None = None) -> bool:
+    """Whether an episode recorded under ``recorded`` must come out bit for bit the same
+    under ``current`` (default: here): the same Python, package versions, CPU model and
+    C library. The kernel's release (the rest of ``platform``) does not round numbers."""
+    current = environment() if current is None else current
+    if recorded.get("python") != current.get("python") or recorded.get("cpu") != current.get("cpu"):
+        return False
+    if (recorded.get("packages") or {}) != (current.get("packages") or {}):
+        return False
+    return _libc(recorded.get("platform")) == _libc(current.get("platform"))
+
+
+def _libc(platform_text: object) -> str:
+    """The C library of a ``platform.platform()`` string ("glibc2.36"), "" if none."""
+    text = str(platform_text or "")
+    return text.rsplit("-with-", 1)[1] if "-with-" in text else ""
+
+
+# ---------------------------------------------------------------- validated versions
+def validated_from_lock(lock_text: str) -> dict[str, str]:
+    """The versions of :data:`VALIDATED_PACKAGES` in a ``uv.lock`` file's text."""
+    packages = tomllib.loads(lock_text).get("package", [])
+    found = {p["name"]: p["version"] for p in packages if p.get("name") in VALIDATED_PACKAGES}
+    missing = [n for n in VALIDATED_PACKAGES if n not in found]
+    if missing:
+        raise ValueError(f"the lock has no {', '.join(missing)}")
+    return {n: found[n] for n in VALIDATED_PACKAGES}
+
+
+def write_validated(lock: str | Path, out: str | Path | None = None) -> Path:
+    """Write ``fkmujoco/data/validated.json`` (or ``out``) from the lock file ``lock``."""
+    path = Path(out) if out is not None else _SOURCE / "data" / "validated.json"
+    text = json.dumps({"packages": validated_from_lock(Path(lock).read_text())}, indent=2)
+    path.write_text(text + "\n")
+    return path
+
+
+def validated() -> dict[str, str]:
+    """The versions the package was validated on (its shipped ``validated.json``)."""
+    text = (resources.files("fkmujoco") / "data" / "validated.json").read_text()
+    return dict(json.loads(text)["packages"])
+
+
+def unvalidated(installed: Mapping[str, str] | None = None) -> list[str]:
+    """``name installed (validated on V)`` for each validated package whose installed
+    version differs; [] when all match."""
+    want = validated()
+    have = installed if installed is not None else {n: package_version(n) for n in want}
+    return [f"{n} {have.get(n)} (validated on {v})" for n, v in want.items() if have.get(n) != v]
+
+
+def check_validated() -> None:
+    """Say in one line on stderr when the installed physics is not the validated one.
+
+    Episodes are then the installed versions' own: a replay of a committed study is
+    checked statistically, not kick for kick (docs/robustness.md)."""
+    try:
+        diff = unvalidated()
+    except (OSError, ValueError, KeyError):
+        return  # a damaged install is reported by what it breaks, not here
+    if diff:
+        print(
+            f"fkmujoco: warning: installed {', '.join(diff)}: episodes may differ from the "
+            "validated ones and the committed studies (docs/robustness.md)",
+            file=sys.stderr,
+        )

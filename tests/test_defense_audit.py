@@ -1,4 +1,4 @@
-"""docs/defense-audit.md: phi_max from the physics of the goalie's reach, and Combined with
+"""docs/reports/defense-audit.md: phi_max from the physics of the goalie's reach, and Combined with
 it behaving as the paper's text says (Angle's measure for narrow angles, Time's for wide)."""
 
 from __future__ import annotations
@@ -8,10 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from fkmujoco.experiments.transects import setup_snapshot
 from fkmujoco.game.attack import RECEIVERS
 from fkmujoco.game.defenses import PHI_MAX, RoleDefense, goalie_reach_angle, rank_threats
 from fkmujoco.game.plans import default_plans
+from fkmujoco.game.static_decisions import setup_snapshot
 from fkmujoco.geometry import forward_left_grid
 
 AIM_ERROR = math.radians(1.0)

@@ -31,20 +31,18 @@ from typing import Any
 
 from fkmujoco.constants import FIELDS, RULES
 from fkmujoco.errors import UserError
-from fkmujoco.experiments.learn_config import (  # noqa: F401  (the library's names)
-    BUILTIN_TRUTH,
-    OPTION_FIELDS,
-    LearnConfig,
-    flag,
-)
+from fkmujoco.experiments.learn_config import BUILTIN_TRUTH, LearnConfig
 from fkmujoco.experiments.runner import Backend, LocalBackend
 from fkmujoco.experiments.store import (
     FolderLock,
     Table,
+    check_clean_tree,
     check_config,
     prepare_folder,
+    record_of,
     write_config,
 )
+from fkmujoco.files import write_atomic
 from fkmujoco.geometry import forward_left_grid
 from fkmujoco.learning.gp_bank import (
     DEFAULT_PRIOR_MEAN,
@@ -66,7 +64,6 @@ from fkmujoco.learning.policies import (
 from fkmujoco.learning.reward_map import RewardMap, load_reward_map
 from fkmujoco.learning.sources import SurrogateSource
 from fkmujoco.learning.synthetic import synthetic_map
-from fkmujoco.provenance import environment
 
 
 # ---------------------------------------------------------------- building the run
@@ -138,31 +135,15 @@ def effective_beta(policy: Any) -> float | None:
 
 
 def describe(cfg: LearnConfig, built: Built) -> dict[str, Any]:
-    """The configuration part of results.json (and of the resume check)."""
-    return {
-        "policy": cfg.policy,
-        "source": cfg.source,
-        "defense": cfg.defense,
-        "truth": cfg.truth or (BUILTIN_TRUTH if cfg.source == "surrogate" else None),
-        "runs": cfg.runs,
-        "kicks": cfg.kicks,
-        "seed": cfg.seed,
-        "spots": cfg.spots,
-        "field": cfg.field,
-        "plans": list(built.plans),
-        "settings": {
-            "beta": effective_beta(built.factory()),
-            "length_scale": cfg.length_scale,
-            "amplitude": cfg.amplitude,
-            "noise": cfg.noise,
-            "prior_mean": DEFAULT_PRIOR_MEAN if cfg.prior_mean is None else cfg.prior_mean,
-            "prior_map": cfg.prior_map,
-            "fit_hyperparameters": cfg.fit_hyperparameters,
-            "epsilon": cfg.epsilon,
-            "delta": cfg.delta,
-            "plan_correlation": cfg.plan_correlation,
-        },
-    }
+    """The configuration part of results.json (and of the resume check): the options
+    the config records (:meth:`~fkmujoco.experiments.config.Config.describe`), with
+    what the run made of the ones it resolves."""
+    return cfg.describe(
+        truth=cfg.truth or (BUILTIN_TRUTH if cfg.source == "surrogate" else None),
+        plans=list(built.plans),
+        beta=effective_beta(built.factory()),
+        prior_mean=DEFAULT_PRIOR_MEAN if cfg.prior_mean is None else cfg.prior_mean,
+    )
 
 
 # ---------------------------------------------------------------- the record table
@@ -185,9 +166,20 @@ def _parse_record(row: dict) -> KickRecord:
     )
 
 
-def record_table(path: str | Path) -> Table:
-    """``records.csv``: every kick of every run, one row each."""
-    return Table(path, RECORD_FIELDS, _parse_record)
+TABLE_FIELDS = (*RECORD_FIELDS, "worker_versions")
+"""``records.csv``'s columns: a kick record, and the versions and CPU of the Ray worker
+that played it when a run admits mixed workers (``--allow-mixed``; empty otherwise)."""
+
+
+def record_table(path: str | Path, parse: Callable[[dict], Any] = _parse_record) -> Table:
+    """``records.csv``: every kick of every run, one row each (the header before
+    ``worker_versions`` still read)."""
+    return Table(path, TABLE_FIELDS, parse, legacy=(RECORD_FIELDS,))
+
+
+def _parse_row(row: dict) -> tuple[KickRecord, dict]:
+    """A row checked as a record, and kept as written (its ``worker_versions`` too)."""
+    return _parse_record(row), row
 
 
 def load_records(path: str | Path) -> dict[int, list[KickRecord]]:
@@ -202,14 +194,14 @@ def load_records(path: str | Path) -> dict[int, list[KickRecord]]:
 _WORKER: dict[str, Any] = {}
 
 
-def init_worker(options: dict[str, Any]) -> None:
-    """A learning worker process: the run's map, source and policy factory, built once."""
+def init_worker(cfg: LearnConfig) -> None:
+    """A learning worker process: the run's map, source and policy factory, built once
+    from the config object itself (a frozen dataclass, pickled as it is)."""
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C
     from threadpoolctl import threadpool_limits
 
     _WORKER["limits"] = threadpool_limits(1)  # kept for the life of the process
-    cfg = LearnConfig.from_options(options)
     _WORKER["built"], _WORKER["config"] = build(cfg), cfg
 
 
@@ -240,7 +232,7 @@ def _number_episodes(source: Any, cfg: LearnConfig, run: int, kick: int) -> None
 def _run_parallel(
     cfg: LearnConfig,
     history: dict[int, list[KickRecord]],
-    on_kick: Callable[[KickRecord], None],
+    on_kick: Callable[[KickRecord, str], None],
     backend: Backend,
 ) -> dict[int, list[KickRecord]]:
     """Runs spread over processes, in rounds of one part per unfinished run.
@@ -251,7 +243,6 @@ def _run_parallel(
     result is the same as with one process."""
     per_part = 1 if cfg.source == "sim" else cfg.kicks
     done = {r: list(history.get(r, ())) for r in range(cfg.runs)}
-    options = {**cfg.as_options(), "sim": dict(cfg.sim)}
     while True:
         tasks = [
             (r, [k.as_dict() for k in done[r]], min(cfg.kicks, len(done[r]) + per_part))
@@ -260,11 +251,11 @@ def _run_parallel(
         ]
         if not tasks:
             return done
-        for part in backend.run(init_worker, (options,), play_run_part, tasks):
+        for part in backend.run(init_worker, (cfg,), play_run_part, tasks):
             for row in part["records"]:
                 rec = KickRecord(**row)
                 done[rec.run].append(rec)
-                on_kick(rec)
+                on_kick(rec, part.get("worker_versions", ""))
 
 
 # ---------------------------------------------------------------- the experiment
@@ -287,57 +278,84 @@ def run_learning(
 ) -> LearnResult:
     """Play every missing kick of the experiment; write its store if ``config.out``.
 
-    ``backend`` runs the runs in parallel (default: local processes when
-    ``config.workers > 1`` and there is more than one run)."""
+    ``backend`` runs the runs in parallel (default: a Ray cluster with ``config.backend``
+    "ray", for any number of runs; local processes when ``config.workers > 1`` and
+    there is more than one run). Everything is checked before anything is written: the
+    options, the cluster (one line within ``config.connect_timeout``), the git tree when
+    the run records anything (``config.allow_dirty``), the saved records (each kick
+    once, in order, of this experiment) and an existing ``--record`` file
+    (:func:`recording_wanted`). A run with nothing to play changes no file; its
+    recording, if asked for, is written only when the file does not hold every kick yet."""
     from threadpoolctl import threadpool_limits
 
     from fkmujoco.experiments.progress import progress_bar
 
+    if not isinstance(config, LearnConfig):
+        raise UserError(f"run_learning needs a LearnConfig, not {config!r}")
     cfg = config
     cfg.validate()
     built = build(cfg)
     conf = describe(cfg, built)
+    writes = bool(cfg.out or cfg.record or cfg.record_episodes)
+    outputs = [cfg.out] if cfg.out else []
+    changes = check_clean_tree(cfg.allow_dirty, outputs, "a learning experiment") if writes else []
+    runner = backend
+    if runner is None and cfg.backend == "ray":
+        from fkmujoco.experiments.runner import make_backend
+
+        runner = make_backend("ray", cfg.workers, cfg.address, cfg.connect_timeout, cfg.allow_mixed)
+    if runner is not None:
+        runner.connect()  # a cluster that does not answer: one line, nothing written yet
     out = prepare_folder(cfg.out) if cfg.out else None
     lock = FolderLock(out) if out is not None else None
     if lock is not None:
         lock.__enter__()
+    total = cfg.runs * cfg.kicks
+    log = None
     try:
         history: dict[int, list[KickRecord]] = {}
+        saved_rows: dict[int, list[dict]] = {}
         table = None
+        saved: dict[str, Any] | None = None
+        record = {**conf, "environment": record_of(changes)}
         if out is not None:
             run_json, records = out / "run.json", out / "records.csv"
             if records.exists() and not run_json.exists():
                 raise UserError(f"--out {str(out)!r} holds records.csv but no run.json")
-            saved = check_config(run_json, {**conf, "environment": environment()})
-            history = load_records(records) if saved is not None else {}
-            write_config(run_json, {**conf, "environment": environment()})
-            table = record_table(records)
-            table.open(rec.as_dict() for r in sorted(history) for rec in history[r])
-        log = None
-        if cfg.record:
+            saved = check_config(run_json, record)
+            table = record_table(records, _parse_row)
+            pairs = table.read() if saved is not None else []
+            check_records(table, [rec for rec, _ in pairs], cfg.runs, cfg.kicks, built.plans)
+            for rec, row in pairs:
+                history.setdefault(rec.run, []).append(rec)
+                saved_rows.setdefault(rec.run, []).append(row)  # as written: worker_versions
+        had = sum(len(v) for v in history.values())
+        held = recording_held(cfg, conf, had, total) if cfg.record else None  # checked first
+        if out is not None and (saved is None or had < total):
+            write_config(out / "run.json", record)
+        if held is not None:
             from fkmujoco.experiments.learn_log import ExperimentLog
 
-            log = ExperimentLog(cfg.record, cfg.policy, cfg.defense, built, FIELDS[cfg.field])
-            for rec in history.get(0, ()):
-                log.replay(rec)
-        had = sum(len(v) for v in history.values())
-        total = cfg.runs * cfg.kicks
+            log = ExperimentLog(
+                cfg.record, cfg.policy, cfg.defense, built, FIELDS[cfg.field], study=conf,
+                floor=held,
+            )  # fmt: skip
+            for r in sorted(history):  # the saved kicks first: the file holds every kick
+                for rec in history[r]:
+                    log(rec)
+        if table is not None and had < total:
+            table.open(row for r in sorted(saved_rows) for row in saved_rows[r])
         bar = progress_bar(total, f"learn {cfg.policy}", "kick", progress, had)
 
-        def on_kick(rec: KickRecord) -> None:
+        def on_kick(rec: KickRecord, worker_versions: str = "") -> None:
             if table is not None:
-                table.append(rec.as_dict())
+                table.append({**rec.as_dict(), "worker_versions": worker_versions})
             if log is not None:
                 log(rec)
             bar.update(1)
 
         try:
-            runner = backend
-            if runner is None and cfg.backend == "ray":
-                from fkmujoco.experiments.runner import make_backend
-
-                runner = make_backend("ray", cfg.workers, cfg.address)
-            if cfg.runs > 1 and (cfg.workers > 1 or runner is not None):
+            if runner is not None or (cfg.runs > 1 and cfg.workers > 1):
                 runner = runner or LocalBackend(cfg.workers, context="spawn")
                 try:
                     done = _run_parallel(cfg, history, on_kick, runner)
@@ -355,15 +373,100 @@ def run_learning(
             if table is not None:
                 table.close()
         result = {**conf, **exp.summary()}
+        if runner is not None and runner.environments:  # a cluster's: what actually ran
+            result["worker_environments"] = runner.environments
         if log is not None:
             log.finish(result)
+            log = None
         if out is not None:
-            (out / "results.json").write_text(json.dumps(result, indent=2) + "\n")
+            write_atomic(out / "results.json", json.dumps(result, indent=2) + "\n", if_changed=True)
             write_per_kick(out / "per_kick.csv", result)
     finally:
+        if log is not None:  # interrupted: keep what it holds if that is no less than before
+            log.abort()
         if lock is not None:
             lock.__exit__(None, None, None)
     return LearnResult(cfg, result, exp, out, total - had)
+
+
+def check_records(
+    table: Table, rows: list[KickRecord], runs: int, kicks: int, plans: tuple[str, ...]
+) -> None:
+    """Every saved kick is one of this experiment's, once and in order: run and kick
+    within the options, each run's kicks 0, 1, 2, ... (a duplicate, a conflicting or a
+    missing row would make the resumed policy learn from the wrong history), its plan
+    one of the experiment's. A UserError naming the file and the row."""
+    nxt: dict[int, int] = {}
+    for line, rec in zip(table.lines, rows, strict=True):
+        where = f"{table.path}:{line}"
+        if not 0 <= rec.run < runs:
+            raise UserError(f"{where}: run {rec.run} is outside the experiment's {runs} runs")
+        if rec.plan not in plans:
+            raise UserError(f"{where}: plan {rec.plan!r} is not one of {', '.join(plans)}")
+        expected = nxt.get(rec.run, 0)
+        if rec.kick != expected:
+            what = "a duplicate or conflicting row" if rec.kick < expected else "a gap"
+            raise UserError(
+                f"{where}: run {rec.run} kick {rec.kick} where kick {expected} is due ({what})"
+            )
+        if rec.kick >= kicks:
+            raise UserError(f"{where}: kick {rec.kick} is beyond the experiment's {kicks} kicks")
+        nxt[rec.run] = expected + 1
+
+
+def recording_held(cfg: LearnConfig, conf: dict[str, Any], saved: int, total: int) -> int | None:
+    """The kicks the experiment's recording ``cfg.record`` holds now (0 for no file)
+    when this run is to write it, None when not; checked before any kick. Written
+    always when the file does not exist; not when it is this experiment's and holds
+    every kick already (a run with nothing to play changes no file); else rebuilt
+    whole, saved kicks first, and renamed over the old one at the end. A file that is
+    not this experiment's recording (of other options than these, the number of runs
+    and kicks aside), or holds more kicks than this run writes (a recording is never
+    rewritten smaller), is refused unless ``cfg.force``.
+
+    Rebuilt rather than appended to: an .rrd of rerun-sdk 0.41 ends in a footer and is
+    checked by its CRC, so that two files joined end to end do not read (measured:
+    "CRC check failed"); parts would make one experiment several files to open."""
+    from fkmujoco.recording.reader import read_recording
+
+    path = Path(cfg.record)  # type: ignore[arg-type]
+    if not path.exists():
+        return 0
+    flag = f"--record {str(path)!r}"
+    try:
+        rec = read_recording(path)
+    except UserError as exc:
+        if cfg.force:
+            return 0
+        raise UserError(f"{flag} exists and is not a recording this run can extend ({exc}); "
+                        "give --force to replace it, or another file") from None  # fmt: skip
+    info = rec.info
+
+    def options(study: dict) -> dict:  # the experiment but its size (runs, kicks)
+        return {k: v for k, v in study.items() if k not in ("runs", "kicks")}
+
+    if isinstance(info.get("study"), dict):
+        ours = options(info["study"]) == options(json.loads(json.dumps(conf)))
+    else:  # written before recordings kept their experiment's record
+        ours = [info.get("policy"), info.get("defense"), info.get("plans")] == [
+            cfg.policy, cfg.defense or "", list(conf["plans"])
+        ]  # fmt: skip
+    held = int((rec.document.get("summary") or {}).get("kicks") or 0)
+    if not cfg.force:
+        if rec.kind != "experiment" or not ours:
+            what = f"{info.get('policy', '?')} vs {info.get('defense') or '?'}"
+            raise UserError(
+                f"{flag} holds another recording ({rec.kind} {what}); give --force to "
+                "replace it, or another file"
+            )
+        if held > total:
+            raise UserError(
+                f"{flag} holds {held} kicks and this run would write {total}: a recording "
+                "is never rewritten smaller; give --force, or another file"
+            )
+    if ours and saved == total and held == total:
+        return None
+    return 0 if cfg.force else held
 
 
 def _run_serial(cfg, built: Built, history, on_kick) -> Experiment:
@@ -384,14 +487,18 @@ def _run_serial(cfg, built: Built, history, on_kick) -> Experiment:
 
 # ---------------------------------------------------------------- outputs
 def write_per_kick(path: Path, result: dict[str, Any]) -> None:
+    """``per_kick.csv``: the curves per kick; written atomically, and not at all when
+    the file holds them already."""
     import csv
+    import io
 
     cols = [k for k in result if k.endswith(("_mean", "_ci95")) and isinstance(result[k], list)]
-    with open(path, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(["kick", *cols])
-        for i in range(result["kicks"]):
-            w.writerow([i + 1, *("" if result[c][i] is None else result[c][i] for c in cols)])
+    buf = io.StringIO(newline="")
+    w = csv.writer(buf)
+    w.writerow(["kick", *cols])
+    for i in range(result["kicks"]):
+        w.writerow([i + 1, *("" if result[c][i] is None else result[c][i] for c in cols)])
+    write_atomic(path, buf.getvalue(), if_changed=True)
 
 
 def table_text(result: dict[str, Any]) -> str:

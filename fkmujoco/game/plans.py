@@ -32,13 +32,13 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
 
 from fkmujoco.constants import FIELD_2015, ROBOT, RULES, FieldGeometry
 from fkmujoco.errors import UserError
+from fkmujoco.game.plan_sets import PLAN_SETS, is_plan_set, packaged
 from fkmujoco.geometry import distance_to_defense_area, mirror_y
 
 try:  # Python >= 3.11
@@ -95,6 +95,24 @@ class Plan:
     """(RECEIVERS, 2), for a ball with y >= 0."""
     targets: np.ndarray
 
+    def digest(self) -> str:
+        """``sha256:`` and the hex digest of the plan's definition, what decides its
+        kicks: the canonical JSON of its id and its receivers' setup and target points
+        (floats by value, so ``3`` and ``3.0`` are one point; the name and description
+        do not count). A truth study records it per plan (``truth.json``'s
+        ``plan_hashes``), so that a plan edited under a study is caught, not mixed in."""
+        import hashlib
+        import json
+
+        points = [
+            {"setup": [float(v) for v in s], "target": [float(v) for v in t]}
+            for s, t in zip(np.asarray(self.setups), np.asarray(self.targets), strict=True)
+        ]
+        text = json.dumps(
+            {"id": self.id, "receivers": points}, sort_keys=True, separators=(",", ":")
+        )
+        return "sha256:" + hashlib.sha256(text.encode()).hexdigest()
+
     def for_ball(self, ball_xy: np.ndarray, field: FieldGeometry = FIELD_2015) -> ConcretePlan:
         """Mirror for y < 0 and repair points that the ball position makes illegal."""
         b = np.asarray(ball_xy, dtype=float)[:2]
@@ -108,19 +126,23 @@ class Plan:
         return ConcretePlan(self.id, b.copy(), mirrored, setups, targets, notes)
 
 
-def _push_from_area(p: np.ndarray, field: FieldGeometry) -> np.ndarray:
-    q = p.copy()
+def push_out_of_defense_area(p: np.ndarray, field: FieldGeometry, side: int = 1) -> np.ndarray:
+    """``p`` moved straight out of the defense area at ``side`` (1: the opponent's) to
+    ``DEFENSE_AREA_CLEARANCE`` from it, or ``p`` itself if it is that far already: the
+    repair :meth:`Plan.for_ball` makes, and the plan search's projection
+    (:mod:`fkmujoco.game.plan_space`)."""
+    q = np.asarray(p, dtype=float).copy()
     for _ in range(4):
-        d = distance_to_defense_area(q, field, 1)
+        d = distance_to_defense_area(q, field, side)
         if d >= DEFENSE_AREA_CLEARANCE - 1e-9:
             break
         h = 1e-4
         g = np.array(
             [
-                distance_to_defense_area(q + [h, 0], field)
-                - distance_to_defense_area(q - [h, 0], field),
-                distance_to_defense_area(q + [0, h], field)
-                - distance_to_defense_area(q - [0, h], field),
+                distance_to_defense_area(q + [h, 0], field, side)
+                - distance_to_defense_area(q - [h, 0], field, side),
+                distance_to_defense_area(q + [0, h], field, side)
+                - distance_to_defense_area(q - [0, h], field, side),
             ]
         )
         n = float(np.hypot(*g))
@@ -138,7 +160,7 @@ def _repair(
 ) -> np.ndarray:
     q = np.asarray(p, dtype=float).copy()
     for _ in range(4):
-        q = _push_from_area(q, field)
+        q = push_out_of_defense_area(q, field)
         d = q - ball
         n = float(np.hypot(*d))
         if n < BALL_DISTANCE - 1e-9:
@@ -155,7 +177,8 @@ def _repair(
 # loading
 # ----------------------------------------------------------------------
 def default_plans_path() -> Path:
-    return Path(str(resources.files("fkmujoco") / "data" / "plans.toml"))
+    """The package's plan file: the set no ``plans`` means (named "default")."""
+    return packaged("plans.toml")
 
 
 _DEFAULT_CACHE: dict[tuple, list[Plan]] = {}
@@ -266,10 +289,14 @@ def load_plans(
 ) -> list[Plan]:
     """A plan set, checked, in the order given: the one way to get plans.
 
-    ``path`` is None (the package's plans.toml), a TOML file of the schema above, or
-    plans built in code: :class:`Plan` objects or tables like a file's ``[[plan]]``
-    (``{"id": ..., "name": ..., "receivers": [{"setup": [x, y], "target": [x, y]},
-    ...]}``), checked exactly as a file's plans are."""
+    ``path`` is None (the package's plans.toml), the name of a plan set
+    (:data:`~fkmujoco.game.plan_sets.PLAN_SETS`: "default", "principled", a script's), a
+    TOML file of the schema above, or plans built in code: :class:`Plan` objects or
+    tables like a file's ``[[plan]]`` (``{"id": ..., "name": ..., "receivers":
+    [{"setup": [x, y], "target": [x, y]}, ...]}``), checked exactly as a file's plans
+    are."""
+    if is_plan_set(path):
+        path = list(PLAN_SETS.build(str(path)))
     if path is not None and not isinstance(path, (str, Path)):
         return parse_plans({"plan": [_table(t) for t in path]}, "plans given in code", field)
     p = default_plans_path() if path is None else Path(path)
@@ -312,3 +339,23 @@ def get_plan(plans: list[Plan], plan_id: str) -> Plan:
         if p.id == plan_id:
             return p
     raise UserError(f"unknown plan {plan_id!r} (choose from {', '.join(p.id for p in plans)})")
+
+
+def plans_toml(plans: Sequence[Plan], header: str = "") -> str:
+    """``plans`` as a plans file (the schema above) that :func:`load_plans` reads back to
+    the same numbers (each written as its shortest exact decimal); ``header`` becomes
+    comment lines at the top."""
+    import json
+
+    lines = [f"# {h}".rstrip() for h in header.splitlines()]
+    lines += ["", f"schema = {SCHEMA}"] if lines else [f"schema = {SCHEMA}"]
+    for p in plans:
+        lines += ["", "[[plan]]", f"id = {json.dumps(p.id)}", f"name = {json.dumps(p.name)}"]
+        if p.description:
+            lines.append(f"description = {json.dumps(p.description)}")
+        lines.append("receivers = [")
+        for s, t in zip(np.asarray(p.setups), np.asarray(p.targets), strict=True):
+            xy = [repr(float(v)) for v in (*s, *t)]
+            lines.append(f"  {{ setup = [{xy[0]}, {xy[1]}], target = [{xy[2]}, {xy[3]}] }},")
+        lines.append("]")
+    return "\n".join(lines) + "\n"

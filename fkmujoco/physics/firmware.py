@@ -92,6 +92,10 @@ class WheelFirmware:
         updated in place, the same array :meth:`apply` updates)."""
         return self._integral, self._packed
 
+    def reset_robot(self, robot: int) -> None:
+        """Forget one robot's integrated error (it was placed somewhere else)."""
+        self._integral[robot] = 0.0
+
     def apply(
         self,
         body_vel: np.ndarray,

@@ -283,7 +283,7 @@ def _frame(
         return bad
     frame_packed(body_vel, act_vel, ctrl, robots[:, 6:10], integral, firmware)
     for i in range(robots.shape[0]):
-        ctrl[robots[i, 10]] = dribble[i] * dribbler_speed
+        ctrl[robots[i, 10]] = dribble[i] * dribbler_speed[i]
     if kicking or fn == 0:
         return NOT_STEPPED - 1 if near else NOT_STEPPED
     if near:
@@ -384,6 +384,7 @@ class Simulator:
         self._touch_steps = np.zeros((self.substeps, N_ROBOTS))
         self._addresses = (_MJ_STEP, self.model._address, self.data._address)
         self._dribbler_speed = float(self.options.robot.dribbler_speed)
+        self._rated_rollers = np.full(N_ROBOTS, self._dribbler_speed)
         self._kick_recharge = self.options.robot.kick_recharge
         ix = self.idx
         self._ball_pos_slice = slice(ix.ball_qpos, ix.ball_qpos + 3)
@@ -467,6 +468,29 @@ class Simulator:
         self.kicks = []
         return self.snapshot()
 
+    def place_robot(self, robot: int, pose, vel=(0.0, 0.0, 0.0)) -> None:
+        """Put one robot at ``pose`` (x, y, yaw) moving at ``vel`` (world vx, vy, yaw rate).
+
+        For a caller that places things by request (the SSL server's teleports, the
+        referee's placement of absent robots); play itself never does. The robot's
+        firmware forgets its integrated error. Positions are checked by the caller."""
+        ix, d = self.idx, self.data
+        d.qpos[ix.pose_qpos[robot]] = pose
+        d.qvel[ix.pose_qvel[robot]] = vel
+        self.firmware.reset_robot(robot)
+        mujoco.mj_forward(self.model, d)
+
+    def place_ball(self, pos, vel=(0.0, 0.0, 0.0), roll: bool = False) -> None:
+        """Put the ball at ``pos`` (x, y, z) moving at ``vel``, without spin, or with the
+        spin of rolling along the carpet if ``roll`` (see :meth:`place_robot`)."""
+        ix, d, r = self.idx, self.data, self.options.ball.radius
+        d.qpos[ix.ball_qpos : ix.ball_qpos + 3] = pos
+        d.qpos[ix.ball_qpos + 3 : ix.ball_qpos + 7] = (1, 0, 0, 0)
+        d.qvel[ix.ball_qvel : ix.ball_qvel + 3] = vel
+        spin = (-vel[1] / r, vel[0] / r, 0.0) if roll else (0.0, 0.0, 0.0)
+        d.qvel[ix.ball_qvel + 3 : ix.ball_qvel + 6] = spin
+        mujoco.mj_forward(self.model, d)
+
     # ------------------------------------------------------------------ state
     @property
     def time(self) -> float:
@@ -526,8 +550,13 @@ class Simulator:
         return ready
 
     # ------------------------------------------------------------------- step
-    def step(self, commands: Commands) -> Snapshot:
+    def step(self, commands: Commands, dribbler_speed: np.ndarray | None = None) -> Snapshot:
         """Apply one frame of commands, run the physics substeps, return the state.
+
+        ``dribbler_speed`` (12,) sets each roller's speed (rad/s, 0 up to the rated
+        ``RobotParams.dribbler_speed``) where ``commands.dribble`` is on; None runs every
+        dribbling roller at the rated speed (what the kicker's dribbling table is fitted
+        for). The SSL protocol's ``dribbler_speed`` in rpm comes through here.
 
         One compiled call (:func:`_frame`) checks the commands, runs the firmware and
         the substeps; a frame with a kick requested goes on here, from Python."""
@@ -537,11 +566,12 @@ class Simulator:
         ix = self.idx
         m_addr, d_addr = self._addresses[1], self._addresses[2]
         integral, packed = self._firmware_arrays
+        rollers = self._rated_rollers if dribbler_speed is None else self._rollers(dribbler_speed)
         code = _frame(
             self._frame_fn, m_addr, d_addr, self.substeps, body_vel, kick, dribble,
             self._qpos, self._qvel, self._act_vel, self._ctrl, self._robot_table,
             ix.ball_qpos, ix.ball_qvel, self._bound, integral, packed,
-            self._dribbler_speed, self._touch_now, self._touch,
+            rollers, self._touch_now, self._touch,
             self._flags, _NO_SENSORS, self._warning_number, self._unstable_mask,
         )  # fmt: skip
         if code >= 0:
@@ -554,6 +584,13 @@ class Simulator:
             self._check_stable()
         self.frame += 1
         return self.snapshot()
+
+    def _rollers(self, dribbler_speed: np.ndarray) -> np.ndarray:
+        """(12,) roller speeds asked for, clipped to 0 .. the rated speed (rad/s)."""
+        roller = np.asarray(dribbler_speed, dtype=float)
+        if roller.shape != (N_ROBOTS,) or not np.isfinite(roller).all():
+            raise UserError(f"dribbler speeds {roller.tolist()} are not {N_ROBOTS} finite numbers")
+        return np.clip(roller, 0.0, self._dribbler_speed)
 
     def _step_physics(self, pulse: int, near: bool) -> None:
         """The frame's substeps from Python: one by one, reading the touch sensors, when

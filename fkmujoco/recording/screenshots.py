@@ -17,15 +17,14 @@ from __future__ import annotations
 
 import argparse
 import os
-import shutil
 import socket
 import subprocess
-import sys
 import tempfile
 import time
 from pathlib import Path
 
 from fkmujoco.recording import layout as L
+from fkmujoco.values import number_arg
 
 
 def _free_port() -> int:
@@ -50,9 +49,9 @@ def screenshots(
     """
     from rerun.experimental import ViewerClient
 
-    exe = shutil.which("rerun", path=os.path.dirname(sys.executable)) or shutil.which("rerun")
-    if exe is None:
-        raise SystemExit("screenshots: no 'rerun' executable beside Python or on PATH")
+    from fkmujoco.recording.viewer import rerun_binary
+
+    exe = rerun_binary()  # the program itself: terminate() below must reach the viewer
     port = _free_port()
     with tempfile.TemporaryDirectory() as home:
         # the viewer's config and analytics stay out of the user's home folder
@@ -114,10 +113,14 @@ def _connect(client_class, port: int, timeout: float = 60.0):
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(
+        prog="python -m fkmujoco.recording.screenshots", description=__doc__.splitlines()[0]
+    )
     p.add_argument("rrd")
     p.add_argument("prefix")
-    p.add_argument("times", nargs="+", type=float, help="moments: seconds, or steps of --timeline")
+    p.add_argument(
+        "times", nargs="+", type=number_arg, help="moments: seconds, or steps of --timeline"
+    )
     p.add_argument("--size", default="1600x900")
     p.add_argument("--timeline", default=L.SIM_TIME, help="sim_time (default) or kick")
     args = p.parse_args(argv)

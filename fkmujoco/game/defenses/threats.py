@@ -12,7 +12,7 @@ those are:
   Time; the others follow, ranked by Angle.
 
 Marked opponents keep their rank unless beaten by ``THREAT_TIME_HYSTERESIS`` /
-``THREAT_ANGLE_HYSTERESIS``. The three are one compiled ranking (:func:`_rank`, called
+``THREAT_ANGLE_HYSTERESIS``. The three are one compiled ranking (:func:`threat_order`, called
 inside the role core's frame kernel), selected by ``MEASURE_CODES``.
 """
 
@@ -37,8 +37,8 @@ PHI_MAX = math.radians(5.0)
 the goalie. The goalie closes 3.0 deg during an 8 m/s shot from the plans' median
 receiving distance, 1.91 m from the goal (:func:`~fkmujoco.game.defenses.reach.goalie_reach_angle`),
 and the shot needs 1 deg (1 sigma of aim) on each side: 5 deg. Grounds in
-docs/defense-audit.md (physics and the plans' geometry; the paper gives no value). It
-was 10 deg until 2026-12-16, under which Combined marked as Angle in 176 of 192 setups."""
+docs/reports/defense-audit.md (physics and the plans' geometry; the paper gives no value),
+with why the 10 deg it replaced made Combined mark nearly as Angle."""
 THREAT_TIME_HYSTERESIS = 0.1
 """s: a newly ranked opponent must be this much quicker than a marked one to overtake it."""
 THREAT_ANGLE_HYSTERESIS = math.radians(1.0)
@@ -83,7 +83,7 @@ def rank_threats(
         raise ValueError(f"unknown threat measure {measure!r}")
     inc = set(incumbents)
     ids = sorted(times)
-    order = _rank(
+    order = threat_order(
         np.array([times[i] for i in ids], dtype=float),
         np.array([0.0 if code == 0 else angles[i] for i in ids], dtype=float),
         np.array([i in inc for i in ids], dtype=np.bool_),
@@ -94,11 +94,11 @@ def rank_threats(
 
 
 MEASURE_CODES = {"time": 0, "angle": 1, "combined": 2}
-"""Threat measure -> its code in the compiled ranking (:func:`_rank`)."""
+"""Threat measure -> its code in the compiled ranking (:func:`threat_order`)."""
 
 
 @kernel
-def _rank(
+def threat_order(
     times: np.ndarray, angles: np.ndarray, incumbent: np.ndarray, measure: int, phi_max: float
 ) -> np.ndarray:
     """Positions of the opponents (given in robot order), most threatening first.
@@ -134,7 +134,7 @@ def _rank(
 
 
 @kernel
-def _threat_times(
+def threat_times(
     xy: np.ndarray, opponents: np.ndarray, bx: float, by: float, gx: float, tp: tuple, ts: tuple
 ) -> np.ndarray:
     """:func:`threat_time` of each opponent (goal centre (gx, 0)), inside :func:`_frame`."""
