@@ -3,12 +3,7 @@
 from __future__ import annotations
 
 import argparse
-import functools
 import json
-import statistics
-import time
-
-import numpy as np
 
 from fkmujoco.errors import UserError
 from fkmujoco.values import number_arg, whole_arg
@@ -18,14 +13,6 @@ MIN_SECONDS = 0.5
 frames); a shorter run times too little to say anything, and one shorter than a frame
 (1/60 s) has no frame to time at all (``--seconds 1e-300`` divided by zero)."""
 PARTS = ("physics", "episode", "learner", "recording", "ssl")
-EPISODE_CASES = (
-    ("fk1", "time", (3.0, 2.0)),
-    ("fk3", "combined", (2.5, 1.5)),
-    ("fk5", "angle", (1.5, 1.0)),
-    ("fk2", "time", (2.0, 2.5)),
-    ("fk4", "combined", (3.0, 2.5)),
-    ("fk6", "angle", (1.0, 0.5)),
-)
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -54,60 +41,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def bench_episodes(n: int) -> tuple[dict, object]:
-    """Episode speed, and each episode paired with its own physics: the same episode's
-    actuator controls replayed with bare ``mj_step`` right after it (issue 30's "episode
-    speed / raw physics speed", read per episode so that the host's drift cancels)."""
-    from fkmujoco.game.episode import run_episode
-    from fkmujoco.physics.bench import record_controls, replay_raw
-    from fkmujoco.physics.simulator import Simulator
-
-    sim = Simulator()
-    run_episode(*EPISODE_CASES[0], seed=0, sim=sim)  # warm up
-    walls, ratios, sims, shares = [], [], [], []
-    identical = True
-    trace = None
-    for k in range(n):
-        plan, defense, ball = EPISODE_CASES[k % len(EPISODE_CASES)]
-        t0 = time.perf_counter()
-        res = run_episode(plan, defense, ball, seed=k, sim=sim, record=trace is None)
-        wall = time.perf_counter() - t0
-        trace = trace or res.trace
-        walls.append(wall)
-        sims.append(res.info["sim_seconds"])
-        ratios.append(res.info["sim_seconds"] / wall)
-        again = functools.partial(run_episode, plan, defense, ball, seed=k, sim=sim)
-        _, start, ctrls = record_controls(sim, again)
-        end = sim.data.qpos.copy()
-        shares.append(replay_raw(sim, start, ctrls) / wall)
-        identical = identical and bool(np.array_equal(sim.data.qpos, end))
-    return (
-        {
-            "episodes": n,
-            "median_wall_seconds": statistics.median(walls),
-            "median_sim_seconds": statistics.median(sims),
-            "median_sim_over_wall_one_core": statistics.median(ratios),
-            "target_sim_over_wall": ">= 40",
-            "median_over_raw_replay": statistics.median(shares),
-            "raw_replay_identical": identical,
-            "target_over_raw_physics": ">= 0.85",
-        },
-        trace,
-    )
-
-
-def bench_control() -> dict:
-    """Per-frame cost (ms, median) of the control pieces an episode runs every frame."""
-    from fkmujoco.game.bench import measure_assign_time, measure_choice_time
-    from fkmujoco.skills.motion import measure_command_time
-
-    return {
-        "motion_ms": measure_command_time(calls=500)["command_and_write_ms"],
-        "defense_assign_ms": measure_assign_time(calls=200),
-        "receiver_choice_ms": measure_choice_time(calls=50),
-    }
-
-
 def run(args: argparse.Namespace) -> int:
     parts = args.only or list(PARTS)
     for p in parts:
@@ -130,6 +63,8 @@ def run(args: argparse.Namespace) -> int:
         if not args.json:
             print(format_physics(out["physics"]))
     if "episode" in parts or "recording" in parts:
+        from fkmujoco.game.bench import bench_episodes
+
         out["episode"], trace = bench_episodes(args.episodes)
         e = out["episode"]
         if "physics" in out:  # issue 30's ratio: episodes over the scene's raw physics
@@ -151,6 +86,8 @@ def run(args: argparse.Namespace) -> int:
                 + ("" if e["raw_replay_identical"] else "; WARNING: a replay diverged")
             )
     if "episode" in parts:
+        from fkmujoco.game.bench import bench_control
+
         out["control"] = bench_control()
         if not args.json:
             c = out["control"]

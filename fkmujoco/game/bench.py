@@ -6,6 +6,7 @@ the code they time, so that the domain modules hold the domain alone.
 
 from __future__ import annotations
 
+import functools
 import statistics
 import time
 from collections.abc import Iterable
@@ -14,10 +15,24 @@ import numpy as np
 
 from fkmujoco.constants import BALL, N_ROBOTS
 from fkmujoco.game.defenses.registry import DEFENSES, make_defense
+from fkmujoco.game.episode import run_episode
 from fkmujoco.game.plans import get_plan, load_plans
 from fkmujoco.game.receiver_choice import candidate_points, choose_receiver, score_points
+from fkmujoco.physics.bench import record_controls, replay_raw
+from fkmujoco.physics.simulator import Simulator
 from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL
-from fkmujoco.state import Snapshot
+from fkmujoco.skills.motion import measure_command_time
+from fkmujoco.state import EpisodeTrace, Snapshot
+
+EPISODE_CASES = (
+    ("fk1", "time", (3.0, 2.0)),
+    ("fk3", "combined", (2.5, 1.5)),
+    ("fk5", "angle", (1.5, 1.0)),
+    ("fk2", "time", (2.0, 2.5)),
+    ("fk4", "combined", (3.0, 2.5)),
+    ("fk6", "angle", (1.0, 0.5)),
+)
+"""The bench's episodes: (plan, defense, ball spot), cycled; every defense twice."""
 
 
 def benchmark_snapshots() -> dict[str, tuple[Snapshot, bool]]:
@@ -109,4 +124,52 @@ def measure_choice_time(calls: int = 200) -> dict:
         "choose_receiver_ms": 1e3 * statistics.median(t_choice),
         "score_points_ms": 1e3 * statistics.median(t_score),
         "calls": calls,
+    }
+
+
+def bench_episodes(n: int) -> tuple[dict, EpisodeTrace | None]:
+    """Episode speed, and each episode paired with its own physics: the same episode's
+    actuator controls replayed with bare ``mj_step`` right after it (issue 30's "episode
+    speed / raw physics speed", read per episode so that the host's drift cancels)."""
+    sim = Simulator()
+    run_episode(*EPISODE_CASES[0], seed=0, sim=sim)  # warm up
+    walls, ratios, sims, shares = [], [], [], []
+    identical = True
+    trace = None
+    for k in range(n):
+        plan, defense, ball = EPISODE_CASES[k % len(EPISODE_CASES)]
+        t0 = time.perf_counter()
+        res = run_episode(plan, defense, ball, seed=k, sim=sim, record=trace is None)
+        wall = time.perf_counter() - t0
+        trace = trace or res.trace
+        walls.append(wall)
+        sims.append(res.info["sim_seconds"])
+        ratios.append(res.info["sim_seconds"] / wall)
+        again = functools.partial(run_episode, plan, defense, ball, seed=k, sim=sim)
+        _, start, ctrls = record_controls(sim, again)
+        end = sim.data.qpos.copy()
+        shares.append(replay_raw(sim, start, ctrls) / wall)
+        identical = identical and bool(np.array_equal(sim.data.qpos, end))
+    return (
+        {
+            "episodes": n,
+            "median_wall_seconds": statistics.median(walls),
+            "median_sim_seconds": statistics.median(sims),
+            "median_sim_over_wall_one_core": statistics.median(ratios),
+            "target_sim_over_wall": ">= 40",
+            "median_over_raw_replay": statistics.median(shares),
+            "raw_replay_identical": identical,
+            "target_over_raw_physics": ">= 0.85",
+        },
+        trace,
+    )
+
+
+def bench_control() -> dict:
+    """Per-frame cost (ms, median) of the control pieces an episode runs every frame."""
+
+    return {
+        "motion_ms": measure_command_time(calls=500)["command_and_write_ms"],
+        "defense_assign_ms": measure_assign_time(calls=200),
+        "receiver_choice_ms": measure_choice_time(calls=50),
     }
