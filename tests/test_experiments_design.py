@@ -128,6 +128,8 @@ def test_a_finished_search_run_again_plays_nothing_and_changes_no_file(searched)
     before = _stamps(full)
     again = run_design(_cfg(full), progress=False)
     assert _stamps(full) == before
+    # the store was closed (the probe's connection too): SQLite folded its journal in
+    assert not [p.name for p in full.iterdir() if p.name.endswith(("-wal", "-shm"))]
     assert again["this_run"] == report["this_run"] and again["kicks"] == report["kicks"]
 
 

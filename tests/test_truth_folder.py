@@ -11,10 +11,12 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import resource
 import shutil
 import subprocess
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -28,7 +30,7 @@ from fkmujoco.experiments.truth import (
     study_config,
 )
 from fkmujoco.experiments.truth_folder import check_record, check_rows
-from fkmujoco.game.plans import load_plans
+from fkmujoco.game.plans import load_plans, plans_toml
 
 ROOT = Path(__file__).resolve().parents[1]
 GRID = dict(grid_step=1.0, x_range=(2.0, 3.0), y_range=(2.0, 2.0))
@@ -184,8 +186,73 @@ def test_every_committed_study_passes_the_folder_checks(monkeypatch):
         plan_set = load_plans(cfg.plans_file)
         saved, _ = check_record(folder / "truth.json", study_config(cfg, plan_set), table, rows)
         assert saved is not None and "plan_hashes" not in saved
-        check_rows(table, rows, cfg.seed, [p.id for p in plan_set], cfg.spots(), cfg.reps())
+        check_rows(table, rows, cfg.seed, [p.id for p in plan_set], cfg.spots(), cfg.reps(), saved)
         assert len(rows) == cfg.reps() * len(cfg.spots()) * len(plan_set), folder
+
+
+# ------------------------------------------------------------------ kicks taken over
+def _composed(plans: Path, base: Path, tmp_path: Path, entry: object | None) -> tuple:
+    """A study of the base's second plan alone (index 0 in its own file), holding the
+    base's kicks of it (seeded with index 1), with ``entry`` as its seed_plan_index."""
+    second = load_plans(plans)[1]
+    plans_file = tmp_path / "second.toml"
+    plans_file.write_text(plans_toml([second]))
+    out = tmp_path / "composed"
+    out.mkdir()
+    (out / "kicks.csv").write_text(
+        "".join(
+            line
+            for n, line in enumerate((base / "kicks.csv").read_text().splitlines(True))
+            if n == 0 or line.startswith(second.id + ",")
+        )
+    )
+    cfg = _cfg(plans_file)
+    truth = study_config(cfg, [second])
+    if entry is not None:
+        truth["seed_plan_index"] = entry
+    (out / "truth.json").write_text(json.dumps(truth, indent=2) + "\n")
+    return cfg, out, second.id
+
+
+def test_kicks_taken_over_from_another_study_need_their_seed_index(plans, base, tmp_path):
+    """A plan set built from studied plans keeps their kicks and seeds (runs/design's
+    truth folders hold fk4's from runs/paper): without the record of the index those
+    seeds were drawn with, the rows are another study's."""
+    cfg, out, _ = _composed(plans, base, tmp_path, None)
+    with pytest.raises(UserError, match=r"kicks\.csv:2: seed \d+ is not the study's"):
+        _run(cfg, out)
+
+
+def test_a_study_with_a_seed_index_resumes_the_other_studys_seeds(plans, base, grown, tmp_path):
+    cfg, out, plan = _composed(plans, base, tmp_path, {load_plans(plans)[1].id: 1})
+    summary = _run(replace(cfg, kicks_per_plan=4), out)
+    assert summary["kicks"] == 4 and summary["new_kicks"] == 2
+    seeds = {(r["x"], r["rep"]): r["seed"] for r in read_kicks(out / "kicks.csv")}
+    expected = {
+        (r["x"], r["rep"]): r["seed"] for r in read_kicks(grown / "kicks.csv") if r["plan"] == plan
+    }
+    assert seeds == expected  # the new kicks are the grown base study's, seed for seed
+    assert json.loads((out / "truth.json").read_text())["seed_plan_index"] == {plan: 1}
+
+
+@pytest.mark.parametrize(
+    "entry, needle",
+    [
+        ({"nope": 1}, "names 'nope', not a plan of the study"),
+        ({"B": -1}, "is -1, not a whole index"),
+        ({"B": "1"}, "is '1', not a whole index"),
+        ([1], "is not a {plan: index} table"),
+    ],
+)
+def test_a_bad_seed_index_is_refused_in_one_line(plans, base, tmp_path, entry, needle):
+    second = load_plans(plans)[1].id
+    if isinstance(entry, dict) and "B" in entry:
+        entry = {second: entry["B"]}
+    cfg, out, _ = _composed(plans, base, tmp_path, entry)
+    before = snapshot(out)
+    with pytest.raises(UserError, match=re.escape(needle)):
+        _run(replace(cfg, kicks_per_plan=4), out)
+    assert snapshot(out) == before
 
 
 # ------------------------------------------------------------------ --kicks-per-plan

@@ -285,7 +285,12 @@ def run_design(
         out / "design.json", {**conf, "environment": record_of(changes)},
         growable=("trials", "runner"),
     )  # fmt: skip
-    check_study(probe_storage(url, will_create=out), name, settings)
+    probed = probe_storage(url, will_create=out)
+    try:
+        check_study(probed, name, settings)
+    finally:  # a connection left open would keep SQLite's journal files in the folder
+        if probed is not None:
+            close_storage(probed)
     # ---- from here on, things may be written
     out = prepare_folder(out)
     design = kick_design(cfg.seed, cfg.kicks, SEARCH_STREAM)

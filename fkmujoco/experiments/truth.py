@@ -50,6 +50,7 @@ from fkmujoco.experiments.truth_folder import (
     check_rows,
     kick_key,
     kick_seed,
+    seed_indices,
 )
 from fkmujoco.files import atomic_files
 from fkmujoco.game.pass_scores import HEURISTIC
@@ -279,12 +280,13 @@ def run_truth(
         table = kick_table(out / "kicks.csv")
         done = table.read()
         saved, record = check_record(conf_path, study_config(cfg, plan_set, changes), table, done)
-        check_rows(table, done, cfg.seed, plans, spots, cfg.reps())
+        check_rows(table, done, cfg.seed, plans, spots, cfg.reps(), saved)
         have = {kick_key(r["plan"], r["x"], r["y"], r["rep"]) for r in done}
+        index = seed_indices(plans, saved)
         tasks = [
-            (p, float(s[0]), float(s[1]), rep, kick_seed(cfg.seed, pi, si, rep))
+            (p, float(s[0]), float(s[1]), rep, kick_seed(cfg.seed, index[p], si, rep))
             for rep in range(cfg.reps())
-            for pi, p in enumerate(plans)
+            for p in plans
             for si, s in enumerate(spots)
             if kick_key(p, s[0], s[1], rep) not in have
         ]

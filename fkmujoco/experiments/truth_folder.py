@@ -43,8 +43,15 @@ from fkmujoco.experiments.store import Table, check_config, warn
 
 REPRODUCED = ("reward", "outcome", "kick_time", "end_time", "receiver", "violations")
 """The kick table's fields a kick played again must reproduce exactly (as replay's)."""
-GROWABLE = ("kicks_per_plan", "plan_hashes", "grown_from")
+GROWABLE = ("kicks_per_plan", "plan_hashes", "grown_from", "seed_plan_index")
 """truth.json's entries checked here rather than by the store's equality check."""
+SEED_INDEX = "seed_plan_index"
+"""truth.json's optional {plan id: index}: the plan index a plan's kick seeds are drawn
+with where it is not the plan's place in ``--plans``. A study that takes over another
+study's kicks of a plan (a plan set built from studied plans) keeps those kicks' seeds,
+drawn with the plan's index in the other study's file; the entry says so, so the rows
+pass :func:`check_rows` and new kicks of that plan continue the same seed sequence.
+Written by hand when such a folder is composed; kept by every later run."""
 
 
 def kick_seed(base: int, plan_index: int, spot_index: int, rep: int) -> int:
@@ -95,6 +102,8 @@ def check_record(
         grown.append(old_n)
     if grown:
         keep["grown_from"] = grown
+    if SEED_INDEX in saved:
+        keep[SEED_INDEX] = seed_index(path, saved, record["plans"])
     old_hashes = saved.get("plan_hashes")
     if isinstance(old_hashes, dict):
         for plan, digest in record["plan_hashes"].items():
@@ -113,6 +122,34 @@ def check_record(
     return saved, keep
 
 
+def seed_index(path: Path, saved: dict[str, Any], plans: Sequence[str]) -> dict[str, int]:
+    """The saved record's :data:`SEED_INDEX` entry, checked: plan ids of the study, each
+    with a whole index >= 0 that no other plan of the study draws its seeds with."""
+    entry = saved.get(SEED_INDEX) or {}
+    if not isinstance(entry, dict):
+        raise UserError(f"{path}: {SEED_INDEX} {entry!r} is not a {{plan: index}} table")
+    taken = {p: i for i, p in enumerate(plans) if p not in entry}
+    for plan, index in entry.items():
+        if plan not in plans:
+            raise UserError(f"{path}: {SEED_INDEX} names {plan!r}, not a plan of the study")
+        if isinstance(index, bool) or not isinstance(index, int) or index < 0:
+            raise UserError(f"{path}: {SEED_INDEX} of {plan} is {index!r}, not a whole index")
+        if index in taken.values():
+            raise UserError(
+                f"{path}: {SEED_INDEX} of {plan} is {index}, the index plan "
+                f"{next(p for p, i in taken.items() if i == index)} draws its seeds with"
+            )
+        taken[plan] = index
+    return dict(entry)
+
+
+def seed_indices(plans: Sequence[str], saved: dict[str, Any] | None) -> dict[str, int]:
+    """{plan: the index its kick seeds are drawn with}: its place in ``plans`` unless
+    the study's record (``saved``, checked by :func:`check_record`) says otherwise."""
+    entry = (saved or {}).get(SEED_INDEX) or {}
+    return {p: int(entry.get(p, i)) for i, p in enumerate(plans)}
+
+
 def check_rows(
     table: Table,
     rows: Sequence[dict],
@@ -120,11 +157,13 @@ def check_rows(
     plans: Sequence[str],
     spots: np.ndarray,
     reps: int,
+    saved: dict[str, Any] | None = None,
 ) -> None:
     """Every row is a kick of this study, once: its plan, spot and repetition in the
-    study, its seed the one its place gives, no kick twice (see the module)."""
+    study, its seed the one its place gives (with the plan's seed index, see
+    :func:`seed_indices`), no kick twice (see the module)."""
     spot_index = {(round(float(s[0]), 6), round(float(s[1]), 6)): i for i, s in enumerate(spots)}
-    plan_index = {p: i for i, p in enumerate(plans)}
+    plan_index = seed_indices(plans, saved)
     seen: dict[tuple, tuple[int, dict]] = {}
     for line, r in zip(table.lines, rows, strict=True):
         where = f"{table.path}:{line}"
