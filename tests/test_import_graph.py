@@ -47,13 +47,6 @@ ALLOWED = {
     "main": {"cli"},
 }
 """Layer -> the layers its modules may import."""
-PENDING_PRIVATE = {
-    ("fkmujoco.game.defenses.roles", "fkmujoco.skills.defend", "_marker_target"),
-    ("fkmujoco.game.defenses.reference", "fkmujoco.skills.defend", "_marker_target"),
-}
-"""(importer, module, name): the one private kernel still shared, whose signature the
-kernel-signature rework of ``skills/defend.py`` (issue 26) is rewriting; it becomes
-public there. Remove this set then."""
 
 
 def module_name(path: Path) -> str:
@@ -227,7 +220,7 @@ def test_no_module_takes_another_modules_private_names():
         for target, name, _ in imports(m)
         if name.startswith("_") and not name.startswith("__") and owner(target) != m
     }
-    assert taken == PENDING_PRIVATE
+    assert not taken, taken
 
 
 def test_the_studies_take_no_private_names_of_the_library():

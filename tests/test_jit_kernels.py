@@ -161,7 +161,7 @@ _PROBE = textwrap.dedent(
     # a point inside the defense area (x = 4.0 near the goal at +4.5): pushed out by
     # defend._push_out, which calls geometry.defense_area_distance (another file)
     x, y = defend.legalize_xy(4.0, 0.6, 0.0, 0.0, True)
-    print(json.dumps({"x": x, "y": y, "hits": sum(defend._legalize.stats.cache_hits.values())}))
+    print(json.dumps({"x": x, "y": y, "hits": sum(defend.legalize_k.stats.cache_hits.values())}))
     """
 )
 

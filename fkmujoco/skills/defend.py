@@ -113,7 +113,7 @@ def _push_out(x: float, y: float, side: int, area: tuple, clearance: float) -> t
 
 
 @kernel
-def _legalize(
+def legalize_k(
     x: float, y: float, bx: float, by: float, kicked: bool, goalie: bool, side: int, legal: tuple
 ) -> tuple[float, float]:
     """:func:`legalize` on the field's numbers, ``legal`` (:func:`_legal_params`).
@@ -212,7 +212,7 @@ def legalize_xy(
     rules: Rules = RULES,
 ) -> tuple[float, float]:
     """:func:`legalize` on floats: the same corrections, returned as (x, y)."""
-    return _legalize(
+    return legalize_k(
         float(x), float(y), float(bx), float(by), bool(kicked), bool(goalie), int(side),
         _legal_params(field, rules),
     )  # fmt: skip
@@ -597,7 +597,7 @@ def _separate(
                 ux, uy = 1.0, 0.0
             while r < BLOCKER_MAX_DISTANCE and _crowded_k(x, y, kept, nk, separation):
                 r += BLOCKER_STEP
-                x, y = _legalize(bx + ux * r, by + uy * r, bx, by, False, False, 1, legal)
+                x, y = legalize_k(bx + ux * r, by + uy * r, bx, by, False, False, 1, legal)
             if x != targets[i, 0] or y != targets[i, 1]:
                 out[i, 0], out[i, 1], out[i, 2] = x, y, math.atan2(by - y, bx - x)
                 moved[i] = True
@@ -658,7 +658,7 @@ def marker_target_xy(
     goal_standoff: tuple[float, float] = NO_GOAL_STANDOFF,
 ) -> Pose:
     """:func:`marker_target` on floats."""
-    return _marker_target(
+    return marker_target_k(
         float(ox), float(oy), float(bx), float(by), bool(kicked),
         _marking_standoff(distance, goal_standoff), int(side), _legal_params(field, rules),
     )  # fmt: skip
@@ -698,7 +698,7 @@ def _standoff(n: float, distance: float, fraction: float, cap: float) -> float:
 
 
 @kernel
-def _marker_target(
+def marker_target_k(
     ox: float,
     oy: float,
     bx: float,
@@ -717,7 +717,7 @@ def _marker_target(
     else:
         ux, uy = float(side), 0.0
     r = _standoff(n, standoff[0], standoff[1], standoff[2])
-    x, y = _legalize(ox + ux * r, oy + uy * r, bx, by, kicked, False, side, legal)
+    x, y = legalize_k(ox + ux * r, oy + uy * r, bx, by, kicked, False, side, legal)
     dx, dy = bx - x, by - y
     return x, y, (math.atan2(dy, dx) if math.hypot(dx, dy) > 1e-9 else 0.0)
 
@@ -734,7 +734,7 @@ def _marker_targets(
 ) -> np.ndarray:
     out = np.empty((oxy.shape[0], 3))
     for i in range(oxy.shape[0]):
-        out[i, 0], out[i, 1], out[i, 2] = _marker_target(
+        out[i, 0], out[i, 1], out[i, 2] = marker_target_k(
             oxy[i, 0], oxy[i, 1], bx, by, kicked, standoff, side, legal
         )
     return out

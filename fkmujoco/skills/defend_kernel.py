@@ -23,7 +23,7 @@ import math
 
 from fkmujoco.geometry import py_hypot
 from fkmujoco.jit import kernel
-from fkmujoco.skills.defend import _legalize
+from fkmujoco.skills.defend import legalize_k
 from fkmujoco.skills.intercept import intercept_rolling
 
 
@@ -112,7 +112,7 @@ def interceptor_wait(bx: float, by: float, goalie: tuple, legal: tuple) -> tuple
     m = max(py_hypot(ux, uy), 1e-9)
     ux, uy = ux / m, uy / m
     r = legal[1]
-    x, y = _legalize(bx + ux * r, by + uy * r, bx, by, False, False, 1, legal)
+    x, y = legalize_k(bx + ux * r, by + uy * r, bx, by, False, False, 1, legal)
     return x, y, face_xy(x, y, bx, by)
 
 
@@ -133,5 +133,5 @@ def interceptor_target(
     """``defend.interceptor_target`` after the kick, side +1: the intercept point of
     the ball's path, made legal."""
     ix, iy, _, _, _ = intercept_rolling(rx, ry, rvx, rvy, bx, by, bvx, bvy, model, limits)
-    x, y = _legalize(ix, iy, bx, by, True, False, 1, legal)
+    x, y = legalize_k(ix, iy, bx, by, True, False, 1, legal)
     return x, y, face_xy(x, y, bx, by)

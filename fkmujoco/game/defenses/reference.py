@@ -24,7 +24,7 @@ import numpy as np
 from fkmujoco.game.defenses import threats
 from fkmujoco.geometry import widest_angle
 from fkmujoco.skills.ball_model import time_to_distance_at
-from fkmujoco.skills.defend import _marker_target
+from fkmujoco.skills.defend import marker_target_k
 
 GOALIE, INTERCEPTOR, BLOCKER, MARKER = 0, 1, 2, 3
 """The role codes of the frame's ``roles`` (those left unpaired block: code 2)."""
@@ -141,7 +141,7 @@ def role_frame_reference(
     ranked = [opp[q] for q in order[:k]]
     # 4. markers: goal-side targets of the k most threatening, and the pairing of least
     # travel (a kept pairing saves hyst; a later one must be better by 1e-9)
-    targets = [_marker_target(*pos[o], bx, by, kicked, mark_standoff, 1, legal) for o in ranked]
+    targets = [marker_target_k(*pos[o], bx, by, kicked, mark_standoff, 1, legal) for o in ranked]
     best, best_cost = None, np.inf
     for perm in itertools.permutations(range(len(markers)), k):
         cost = 0.0

@@ -55,7 +55,7 @@ from fkmujoco.geometry import goal_center, widest_angle
 from fkmujoco.jit import kernel
 from fkmujoco.skills import defend
 from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL, BallModel
-from fkmujoco.skills.defend import _marker_target
+from fkmujoco.skills.defend import marker_target_k
 from fkmujoco.skills.defend_kernel import goalie_target, interceptor_target, interceptor_wait
 from fkmujoco.state import Snapshot
 
@@ -103,7 +103,7 @@ def _mark(
     tgt = np.empty((opponents.shape[0], 3))
     for i in range(opponents.shape[0]):
         o = opponents[i]
-        tgt[i, 0], tgt[i, 1], tgt[i, 2] = _marker_target(
+        tgt[i, 0], tgt[i, 1], tgt[i, 2] = marker_target_k(
             pose[o, 0], pose[o, 1], bx, by, kicked, standoff, side, legal
         )
     best, best_cost = -1, math.inf
