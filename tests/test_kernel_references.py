@@ -30,14 +30,28 @@ REFERENCE_TESTS: dict[tuple[str, str], tuple[str, ...]] = {
     ("test_kernel_references.py", "test_attack_kernels"): (
         "game.attack._clear_of_area",
         "game.attack._face_ball",
+        "game.attack._yellow_rows",
         "game.attack._all_within",
     ),
     ("test_game_defense_reference.py", "test_frame_kernel_matches_its_reference"): (
         "game.defenses.roles._frame",
     ),
     ("test_game_defense_kernels.py", "test_separation_matches_its_reference"): (
-        "game.defenses.separation._separate_rows",
+        "game.defenses.separation.separate_rows",
         "skills.defend._separate",
+    ),
+    ("test_game_defense_reference.py", "test_decide_kernel_matches_decide_reference"): (
+        "game.defenses.roles._decide",
+    ),
+    ("test_skills_defend_kernel.py", "test_py_hypot_is_pythons_hypot"): ("geometry.py_hypot",),
+    ("test_skills_defend_kernel.py", "test_targets_match_the_python_bit_for_bit"): (
+        "skills.defend_kernel.face_xy",
+        "skills.defend_kernel.shot_crossing",
+        "skills.defend_kernel.goalie_target",
+        "skills.defend_kernel.interceptor_wait",
+        "skills.defend_kernel.interceptor_target",
+        "skills.intercept.intercept_rolling",
+        "skills.intercept._reach_time_py",
     ),
     ("test_game_defense_reference.py", "test_rank_kernel_matches_its_reference"): (
         "game.defenses.threats.threat_order",
@@ -47,6 +61,9 @@ REFERENCE_TESTS: dict[tuple[str, str], tuple[str, ...]] = {
     ),
     ("test_game_episode.py", "test_frame_start_writes_the_defense_rows_into_a_cleared_plan"): (
         "game.episode._start_frame",
+    ),
+    ("test_game_episode.py", "test_defense_rows_are_the_separation_then_the_frame_start"): (
+        "game.episode._defense_rows",
     ),
     ("test_game_receiver_kernel.py", "test_lane_kernel_matches_reference_bit_for_bit"): (
         "game.receiver_kernel.lane_margins",
@@ -61,7 +78,9 @@ REFERENCE_TESTS: dict[tuple[str, str], tuple[str, ...]] = {
         "game.rules._near_and_slow",
         "game.rules._too_close",
     ),
-    ("test_kernel_references.py", "test_libm_hypot_is_numpys_hypot"): ("geometry.libm_hypot",),
+    ("test_kernel_references.py", "test_find_kicker_kernel"): (
+        "game.defenses.stability.find_kicker_k",
+    ),
     ("test_kernel_references.py", "test_defense_area_distance"): (
         "geometry.defense_area_distance",
     ),
@@ -72,10 +91,12 @@ REFERENCE_TESTS: dict[tuple[str, str], tuple[str, ...]] = {
     ),
     ("test_physics_simulator.py", "test_compiled_firmware_matches_its_numpy_statement"): (
         "physics.firmware._frame",
+        "physics.firmware.frame_packed",
     ),
     ("test_kernel_references.py", "test_frame_start"): ("physics.simulator._frame_start",),
     ("test_physics_simulator.py", "test_compiled_substeps_match_python_stepping"): (
         "physics.simulator._substeps",
+        "physics.simulator._frame",
     ),
     ("test_skills_shot_interval.py", "test_random_scenes_agree_bit_for_bit"): (
         "skills.ball_handling._shot_interval",
@@ -87,8 +108,8 @@ REFERENCE_TESTS: dict[tuple[str, str], tuple[str, ...]] = {
         "skills.ball_model._fresh_passes",
     ),
     ("test_kernel_references.py", "test_legal_targets"): (
-        "skills.defend._legalize",
-        "skills.defend._marker_target",
+        "skills.defend.legalize_k",
+        "skills.defend.marker_target_k",
         "skills.defend._marker_targets",
         "skills.defend._standoff",
     ),
@@ -101,6 +122,9 @@ REFERENCE_TESTS: dict[tuple[str, str], tuple[str, ...]] = {
     ("test_skills_motion_kernel.py", "test_kernel_matches_reference"): (
         "skills.motion_kernel.motion_command",
     ),
+    ("test_skills_motion_kernel.py", "test_drive_is_command_plan_view_then_write_commands"): (
+        "skills.motion._drive",
+    ),
 }
 """(test file, test) -> the kernels it holds to a reference."""
 CALLED_BY = {
@@ -112,7 +136,7 @@ CALLED_BY = {
     "game.receiver_kernel._beyond": "game.receiver_kernel.lane_margins",
     "game.receiver_kernel._grid_time": "game.receiver_kernel.reach_times",
     "geometry._interval_ends": "geometry.free_intervals",
-    "skills.defend._push_out": "skills.defend._legalize",
+    "skills.defend._push_out": "skills.defend.legalize_k",
     "skills.defend._crowded_k": "skills.defend._separate",
     "skills.intercept._reach_time": "skills.intercept._rolling_intercept",
     "skills.motion_kernel._area_sdf": "skills.motion_kernel.motion_command",
@@ -229,8 +253,17 @@ def test_open_goal_kernels():
 
 def test_libm_hypot_is_numpys_hypot():
     rng = np.random.default_rng(13)
-    for x, y in rng.normal(0.0, 3.0, (5000, 2)):
-        assert geometry.libm_hypot(float(x), float(y)) == float(np.hypot(x, y))
+    n = 100_000
+    for xy in (
+        rng.normal(0.0, 3.0, (n, 2)),
+        np.c_[np.exp(rng.uniform(-745, 700, n)), np.exp(rng.uniform(-745, 700, n))],
+        np.c_[rng.normal(0, 1e-310, n), rng.normal(0, 1e-300, n)],
+    ):
+        got = np.array([geometry.libm_hypot(a, b) for a, b in xy.tolist()])
+        assert np.array_equal(got, np.hypot(xy[:, 0], xy[:, 1]))
+    for a, b in ((math.inf, math.nan), (math.nan, 1.0), (0.0, -0.0)):
+        got, want = geometry.libm_hypot(a, b), float(np.hypot(a, b))
+        assert got == want or (math.isnan(got) and math.isnan(want))
 
 
 # ------------------------------------------------------------------ defenders' targets
@@ -341,6 +374,22 @@ def test_attack_kernels():
         want[rows, :2] = points[[r - 1 for r in rows]]
         want[rows, 2] = [math.atan2(-0.3 - want[r, 1], 0.5 - want[r, 0]) for r in rows]  # libm's
         assert np.array_equal(target, want)
+        # the attack's frame rows: keep-out, ball avoidance and the goalie home for all six,
+        # the receivers as _face_ball places them (or no receiver, with no points)
+        for pts in (points, np.empty((0, 2))):
+            plan_t, keep, avoid = (
+                np.full((12, 3), np.nan),
+                np.zeros(12, np.int64),
+                np.zeros(12, bool),
+            )
+            home = rng.normal(size=3)
+            attack._yellow_rows(plan_t, keep, avoid, pts, skip, 0.5, -0.3, home, 2)
+            want = np.full((12, 3), np.nan)
+            if len(pts):
+                attack._face_ball(want, pts, 1, skip, 0.5, -0.3)
+            want[5] = home
+            assert np.array_equal(plan_t, want, equal_nan=True)
+            assert keep.tolist() == [2] * 6 + [0] * 6 and avoid.tolist() == [True] * 6 + [False] * 6
         radius = rng.uniform(0.5, 3.0)
         within = bool(np.all(np.hypot(*(pose[1:5, :2] - points).T) < radius))
         assert attack._all_within(pose, 1, points, radius) == within
@@ -395,3 +444,23 @@ def test_rotate_rows():
     c, s = np.cos(yaw), np.sin(yaw)
     want = np.c_[c * vel[:, 0] + s * vel[:, 1], -s * vel[:, 0] + c * vel[:, 1], vel[:, 2]]
     assert np.array_equal(out, want)
+
+
+def test_find_kicker_kernel():
+    from fkmujoco.game.defenses import stability
+
+    rng = np.random.default_rng(19)
+    latched = 0
+    for _ in range(3000):
+        pose = np.c_[rng.uniform(-1.0, 1.0, (12, 2)), np.zeros(12)]
+        bx, by = rng.uniform(-0.3, 0.3, 2).tolist()
+        if rng.random() < 0.3:  # two robots the same distance from the ball
+            pose[3, :2] = 2 * np.array([bx, by]) - pose[1, :2]
+        current = int(rng.integers(-1, 6))
+        want = stability.find_kicker(pose.tolist(), bx, by, None if current < 0 else current)
+        got = stability.find_kicker_k(
+            pose, bx, by, current, stability.KICKER_RADIUS, stability.ROLE_HYSTERESIS
+        )
+        assert got == (-1 if want is None else want)
+        latched += want is not None and want == current
+    assert latched > 100

@@ -2,6 +2,7 @@
 
 import math
 
+import mujoco
 import numpy as np
 import pytest
 
@@ -296,3 +297,43 @@ def test_simulated_model_drops_only_what_nothing_reads():
             path.append(np.r_[d.qpos, d.qvel])
         paths.append(np.array(path))
     assert np.array_equal(paths[0], paths[1])
+
+
+def test_option_flags_view_is_the_models_disableflags(sim):
+    """The compiled frame switches the sensors off through a view of the model's
+    ``opt.disableflags``: the view reads what the bindings write and the other way
+    round, finding it leaves the model as it was, and the compiled path is in use."""
+    from fkmujoco.physics.simulator import _MJ_STEP, _option_flags_view
+
+    opt = sim.model.opt
+    before = opt.disableflags
+    view = _option_flags_view(sim.model)
+    assert view is not None and view.shape == (1,) and int(view[0]) == before
+    assert opt.disableflags == before
+    try:
+        opt.disableflags = before | int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
+        assert int(view[0]) == opt.disableflags
+        view[0] = before | int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
+        assert opt.disableflags == before | int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
+    finally:
+        opt.disableflags = before
+    assert sim._frame_fn == _MJ_STEP != 0
+
+
+def test_kicker_ready_follows_the_recharge(sim):
+    """Each snapshot's kicker_ready is ``t - last kick >= recharge`` robot by robot (as
+    computed before it became a shared read-only array that changes only when a kicker
+    recharges), through a kick and its recharge."""
+    pose = parked_pose()
+    pose[0] = (0.0, 0.0, 0.0)
+    sim.reset(pose, (hold_distance(sim), 0.0))
+    cmd = Commands()
+    cmd.kick_speed[0] = 4.0
+    seen = []
+    for _ in range(50):
+        s = sim.step(cmd)
+        cmd.kick_speed[0] = 0.0
+        want = (s.t - sim._last_kick) >= sim.options.robot.kick_recharge
+        assert np.array_equal(s.kicker_ready, want) and not s.kicker_ready.flags.writeable
+        seen.append(bool(s.kicker_ready[0]))
+    assert sim.kicks and not seen[0] and seen[-1]  # fired, recharging, then ready again

@@ -46,15 +46,15 @@ from fkmujoco.game.defenses.decision import GOALIE as GOALIE_ROLE
 from fkmujoco.game.defenses.decision import INTERCEPTOR, ROLE_NAMES, DefenseDecision
 from fkmujoco.game.defenses.protocol import Defense
 from fkmujoco.game.defenses.registry import as_defense
-from fkmujoco.game.defenses.separation import separate_defenders
+from fkmujoco.game.defenses.separation import separate_rows, separation_constants
 from fkmujoco.game.pass_scores import PassScore, as_pass_score
 from fkmujoco.game.plans import Plan, default_plans, get_plan
 from fkmujoco.game.rules import ATTACK_GIVE_UP_FRAMES, RuleMonitor
 from fkmujoco.geometry import free_kick_spot_problem
 from fkmujoco.jit import kernel
 from fkmujoco.physics.simulator import Simulator
-from fkmujoco.skills.motion import KEEP_OUT_OWN, MotionController, MotionPlan, write_commands
-from fkmujoco.state import Commands, EpisodeTrace, Event, Snapshot
+from fkmujoco.skills.motion import KEEP_OUT_OWN, MotionController, MotionPlan
+from fkmujoco.state import Commands, EpisodeTrace, Event, Frame, Snapshot
 
 SETTLE_TIME = 0.5
 """s at the setup points before the receivers run: the defense settles against them."""
@@ -172,6 +172,23 @@ def defenders_start(
 
 
 @kernel
+def _defense_rows(
+    robots, codes, rows, touch, kicked, bx, by, order, movable, base, legal, separation,
+    target, avoid, clear, keep, max_speed, arrive, max_yaw_rate, kick, dribble, consts,
+) -> int:  # fmt: skip
+    """The defense's frame after its decision, in one compiled call: before the kick the
+    rows separated (``separate_defenders``, its kernel ``separate_rows`` on the ball at
+    (``bx``, ``by``) and ``separation_constants``: ``order`` to ``separation``), then
+    :func:`_start_frame`. Returns the goalie (-1 if none)."""
+    if not kicked:
+        separate_rows(robots, codes, rows, order, movable, base, bx, by, legal, separation)
+    return _start_frame(
+        robots, codes, rows, touch, kicked, target, avoid, clear, keep, max_speed, arrive,
+        max_yaw_rate, kick, dribble, consts,
+    )  # fmt: skip
+
+
+@kernel
 def _start_frame(
     robots, codes, rows, touch, kicked,
     target, avoid, clear, keep, max_speed, arrive, max_yaw_rate, kick, dribble, consts,
@@ -233,10 +250,11 @@ def defense_frame(
     decision and the goalie the referee watches (None if there is none). One piece for
     :func:`run_episode` and the Gymnasium environments, whose attack is an agent."""
     decision = defense.decide(seen, kicked)
-    if not kicked:
-        separate_defenders(decision, seen.ball_pos, field)
-    g = _start_frame(
-        decision.robots, decision.role_codes, decision.target_rows, decision.touch, kicked,
+    order, movable, base, legal, separation = separation_constants(field)
+    ball = seen.ball_pos
+    g = _defense_rows(
+        decision.robots, decision.role_codes, decision.target_rows, decision.touch,
+        bool(kicked), float(ball[0]), float(ball[1]), order, movable, base, legal, separation,
         mplan.target, mplan.avoid_ball, mplan.ball_clearance, mplan.keep_out_defense,
         mplan.max_speed, mplan.arrive_speed, mplan.max_yaw_rate,
         cmd.kick_speed, cmd.dribble, _PLAN_CONSTANTS,
@@ -312,15 +330,16 @@ def run_episode(
     cmd = Commands()
     mplan = MotionPlan()
     events: list[Event] = []
-    frames: list[tuple] = []
+    frames: list[Frame] = []
     roles: list[dict[int, str]] = []
     last_roles: dict[int, str] = {}
     goal_any_time: float | None = None
     t_start = snap.t
     horizon = RULES.kick_time_limit + RULES.reward_window + SETTLE_TIME
+    window_end = RULES.reward_window + CONTROL_DT  # after the kick: the loop's last frame
 
     # the plan's arrays are filled in place every frame (the motion controller checks
-    # them once, see MotionController.command_plan_view)
+    # them once, see MotionController.drive)
     noisy = vision_noise != 0
     while True:
         if record:
@@ -340,31 +359,33 @@ def run_episode(
             if labels != last_roles:
                 last_roles = labels
             roles.append(last_roles)
-        vel = motion.command_plan_view(view, mplan)
-        write_commands(cmd, view, vel)
+        motion.drive(view, mplan, cmd)
         snap = sim.step(cmd)
-        events += monitor.update(snap, goalie=goalie, attack_active=attack.active)
-        if attack.active and monitor.kicked and monitor.blue_hold_frames >= ATTACK_GIVE_UP_FRAMES:
+        active = attack.active
+        new = monitor.update(snap, goalie, active)
+        if new:
+            events += new
+        kicked = monitor.kicked
+        if active and kicked and monitor.blue_hold_frames >= ATTACK_GIVE_UP_FRAMES:
             events += attack.give_up(snap.t)
-        t = snap.t - t_start
-        stopped = monitor.done and monitor.rule_stop and monitor.outcome != "goal"
+        done = monitor.done
         if (
             not early_stop
             and goal_any_time is None
-            and monitor.kicked
-            and not stopped
+            and kicked
+            and not (done and monitor.rule_stop and monitor.outcome != "goal")  # stopped
             and _ball_in_goal(snap.ball_pos, field)
         ):
             assert monitor.kick_time is not None
             if snap.t - monitor.kick_time <= RULES.reward_window:
                 goal_any_time = snap.t
-        if monitor.done and early_stop:
+        if done and early_stop:
             break
-        if monitor.kicked:
+        if kicked:
             assert monitor.kick_time is not None
-            if snap.t - monitor.kick_time > RULES.reward_window + CONTROL_DT:
+            if snap.t - monitor.kick_time > window_end:
                 break
-        elif t > horizon:
+        elif snap.t - t_start > horizon:
             break
     if record:
         frames.append((snap.t, snap.robot_pose, snap.robot_vel, snap.ball_pos, snap.ball_vel))
@@ -399,17 +420,8 @@ def run_episode(
         info["reward_full"] = int(goal_any_time is not None)
     trace = None
     if record:
-        t_arr, pose, vel_arr, bpos, bvel = (np.array(x) for x in zip(*frames, strict=True))
-        trace = EpisodeTrace(
-            t=t_arr,
-            robot_pose=pose,
-            robot_vel=vel_arr,
-            ball_pos=bpos,
-            ball_vel=bvel,
-            roles=roles,
-            events=sorted(events, key=lambda e: e.t),
-            info=info,
-            plan_points=concrete.as_trace_points(),
+        trace = EpisodeTrace.from_frames(
+            frames, roles=roles, events=events, info=info, plan_points=concrete.as_trace_points()
         )
     return EpisodeResult(info, trace, events)
 

@@ -23,7 +23,12 @@ from fkmujoco.constants import BALL, FIELD_2015, ROBOT, RULES, FieldGeometry, Ru
 from fkmujoco.geometry import defense_area_distance, defense_area_params, open_goal_intervals
 from fkmujoco.jit import kernel
 from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL, BallModel
-from fkmujoco.skills.intercept import ROBOT_MAX_ACCEL, ROBOT_MAX_SPEED, intercept
+from fkmujoco.skills.intercept import (
+    ROBOT_MAX_ACCEL,
+    ROBOT_MAX_SPEED,
+    intercept,
+    intercept_limits,
+)
 from fkmujoco.skills.motion import AVOID_MARGIN, SAFETY_RADIUS
 
 BALL_DISTANCE_MARGIN = 0.05
@@ -108,23 +113,13 @@ def _push_out(x: float, y: float, side: int, area: tuple, clearance: float) -> t
 
 
 @kernel
-def _legalize(
-    x: float,
-    y: float,
-    bx: float,
-    by: float,
-    kicked: bool,
-    goalie: bool,
-    side: int,
-    area: tuple,
-    r_min: float,
-    hx: float,
-    hy: float,
-    clearance: float,
+def legalize_k(
+    x: float, y: float, bx: float, by: float, kicked: bool, goalie: bool, side: int, legal: tuple
 ) -> tuple[float, float]:
-    """:func:`legalize` on the field's numbers (``clearance``: DEFENSE_AREA_MARGIN).
+    """:func:`legalize` on the field's numbers, ``legal`` (:func:`_legal_params`).
     Compiled: every marker, blocker and interceptor target of every frame passes through
     it."""
+    area, r_min, hx, hy, clearance = legal
     for _ in range(4):
         x0, y0 = x, y
         if not goalie:
@@ -148,13 +143,16 @@ def _legalize(
 
 
 _LEGAL_PARAMS: list = [None, None, None]
-"""[field, rules, (area, r_min, hx, hy, clearance)] of the last :func:`legalize_xy` call."""
+"""[field, rules, legal] of the last :func:`_legal_params` call."""
 
 
 def _legal_params(field: FieldGeometry, rules: Rules) -> tuple:
-    """The numbers :func:`_legalize` needs after ``side``: (area, r_min, hx, hy,
-    clearance). The module's constants are read here, not inside the kernels, so a
-    value changed at run time reaches them."""
+    """``legal``, the one argument in which every kernel that makes a target legal
+    takes the field and the rules: (the own defense area's numbers
+    (:func:`~fkmujoco.geometry.defense_area_params`), the closest centre distance to the
+    ball before the kick (:func:`min_ball_centre_distance`), the field's half length and
+    half width less FIELD_MARGIN, DEFENSE_AREA_MARGIN). The module's constants are read
+    here, not inside the kernels, so a value changed at run time reaches them."""
     hit = _LEGAL_PARAMS[2]
     if (
         _LEGAL_PARAMS[0] is not field
@@ -175,6 +173,33 @@ def _legal_params(field: FieldGeometry, rules: Rules) -> tuple:
     return _LEGAL_PARAMS[2]
 
 
+def defender_params(
+    field: FieldGeometry = FIELD_2015, rules: Rules = RULES, model: BallModel = DEFAULT_BALL_MODEL
+) -> tuple[tuple, tuple, tuple, tuple]:
+    """(goalie, model, limits, legal): the numbers the compiled goalie and interceptor
+    targets (:mod:`fkmujoco.skills.defend_kernel`) take, side +1, read here so that a
+    value changed at run time reaches them. ``goalie``: goal x, the field's half extents
+    less FIELD_MARGIN, GOALIE_RADIUS, GOALIE_MIN_DEPTH, SHOT_MIN_SPEED and the half width
+    within which a ball crossing the goal line is a shot; ``model``: the ball model's
+    slide and roll decelerations; ``limits``: :func:`intercept_limits` at
+    :func:`interceptor_target`'s defaults; ``legal``: :func:`_legal_params`."""
+    goalie = (
+        float(field.half_length),
+        field.half_length - FIELD_MARGIN,
+        field.half_width - FIELD_MARGIN,
+        float(GOALIE_RADIUS),
+        float(GOALIE_MIN_DEPTH),
+        float(SHOT_MIN_SPEED),
+        field.goal_width / 2 + SHOT_GOAL_MARGIN,
+    )
+    return (
+        goalie,
+        (float(model.slide_decel), float(model.roll_decel)),
+        intercept_limits(ROBOT_MAX_SPEED, ROBOT_MAX_ACCEL, field=field),
+        _legal_params(field, rules),
+    )
+
+
 def legalize_xy(
     x: float,
     y: float,
@@ -187,9 +212,9 @@ def legalize_xy(
     rules: Rules = RULES,
 ) -> tuple[float, float]:
     """:func:`legalize` on floats: the same corrections, returned as (x, y)."""
-    return _legalize(
+    return legalize_k(
         float(x), float(y), float(bx), float(by), bool(kicked), bool(goalie), int(side),
-        *_legal_params(field, rules),
+        _legal_params(field, rules),
     )  # fmt: skip
 
 
@@ -534,15 +559,11 @@ def _separate(
     flat: np.ndarray,
     bx: float,
     by: float,
-    area: tuple,
-    r_min: float,
-    hx: float,
-    hy: float,
-    clearance: float,
+    legal: tuple,
     separation: float,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Targets (N, 3) kept ``separation`` (DEFENDER_SEPARATION) apart, and which of them
-    moved (``area`` to ``clearance``: :func:`_legal_params`).
+    moved (``legal``: :func:`_legal_params`).
 
     ``flat`` holds rows (key, movable, x, y, yaw): visits the targets in increasing (unique)
     key; a movable (non-zero) one too close to one visited before steps back along
@@ -576,20 +597,7 @@ def _separate(
                 ux, uy = 1.0, 0.0
             while r < BLOCKER_MAX_DISTANCE and _crowded_k(x, y, kept, nk, separation):
                 r += BLOCKER_STEP
-                x, y = _legalize(
-                    bx + ux * r,
-                    by + uy * r,
-                    bx,
-                    by,
-                    False,
-                    False,
-                    1,
-                    area,
-                    r_min,
-                    hx,
-                    hy,
-                    clearance,
-                )
+                x, y = legalize_k(bx + ux * r, by + uy * r, bx, by, False, False, 1, legal)
             if x != targets[i, 0] or y != targets[i, 1]:
                 out[i, 0], out[i, 1], out[i, 2] = x, y, math.atan2(by - y, bx - x)
                 moved[i] = True
@@ -650,9 +658,9 @@ def marker_target_xy(
     goal_standoff: tuple[float, float] = NO_GOAL_STANDOFF,
 ) -> Pose:
     """:func:`marker_target` on floats."""
-    return _marker_target(
+    return marker_target_k(
         float(ox), float(oy), float(bx), float(by), bool(kicked),
-        _marking_standoff(distance, goal_standoff), int(side), *_legal_params(field, rules),
+        _marking_standoff(distance, goal_standoff), int(side), _legal_params(field, rules),
     )  # fmt: skip
 
 
@@ -670,7 +678,7 @@ def marker_targets_xy(
     """:func:`marker_target` for opponents (N, 2) at once, (N, 3): one call per frame."""
     return _marker_targets(
         np.ascontiguousarray(opponents_xy, dtype=float), float(bx), float(by), bool(kicked),
-        _marking_standoff(distance, goal_standoff), int(side), *_legal_params(field, rules),
+        _marking_standoff(distance, goal_standoff), int(side), _legal_params(field, rules),
     )  # fmt: skip
 
 
@@ -690,7 +698,7 @@ def _standoff(n: float, distance: float, fraction: float, cap: float) -> float:
 
 
 @kernel
-def _marker_target(
+def marker_target_k(
     ox: float,
     oy: float,
     bx: float,
@@ -698,23 +706,18 @@ def _marker_target(
     kicked: bool,
     standoff: tuple,
     side: int,
-    area: tuple,
-    r_min: float,
-    hx: float,
-    hy: float,
-    clearance: float,
+    legal: tuple,
 ) -> Pose:
-    """The marker's target; ``standoff`` is (distance, fraction, cap), see :func:`_standoff`."""
-    ux, uy = side * area[0] - ox, 0.0 - oy
+    """The marker's target; ``standoff`` is (distance, fraction, cap), see :func:`_standoff`,
+    ``legal`` :func:`_legal_params`."""
+    ux, uy = side * legal[0][0] - ox, 0.0 - oy
     n = math.hypot(ux, uy)
     if n > 1e-9:
         ux, uy = ux / n, uy / n
     else:
         ux, uy = float(side), 0.0
     r = _standoff(n, standoff[0], standoff[1], standoff[2])
-    x, y = _legalize(
-        ox + ux * r, oy + uy * r, bx, by, kicked, False, side, area, r_min, hx, hy, clearance
-    )
+    x, y = legalize_k(ox + ux * r, oy + uy * r, bx, by, kicked, False, side, legal)
     dx, dy = bx - x, by - y
     return x, y, (math.atan2(dy, dx) if math.hypot(dx, dy) > 1e-9 else 0.0)
 
@@ -727,16 +730,12 @@ def _marker_targets(
     kicked: bool,
     standoff: tuple,
     side: int,
-    area: tuple,
-    r_min: float,
-    hx: float,
-    hy: float,
-    clearance: float,
+    legal: tuple,
 ) -> np.ndarray:
     out = np.empty((oxy.shape[0], 3))
     for i in range(oxy.shape[0]):
-        out[i, 0], out[i, 1], out[i, 2] = _marker_target(
-            oxy[i, 0], oxy[i, 1], bx, by, kicked, standoff, side, area, r_min, hx, hy, clearance
+        out[i, 0], out[i, 1], out[i, 2] = marker_target_k(
+            oxy[i, 0], oxy[i, 1], bx, by, kicked, standoff, side, legal
         )
     return out
 

@@ -42,7 +42,7 @@ from fkmujoco.game.defenses.base import DefenseBase
 from fkmujoco.game.defenses.decision import BLUE, TOUCH, YELLOW, DefenseDecision
 from fkmujoco.game.defenses.goalie import pick_goalie
 from fkmujoco.game.defenses.reach import second_blocker_angle
-from fkmujoco.game.defenses.stability import sticky_choice
+from fkmujoco.game.defenses.stability import find_kicker_k, sticky_choice
 from fkmujoco.game.defenses.threats import (
     MEASURE_CODES,
     PASS_SPEED,
@@ -55,7 +55,8 @@ from fkmujoco.geometry import goal_center, widest_angle
 from fkmujoco.jit import kernel
 from fkmujoco.skills import defend
 from fkmujoco.skills.ball_model import DEFAULT_BALL_MODEL, BallModel
-from fkmujoco.skills.defend import _marker_target
+from fkmujoco.skills.defend import marker_target_k
+from fkmujoco.skills.defend_kernel import goalie_target, interceptor_target, interceptor_wait
 from fkmujoco.state import Snapshot
 
 
@@ -90,11 +91,7 @@ def _mark(
     kicked: bool,
     standoff: tuple,
     side: int,
-    area: tuple,
-    r_min: float,
-    hx: float,
-    hy: float,
-    clearance: float,
+    legal: tuple,
 ) -> tuple[np.ndarray, int]:
     """Marker targets of ``opponents`` (N, 3), and the row of ``perms`` (markers for
     opponents 0..k-1) of least travel; a marker keeping its ``incumbent`` opponent
@@ -106,8 +103,8 @@ def _mark(
     tgt = np.empty((opponents.shape[0], 3))
     for i in range(opponents.shape[0]):
         o = opponents[i]
-        tgt[i, 0], tgt[i, 1], tgt[i, 2] = _marker_target(
-            pose[o, 0], pose[o, 1], bx, by, kicked, standoff, side, area, r_min, hx, hy, clearance
+        tgt[i, 0], tgt[i, 1], tgt[i, 2] = marker_target_k(
+            pose[o, 0], pose[o, 1], bx, by, kicked, standoff, side, legal
         )
     best, best_cost = -1, math.inf
     for p in range(perms.shape[0]):
@@ -170,11 +167,7 @@ def _frame(
     bx: float,
     by: float,
     kicked: bool,
-    area: tuple,
-    r_min: float,
-    hx: float,
-    hy: float,
-    clearance: float,
+    legal: tuple,
     r: float,
     gx: float,
     half: float,
@@ -253,8 +246,7 @@ def _frame(
         ranked[q] = opponents[order[q]]
     perms = _k_permutations(n_m, k)
     tgt, row = _mark(
-        xy, ranked, markers, incumbent, hyst, perms, bx, by, kicked,
-        mark_standoff, 1, area, r_min, hx, hy, clearance,
+        xy, ranked, markers, incumbent, hyst, perms, bx, by, kicked, mark_standoff, 1, legal,
     )  # fmt: skip
     roles = np.full(n_blue, 2, dtype=np.int64)  # those left block too
     roles[0], roles[1] = 0, 1
@@ -293,6 +285,61 @@ def _frame(
         for a in range(3):
             floats[2 * n_opp + 3 * q + a] = tgt[q, a]
     return ints, floats, n_blockers, k
+
+
+@kernel
+def _decide(
+    pose, vel, kicker, kicker_radius, kicker_hyst, prev_robot, prev_role, prev_mark,
+    n_blockers_before, stage_xy, stage_rows, second_gap, second_need, tp, ts, measure,
+    phi_max, sx, sy, bx, by, bvx, bvy, kicked, legal, r, gx, half, hyst, mark_standoff,
+    goalie, model, limits,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, int, int]:  # fmt: skip
+    """A role defense's whole frame in one compiled call: before the kick the kicker
+    (:func:`~fkmujoco.game.defenses.stability.find_kicker_k` from last frame's
+    ``kicker``, -1 none; KICKER_RADIUS, ROLE_HYSTERESIS), the opponents (the yellow
+    robots but the kicker), :func:`_frame` (roles and marking), then every target row in
+    role order: the goalie's (:func:`~fkmujoco.skills.defend_kernel.goalie_target`), the
+    interceptor's (waiting, or at the intercept after the kick), the blockers'
+    (``stage_rows``, from the spot) and the markers'. Returns (_frame's ints, its floats,
+    the rows (6, 3), how many blockers, how many marked, the kicker); rows past the
+    marked ones are NaN (nobody left to mark: the Python caller blocks with them).
+    :meth:`RoleDefense.decide_reference` is the same in Python. ``vel`` the robots'
+    velocities, (``bvx``, ``bvy``) the ball's; ``goalie``, ``model``, ``limits`` from
+    :func:`~fkmujoco.skills.defend.defender_params`; the rest as :func:`_frame` takes
+    them."""
+    if not kicked:
+        kicker = find_kicker_k(pose, bx, by, kicker, kicker_radius, kicker_hyst)
+    opponents = np.empty(6 if kicker < 0 else 5, dtype=np.int64)
+    j = 0
+    for i in range(6):
+        if i != kicker:
+            opponents[j] = i
+            j += 1
+    ints, floats, n_blockers, k = _frame(
+        pose, prev_robot, prev_role, prev_mark, n_blockers_before, stage_xy, second_gap,
+        second_need, opponents, tp, ts, measure, phi_max, sx, sy, bx, by, kicked, legal, r,
+        gx, half, hyst, mark_standoff,
+    )  # fmt: skip
+    rows = np.full((pose.shape[0] - 6, 3), np.nan)
+    g, it = ints[0], ints[1]
+    rows[0, 0], rows[0, 1], rows[0, 2] = goalie_target(
+        bx, by, bvx, bvy, pose[g, 0], pose[g, 1], vel[g, 0], vel[g, 1], goalie, model, limits
+    )
+    if kicked:
+        rows[1, 0], rows[1, 1], rows[1, 2] = interceptor_target(
+            pose[it, 0], pose[it, 1], vel[it, 0], vel[it, 1], bx, by, bvx, bvy, model, limits,
+            legal,
+        )  # fmt: skip
+    else:
+        rows[1, 0], rows[1, 1], rows[1, 2] = interceptor_wait(bx, by, goalie, legal)
+    for q in range(n_blockers):
+        for a in range(3):
+            rows[2 + q, a] = stage_rows[q, a]
+    first = 2 * opponents.shape[0]
+    for q in range(k):
+        for a in range(3):
+            rows[2 + n_blockers + q, a] = floats[first + 3 * q + a]
+    return ints, floats, rows, n_blockers, k, kicker
 
 
 class RoleDefense(DefenseBase):
@@ -341,9 +388,12 @@ class RoleDefense(DefenseBase):
         self._shot_phases = self.model.kick_phases(SHOT_SPEED)
         # per-frame constants of the compiled call, built when their inputs change
         self._stage_memo: tuple | None = None  # (stages, their xy array, target arrays)
+        self._last_stages: tuple | None = None  # (sx, sy, kicked, _blocker_stages' answer)
         self._opponent_memo: tuple | None = None  # (kicker, opponents, as an array)
         f = self.field
         self._frame_consts = (ROBOT.radius + BALL.radius, f.goal_width / 2 - BALL.radius)
+        self._defender = defend.defender_params(f, self.rules, self.model)[:3]
+        self._kicker_consts = (float(stability.KICKER_RADIUS), float(stability.ROLE_HYSTERESIS))
         # the modules' constants that _frame and the blockers use, read here (not frozen
         # in the kernel): both standoffs follow shot_blocking, in this one place
         if self.shot_blocking:
@@ -365,9 +415,13 @@ class RoleDefense(DefenseBase):
         what the per-frame loop of the paper's rule computes, cached per (spot, kicked) and
         blocker standoff.
         """
+        last = self._last_stages  # the last call's: the spot stays all episode
+        if last is not None and last[0] == sx and last[1] == sy and last[2] is kicked:
+            return last[3]
         key = (sx, sy, kicked, self._blocker_standoff)
         hit = self._blocker_cache.get(key)
         if hit is not None:
+            self._last_stages = (sx, sy, kicked, hit)
             return hit
         f = self.field
         gc = goal_center(f, 1)
@@ -391,11 +445,84 @@ class RoleDefense(DefenseBase):
             self._blocker_cache.clear()
         need = second_blocker_angle(sx, sy, f, self.model)
         self._blocker_cache[key] = hit = (stages, obstacles, avoid, need)
+        self._last_stages = (sx, sy, kicked, hit)
         return hit
 
     # -- main --------------------------------------------------------------
     def decide(self, snapshot: Snapshot, kicked: bool) -> DefenseDecision:
-        """Roles and target poses for all six blue robots this frame."""
+        """Roles and target poses for all six blue robots this frame: one compiled call
+        (:func:`_decide`) on the frame's constants; :meth:`decide_reference` is the same
+        in Python (tests hold the two to the same decisions bit for bit).
+
+        The frame's start is :meth:`_observe`'s, with the kicker found in the compiled
+        call."""
+        t = snapshot.t
+        if self._last_t is not None and t < self._last_t:
+            self.reset()
+        self._last_t = t
+        bx, by, _ = snapshot.ball_pos.tolist()
+        bvx, bvy, _ = snapshot.ball_vel.tolist()
+        if not kicked or self._spot_xy is None:
+            self._spot_xy = (bx, by)
+        sx, sy = self._spot_xy
+        prev_robot, prev_role, prev_mark = self._prev
+        stages, all_obstacles, all_avoid, second_need = self._blocker_stages(sx, sy, kicked)
+        memo = self._stage_memo
+        if memo is None or memo[0] is not stages:
+            memo = self._stage_memo = (
+                stages,
+                self._stage_xy(stages),
+                np.array([st[0] for st in stages]),
+            )
+        r_obs, half = self._frame_consts
+        ints, floats, rows, n_blockers, n_marked, kicker = _decide(
+            np.ascontiguousarray(snapshot.robot_pose), np.ascontiguousarray(snapshot.robot_vel),
+            -1 if self._kicker is None else self._kicker, *self._kicker_consts, prev_robot,
+            prev_role, prev_mark, self._n_blockers, memo[1], memo[2], stages[1][1],
+            second_need, self._pass_phases, self._shot_phases, self._measure_code,
+            self.phi_max, sx, sy, bx, by, bvx, bvy, bool(kicked), self._legal, r_obs,
+            self._goal_x, half, *self._marking, *self._defender,
+        )  # fmt: skip
+        self._kicker = None if kicker < 0 else kicker
+        om = self._opponent_memo
+        if om is None or om[0] != self._kicker:
+            opp = [i for i in YELLOW if i != self._kicker]
+            om = self._opponent_memo = (self._kicker, opp, np.array(opp, dtype=np.int64))
+        opponents = om[1]
+        n_opp, nb = len(opponents), len(BLUE)
+        robots, codes, marks = ints[:nb], ints[nb : 2 * nb], ints[2 * nb : 3 * nb]
+        self._prev = (robots, codes, marks)  # robots, roles, marks
+        self._n_blockers = max(n_blockers, 1)
+        left_from = 2 + n_blockers + n_marked
+        if left_from < nb:  # nobody left to mark: block what is left
+            self._block_the_rest(
+                rows, left_from, n_blockers, all_obstacles, all_avoid, bx, by, kicked
+            )
+        return DefenseDecision.of_rows(
+            robots, codes, rows, TOUCH[1 if kicked else 0], ints[3 * nb : 4 * nb], marks,
+            self._kicker,
+            arrays=(opponents, ints[4 * nb :], floats[n_opp : 2 * n_opp], floats[:n_opp]),
+        )  # fmt: skip
+
+    def _block_the_rest(
+        self, rows: np.ndarray, first: int, n_blockers: int, obstacles: list, avoid: list,
+        bx: float, by: float, kicked: bool,
+    ) -> None:  # fmt: skip
+        """Rows ``first`` on (robots with nobody left to mark) block too, each the widest
+        interval left from the spot (rare: fewer opponents than markers)."""
+        f, (sx, sy) = self.field, self._spot_xy
+        obstacles = list(obstacles[: 1 + n_blockers])
+        avoid = list(avoid[: 2 + n_blockers])
+        for k in range(first, len(rows)):
+            (x, y, yaw), _ = defend.blocker_target_xy(sx, sy, obstacles, False, avoid, field=f)
+            x, y = defend.legalize_xy(x, y, bx, by, kicked, False, f, 1, self.rules)
+            rows[k] = (x, y, yaw)
+            obstacles.append((x, y))
+            avoid.append((x, y))
+
+    def decide_reference(self, snapshot: Snapshot, kicked: bool) -> DefenseDecision:
+        """:meth:`decide` in Python, step by step: the compiled core (:func:`_frame`, held
+        to its own reference) and the targets of :mod:`fkmujoco.skills.defend`."""
         f, side = self.field, 1
         pose, vel, xy, bx, by, bvx, bvy = self._observe(snapshot, kicked)
         sx, sy = self._spot_xy
@@ -415,7 +542,6 @@ class RoleDefense(DefenseBase):
             opp = [i for i in YELLOW if i != self._kicker]
             om = self._opponent_memo = (self._kicker, opp, np.array(opp, dtype=np.int64))
         opponents = om[1]
-        area, r_min, hx, hy, clearance = self._legal
         r_obs, half = self._frame_consts
         # the kernels read columns 0 and 1 of each row: the (12, 3) poses go in as they are
         ints, floats, n_blockers, n_marked = _frame(
@@ -423,8 +549,7 @@ class RoleDefense(DefenseBase):
             self._n_blockers, memo[1], stages[1][1], second_need,
             om[2], self._pass_phases, self._shot_phases,
             self._measure_code, self.phi_max, sx, sy,
-            bx, by, bool(kicked), area, r_min, hx, hy, clearance,
-            r_obs, gcx, half, *self._marking,
+            bx, by, bool(kicked), self._legal, r_obs, gcx, half, *self._marking,
         )  # fmt: skip
         n_opp = len(opponents)
         nb = len(BLUE)
@@ -458,14 +583,9 @@ class RoleDefense(DefenseBase):
         left_from = marked_from + n_marked
         rows[marked_from:left_from] = floats[2 * n_opp :].reshape(n_marked, 3)
         if left_from < nb:  # nobody left to mark: block what is left
-            obstacles = list(all_obstacles[: 1 + n_blockers])
-            avoid = list(all_avoid[: 2 + n_blockers])
-            for k in range(left_from, nb):
-                (x, y, yaw), _ = defend.blocker_target_xy(sx, sy, obstacles, False, avoid, field=f)
-                x, y = defend.legalize_xy(x, y, bx, by, kicked, False, f, 1, self.rules)
-                rows[k] = (x, y, yaw)
-                obstacles.append((x, y))
-                avoid.append((x, y))
+            self._block_the_rest(
+                rows, left_from, n_blockers, all_obstacles, all_avoid, bx, by, kicked
+            )
         return DefenseDecision.of_rows(
             robots, codes, rows, TOUCH[1 if kicked else 0], ints[3 * nb : 4 * nb],
             ints[2 * nb : 3 * nb],
