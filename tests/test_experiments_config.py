@@ -27,6 +27,7 @@ from fkmujoco.experiments.config import (
 from fkmujoco.experiments.learn_config import LearnConfig
 from fkmujoco.experiments.truth import study_config
 from fkmujoco.experiments.truth_config import TruthConfig
+from fkmujoco.experiments.truth_folder import SEED_INDEX
 from fkmujoco.game.defenses.registry import DEFENSES
 from fkmujoco.game.plan_sets import PLAN_SETS
 from fkmujoco.game.plans import load_plans
@@ -213,6 +214,7 @@ def test_every_committed_truth_study_is_what_its_config_makes(study, monkeypatch
     made.pop("environment"), saved.pop("environment")
     if "plan_hashes" not in saved:  # recorded before plan hashes: read as it is
         made.pop("plan_hashes")
+    saved.pop(SEED_INDEX, None)  # kicks taken over from another study: written by hand
     assert list(made.items()) == list(saved.items())
     assert cfg.out == str(study.relative_to(ROOT))
 

@@ -21,8 +21,7 @@ map is made from every kick in the table, so a smaller number would be recorded 
 more kicks are used; a smaller study goes in another folder.
 
 Studies recorded before plan hashes existed (``truth.json`` without
-``plan_hashes``, as every study committed before 2026-12-24) are read, resumed and
-replayed as before. Their hashes are filled in only when the study grows, and only
+``plan_hashes``) are read, resumed and replayed as before. Their hashes are filled in only when the study grows, and only
 after the first, middle and last kick of each plan have been played again and came
 out identical with
 the plans as they are now (:func:`check_recorded_before_hashes`): that is the only
