@@ -20,13 +20,13 @@ line naming the file and the row (issue 27, item 2):
 map is made from every kick in the table, so a smaller number would be recorded while
 more kicks are used; a smaller study goes in another folder.
 
-Studies recorded before plan hashes existed (``truth.json`` without
-``plan_hashes``) are read, resumed and replayed as before. Their hashes are filled in only when the study grows, and only
-after the first, middle and last kick of each plan have been played again and came
-out identical with
-the plans as they are now (:func:`check_recorded_before_hashes`): that is the only
-evidence there is that the current definitions are the ones the kicks were played
-with. A finished study is left as it is.
+Studies recorded before plan hashes existed (``truth.json`` without ``plan_hashes``)
+are read, resumed and replayed as before. Their hashes are filled in only when the
+study grows, and only after the first, middle and last kick of each plan have been
+played again and came out identical with the plans as they are now
+(:func:`check_recorded_before_hashes`): that is the only evidence there is that the
+current definitions are the ones the kicks were played with. A finished study is left
+as it is.
 """
 
 from __future__ import annotations
