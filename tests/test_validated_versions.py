@@ -42,13 +42,13 @@ def test_write_validated_derives_the_file_from_a_lock(tmp_path):
 def test_unvalidated_names_each_version_that_differs():
     here = {n: v for n, v in validated().items()}
     assert unvalidated(here) == []
-    other = {**here, "mujoco": "4.2.0"}
-    assert unvalidated(other) == [f"mujoco 4.2.0 (validated on {validated()['mujoco']})"]
+    other = {**here, "mujoco": "9.9.9"}
+    assert unvalidated(other) == [f"mujoco 9.9.9 (validated on {validated()['mujoco']})"]
 
 
 def test_every_command_says_in_one_line_when_the_installed_physics_is_not_validated(tmp_path):
     """A MuJoCo of another version first on the path (its package metadata, what an
-    install of mujoco 4.2.0 beside the lock's 4.1.0 shows)."""
+    install of another mujoco beside the lock's shows)."""
     info = tmp_path / "site" / "mujoco-9.9.9.dist-info"
     info.mkdir(parents=True)
     (info / "METADATA").write_text("Metadata-Version: 2.1\nName: mujoco\nVersion: 9.9.9\n")
@@ -70,7 +70,7 @@ def test_same_physics_is_the_cpu_the_versions_and_the_c_library():
     here = environment()
     assert same_physics(here)
     assert not same_physics({**here, "cpu": "Intel(R) Xeon(R) Processor @ 2.00GHz"})
-    assert not same_physics({**here, "packages": {**here["packages"], "mujoco": "4.2.0"}})
+    assert not same_physics({**here, "packages": {**here["packages"], "mujoco": "9.9.9"}})
     kernel = here["platform"].replace("Linux-", "Linux-0.0.0-other-", 1)
     assert same_physics({**here, "platform": kernel, "commit": "another"})
     assert not same_physics({**here, "platform": here["platform"] + "-with-musl1.2"})
