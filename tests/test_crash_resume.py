@@ -37,8 +37,12 @@ def _cmd(*args: str) -> list[str]:
     return [sys.executable, "-m", "fkmujoco", *args]
 
 
-def _study(out: Path, plans: Path) -> list[str]:
-    return _cmd(*STUDY, "--plans", str(plans), "--out", str(out))
+def _study(out: Path, plans: Path, kicks_per_plan: int = 6) -> list[str]:
+    """The study's command; more kicks per plan for a test that must find it running
+    however fast the machine plays (the study of 20 kicks can end within a second)."""
+    study = list(STUDY)
+    study[study.index("--kicks-per-plan") + 1] = str(kicks_per_plan)
+    return _cmd(*study, "--plans", str(plans), "--out", str(out))
 
 
 def _lines(stderr: str) -> list[str]:
@@ -99,10 +103,11 @@ def reference(two_plans_file, tmp_path_factory):
     return out, rows
 
 
-def _start(out: Path, plans: Path, **kw) -> subprocess.Popen:
+def _start(out: Path, plans: Path, kicks_per_plan: int = 6, **kw) -> subprocess.Popen:
     return subprocess.Popen(
-        _study(out, plans), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **kw
-    )
+        _study(out, plans, kicks_per_plan),
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **kw,
+    )  # fmt: skip
 
 
 def _resume(out: Path, plans: Path) -> subprocess.CompletedProcess:
@@ -144,7 +149,7 @@ def test_sigterm_stops_a_run_like_ctrl_c_and_it_resumes(reference, two_plans_fil
 
 def test_a_second_ctrl_c_exits_at_once(two_plans_file, tmp_path):
     out = tmp_path / "study"
-    proc = _start(out, two_plans_file)
+    proc = _start(out, two_plans_file, kicks_per_plan=60)
     _wait_rows(proc, out, 1)
     workers = _children(proc.pid)
     proc.send_signal(signal.SIGINT)
