@@ -59,7 +59,9 @@ validated: $(STAMP)
 # with the [rl] extra and moviepy (the tests marked rl). torch comes first, through
 # pip: where a CPU build lies on disk pip takes it (uv would download a CUDA build of
 # several GB); then uv installs the newest of everything else around it (a fresh venv:
-# no --upgrade, which would replace torch). Elsewhere, e.g.:
+# no --upgrade, which would replace torch). The suite validates the versions it
+# installed (FKMUJOCO_VALIDATING names them: fkmujoco/provenance.py), so commands do
+# not warn that they differ from the lock's. Elsewhere, e.g.:
 #   make test-latest TORCH='torch --index-url https://download.pytorch.org/whl/cpu'
 TORCH ?= torch==2.13.0
 test-latest: $(STAMP)
@@ -68,4 +70,5 @@ test-latest: $(STAMP)
 	$(LATEST)/bin/python -m pip install -q $(TORCH)
 	VIRTUAL_ENV=$(LATEST) $(BIN)/uv pip install -q -e '.[dev,rl]' moviepy
 	VIRTUAL_ENV=$(LATEST) $(BIN)/uv pip list --format freeze | grep -iE '^(mujoco|dm-control|numpy|scikit-learn|numba|rerun-sdk|gymnasium|ray|torch|stable-baselines3|moviepy)=='
-	NUMBA_CACHE_DIR=$(CURDIR)/$(LATEST)/numba-cache $(LATEST)/bin/python -m pytest -q -p no:cacheprovider
+	$(LATEST)/bin/python -c "from fkmujoco.provenance import write_installed; write_installed('$(LATEST)/validating.json')"
+	FKMUJOCO_VALIDATING=$(CURDIR)/$(LATEST)/validating.json NUMBA_CACHE_DIR=$(CURDIR)/$(LATEST)/numba-cache $(LATEST)/bin/python -m pytest -q -p no:cacheprovider

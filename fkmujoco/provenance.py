@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import functools
 import json
+import os
 import platform
 import subprocess
 import sys
@@ -184,10 +185,35 @@ def write_validated(lock: str | Path, out: str | Path | None = None) -> Path:
     return path
 
 
-def validated() -> dict[str, str]:
+VALIDATING_ENV = "FKMUJOCO_VALIDATING"
+"""An environment variable naming a ``validated.json`` of the versions a run is
+validating, in place of the shipped one: ``make test-latest`` runs the suite on the
+newest releases to validate them, so their versions are the expected ones there, and a
+warning about them would be noise in every command's output the suite checks."""
+
+
+def shipped_validated() -> dict[str, str]:
     """The versions the package was validated on (its shipped ``validated.json``)."""
     text = (resources.files("fkmujoco") / "data" / "validated.json").read_text()
     return dict(json.loads(text)["packages"])
+
+
+def validated() -> dict[str, str]:
+    """The versions the installed physics is checked against: the shipped ones, or
+    those of the file :data:`VALIDATING_ENV` names."""
+    path = os.environ.get(VALIDATING_ENV)
+    if not path:
+        return shipped_validated()
+    return dict(json.loads(Path(path).read_text())["packages"])
+
+
+def write_installed(out: str | Path) -> Path:
+    """Write the installed versions of :data:`VALIDATED_PACKAGES` as a ``validated.json``
+    at ``out`` (for :data:`VALIDATING_ENV`)."""
+    installed = {n: package_version(n) for n in VALIDATED_PACKAGES}
+    path = Path(out)
+    path.write_text(json.dumps({"packages": installed}, indent=2) + "\n")
+    return path
 
 
 def unvalidated(installed: Mapping[str, str] | None = None) -> list[str]:
@@ -205,7 +231,13 @@ def check_validated() -> None:
     checked statistically, not kick for kick (docs/robustness.md)."""
     try:
         diff = unvalidated()
-    except (OSError, ValueError, KeyError):
+    except (OSError, ValueError, KeyError) as exc:
+        if os.environ.get(VALIDATING_ENV):
+            print(
+                f"fkmujoco: warning: {VALIDATING_ENV}={os.environ[VALIDATING_ENV]!r} is not a "
+                f"readable validated.json ({type(exc).__name__}); versions not checked",
+                file=sys.stderr,
+            )
         return  # a damaged install is reported by what it breaks, not here
     if diff:
         print(

@@ -9,11 +9,14 @@ from pathlib import Path
 
 from fkmujoco.provenance import (
     VALIDATED_PACKAGES,
+    VALIDATING_ENV,
     environment,
     same_physics,
+    shipped_validated,
     unvalidated,
     validated,
     validated_from_lock,
+    write_installed,
     write_validated,
 )
 
@@ -21,8 +24,32 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_the_shipped_validated_versions_are_the_locks():
-    assert validated() == validated_from_lock((ROOT / "uv.lock").read_text())
-    assert tuple(validated()) == VALIDATED_PACKAGES == ("mujoco", "dm-control", "numba")
+    assert shipped_validated() == validated_from_lock((ROOT / "uv.lock").read_text())
+    assert tuple(shipped_validated()) == VALIDATED_PACKAGES == ("mujoco", "dm-control", "numba")
+
+
+def test_a_run_that_validates_other_versions_names_them(tmp_path, monkeypatch):
+    """make test-latest validates the newest releases: FKMUJOCO_VALIDATING names the
+    versions it installed, so that commands warn about none of them there, and about a
+    version that differs from that file's."""
+    monkeypatch.delenv(VALIDATING_ENV, raising=False)
+    installed = write_installed(tmp_path / "installed.json")
+    monkeypatch.setenv(VALIDATING_ENV, str(installed))
+    assert unvalidated() == []
+    other = tmp_path / "other.json"
+    other.write_text(json.dumps({"packages": {**validated(), "mujoco": "9.9.9"}}))
+    monkeypatch.setenv(VALIDATING_ENV, str(other))
+    assert validated()["mujoco"] == "9.9.9" and shipped_validated()["mujoco"] != "9.9.9"
+    argv = [sys.executable, "-m", "fkmujoco", "scene", "--out", str(tmp_path / "s.xml")]
+    r = subprocess.run(argv, capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 0 and "(validated on 9.9.9)" in r.stderr, r.stderr
+    monkeypatch.setenv(VALIDATING_ENV, str(tmp_path / "missing.json"))
+    r = subprocess.run([*argv[:-1], str(tmp_path / "t.xml")], capture_output=True, text=True,
+                       cwd=ROOT)  # fmt: skip
+    assert r.returncode == 0 and r.stderr.splitlines() == [
+        f"fkmujoco: warning: {VALIDATING_ENV}={str(tmp_path / 'missing.json')!r} is not a "
+        "readable validated.json (FileNotFoundError); versions not checked"
+    ]
 
 
 def test_write_validated_derives_the_file_from_a_lock(tmp_path):
