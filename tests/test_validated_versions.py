@@ -3,6 +3,7 @@ it, equal to the lock, and every command says in one line when the installed one
 differ; what ran is recorded."""
 
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -80,6 +81,8 @@ def test_every_command_says_in_one_line_when_the_installed_physics_is_not_valida
     info.mkdir(parents=True)
     (info / "METADATA").write_text("Metadata-Version: 2.1\nName: mujoco\nVersion: 9.9.9\n")
     env = {"PYTHONPATH": str(tmp_path / "site"), "PATH": "/usr/bin:/bin"}
+    if VALIDATING_ENV in os.environ:  # make test-latest: the versions it validates
+        env[VALIDATING_ENV] = os.environ[VALIDATING_ENV]
     argv = [sys.executable, "-m", "fkmujoco", "scene", "--out", str(tmp_path / "s.xml")]
     r = subprocess.run(argv, capture_output=True, text=True, env=env, cwd=ROOT)
     assert r.returncode == 0, r.stderr
