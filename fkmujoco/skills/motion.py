@@ -376,6 +376,14 @@ class MotionController:
         still the same objects: the six option conversions of :meth:`command_view`
         were a third of its Python cost. A plan whose arrays would need converting
         goes through :meth:`command_view`."""
+        b = self._bound_for(plan)
+        if b is None:
+            return self.command_view(snapshot, plan.target, **plan.kwargs())
+        return self._run_kernel(snapshot, b)
+
+    def _bound_for(self, plan: MotionPlan) -> tuple | None:
+        """The plan's arrays as the kernel takes them: those bound last while they are
+        still the same objects, else bound now (None if they would need converting)."""
         b = self._bound
         if (
             b is None
@@ -388,9 +396,7 @@ class MotionController:
             or b[6] is not plan.max_yaw_rate
         ):
             b = self._bound = self._bind(plan)
-            if b is None:
-                return self.command_view(snapshot, plan.target, **plan.kwargs())
-        return self._run_kernel(snapshot, b)
+        return b
 
     def drive(self, snapshot: Snapshot, plan: MotionPlan, commands: Commands) -> None:
         """:meth:`command_plan_view` and :func:`write_commands` into ``commands``, in one
@@ -400,18 +406,7 @@ class MotionController:
         in :meth:`command_plan_view`); the snapshot's go to the kernel as they are
         (a simulator's are C-ordered float64: numba compiles once per other layout).
         Anything the kernel does not take as it is goes through the two calls."""
-        b = self._bound
-        if (
-            b is None
-            or b[0] is not plan.target
-            or b[1] is not plan.avoid_ball
-            or b[2] is not plan.ball_clearance
-            or b[3] is not plan.keep_out_defense
-            or b[4] is not plan.max_speed
-            or b[5] is not plan.arrive_speed
-            or b[6] is not plan.max_yaw_rate
-        ):
-            b = self._bound = self._bind(plan)
+        b = self._bound_for(plan)
         if self._commands is not commands:
             bv = commands.body_vel
             ok = bv.__class__ is np.ndarray and _floats(bv) is bv and bv.shape == (N_ROBOTS, 3)

@@ -449,6 +449,19 @@ class RoleDefense(DefenseBase):
         return hit
 
     # -- main --------------------------------------------------------------
+    def _stages_memo(self, sx: float, sy: float, kicked: bool) -> tuple:
+        """:meth:`_blocker_stages` and, with them, the arrays the compiled frame takes of
+        them (their xy, their targets), made again only when the stages are new."""
+        stages, all_obstacles, all_avoid, second_need = self._blocker_stages(sx, sy, kicked)
+        memo = self._stage_memo
+        if memo is None or memo[0] is not stages:
+            memo = self._stage_memo = (
+                stages,
+                self._stage_xy(stages),
+                np.array([st[0] for st in stages]),
+            )
+        return stages, all_obstacles, all_avoid, second_need, memo
+
     def decide(self, snapshot: Snapshot, kicked: bool) -> DefenseDecision:
         """Roles and target poses for all six blue robots this frame: one compiled call
         (:func:`_decide`) on the frame's constants; :meth:`decide_reference` is the same
@@ -466,14 +479,7 @@ class RoleDefense(DefenseBase):
             self._spot_xy = (bx, by)
         sx, sy = self._spot_xy
         prev_robot, prev_role, prev_mark = self._prev
-        stages, all_obstacles, all_avoid, second_need = self._blocker_stages(sx, sy, kicked)
-        memo = self._stage_memo
-        if memo is None or memo[0] is not stages:
-            memo = self._stage_memo = (
-                stages,
-                self._stage_xy(stages),
-                np.array([st[0] for st in stages]),
-            )
+        stages, all_obstacles, all_avoid, second_need, memo = self._stages_memo(sx, sy, kicked)
         r_obs, half = self._frame_consts
         ints, floats, rows, n_blockers, n_marked, kicker = _decide(
             np.ascontiguousarray(snapshot.robot_pose), np.ascontiguousarray(snapshot.robot_vel),
@@ -529,14 +535,7 @@ class RoleDefense(DefenseBase):
         gcx = self._goal_x
         # roles (goalie, interceptor, blockers, markers) and the marking: one compiled call
         prev_robot, prev_role, prev_mark = self._prev
-        stages, all_obstacles, all_avoid, second_need = self._blocker_stages(sx, sy, kicked)
-        memo = self._stage_memo
-        if memo is None or memo[0] is not stages:
-            memo = self._stage_memo = (
-                stages,
-                self._stage_xy(stages),
-                np.array([st[0] for st in stages]),
-            )
+        stages, all_obstacles, all_avoid, second_need, memo = self._stages_memo(sx, sy, kicked)
         om = self._opponent_memo
         if om is None or om[0] != self._kicker:
             opp = [i for i in YELLOW if i != self._kicker]
