@@ -61,7 +61,14 @@ def cpu_model() -> str:
 
 
 def _git(args: list[str], cwd: Path) -> subprocess.CompletedProcess:
-    return subprocess.run(["git", *args], cwd=cwd, capture_output=True, text=True, timeout=10)
+    """A read-only git command. ``--no-optional-locks``: ``git status`` otherwise
+    refreshes the index under ``.git/index.lock``, and a call cut off by the timeout (or
+    a run killed meanwhile) would leave that lock behind, so that the user's next
+    ``git commit`` fails."""
+    return subprocess.run(
+        ["git", "--no-optional-locks", *args], cwd=cwd, capture_output=True, text=True,
+        timeout=10,
+    )  # fmt: skip
 
 
 def tracked_changes(source: Path = _SOURCE) -> list[str] | None:

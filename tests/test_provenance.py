@@ -4,8 +4,10 @@ that is not the checkout's tracked source is ``unknown``."""
 
 from __future__ import annotations
 
+import os
 import shutil
 import subprocess
+import time
 from pathlib import Path
 
 import pytest
@@ -51,6 +53,18 @@ def test_untracked_and_ignored_files_do_not_make_it_dirty(repo):
     (repo / "study.log").write_text("ignored\n")
     (repo / "pkg" / "mod.py").touch()  # a newer mtime, the same content
     assert commit(repo / "pkg") == head
+
+
+def test_reading_the_tree_writes_nothing_to_the_repository(repo):
+    """A read-only status must not refresh the index (under .git/index.lock): a call
+    killed meanwhile would leave the lock behind, and the user's next commit fails."""
+    index = repo / ".git" / "index"
+    later = time.time() + 5  # a newer mtime, the same content: git status would refresh
+    os.utime(repo / "pkg" / "mod.py", (later, later))  # the index entry and rewrite it
+    before = (index.read_bytes(), index.stat().st_mtime_ns)
+    assert tracked_changes(repo / "pkg") == []
+    assert (index.read_bytes(), index.stat().st_mtime_ns) == before
+    assert not (repo / ".git" / "index.lock").exists()
 
 
 @pytest.mark.parametrize(
