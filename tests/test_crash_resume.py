@@ -38,8 +38,8 @@ def _cmd(*args: str) -> list[str]:
 
 
 def _study(out: Path, plans: Path, kicks_per_plan: int = 6) -> list[str]:
-    """The study's command; more kicks per plan for a test that must find it running
-    however fast the machine plays (the study of 20 kicks can end within a second)."""
+    """The study's command; more kicks per plan for a test that must still find it
+    running after its signals."""
     study = list(STUDY)
     study[study.index("--kicks-per-plan") + 1] = str(kicks_per_plan)
     return _cmd(*study, "--plans", str(plans), "--out", str(out))
@@ -103,10 +103,17 @@ def reference(two_plans_file, tmp_path_factory):
     return out, rows
 
 
+def _ctrl_c_as_at_a_terminal() -> None:
+    """SIGINT at its default in the child, as a user's shell gives it: a suite started
+    in the background from a script (``nohup make test &``) runs with SIGINT ignored,
+    which every child inherits, and then Ctrl-C cannot be tested."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _start(out: Path, plans: Path, kicks_per_plan: int = 6, **kw) -> subprocess.Popen:
     return subprocess.Popen(
-        _study(out, plans, kicks_per_plan),
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **kw,
+        _study(out, plans, kicks_per_plan), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+        text=True, preexec_fn=kw.pop("preexec_fn", _ctrl_c_as_at_a_terminal), **kw,
     )  # fmt: skip
 
 

@@ -451,6 +451,9 @@ def test_a_simulated_learn_run_interrupted_by_ctrl_c_resumes_into_one_recording(
     child = subprocess.Popen(
         [sys.executable, "-m", "fkmujoco", *args(part)],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        # SIGINT at its default, as at a terminal (a suite started in the background
+        # from a script runs with it ignored, and every child inherits that)
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )  # fmt: skip
     try:
         deadline = time.monotonic() + 300
