@@ -257,8 +257,10 @@ def test_a_worker_of_another_physics_is_refused_or_recorded(mixed_node, tmp_path
     assert sorted(r["task"] for r in rows) == list(range(30))
     for r in rows:  # each row names the versions of the worker that played it
         assert r["worker_versions"].startswith(f"mujoco={r['mujoco']} dm-control=")
-    assert {r["mujoco"] for r in rows} == {"9.9.9", package_version("mujoco")}
-    assert len(backend.environments) == 2
+    # which environments played (seen once, 1 run in 7: no row from the 9.9.9 node)
+    seen = (backend.environments, sorted({(r["mujoco"], r["worker_versions"]) for r in rows}))
+    assert {r["mujoco"] for r in rows} == {"9.9.9", package_version("mujoco")}, seen
+    assert len(backend.environments) == 2, seen
 
 
 def test_a_mixed_study_records_each_kicks_worker_versions(mixed_node, two_plans_file, tmp_path):
