@@ -167,6 +167,14 @@ def same_physics(recorded: Mapping, current: Mapping | None = None) -> bool:
     return _libc(recorded.get("platform")) == _libc(current.get("platform"))
 
 
+def worker_versions(env: Mapping) -> str:
+    """An environment as a kick row's ``worker_versions`` cell: the validated packages'
+    versions and the CPU ("mujoco=4.2.0 dm-control=1.0.53 numba=0.68.1 cpu=AMD EPYC")."""
+    packages = env.get("packages") or {}
+    parts = [f"{n}={packages.get(n, '?')}" for n in VALIDATED_PACKAGES]
+    return " ".join([*parts, f"cpu={env.get('cpu', '?')}"])
+
+
 def _libc(platform_text: object) -> str:
     """The C library of a ``platform.platform()`` string ("glibc2.36"), "" if none."""
     text = str(platform_text or "")

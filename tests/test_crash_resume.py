@@ -199,7 +199,11 @@ def test_a_full_disk_mid_study_is_one_line_and_loses_no_kick(reference, two_plan
     EFBIG as on a full disk) that truth.json fits in and the table outgrows after a few
     kicks."""
     out = tmp_path / "study"
-    limit = len((reference[0] / "truth.json").read_bytes()) + 600
+    # truth.json's size varies with the checkout (a dirty tree's changed files are
+    # listed in it): the limit is the larger of it and half the finished table
+    record, table = (len((reference[0] / n).read_bytes()) for n in ("truth.json", "kicks.csv"))
+    limit = max(record, table // 2)
+    assert limit < table, f"truth.json ({record} bytes) does not fit below the table's size"
     proc = _start(out, two_plans_file, preexec_fn=_file_size_limit(limit))
     _, err = proc.communicate(timeout=600)
     assert proc.returncode == Exit.WRITE_FAILED, err

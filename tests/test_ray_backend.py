@@ -19,8 +19,9 @@ ray = pytest.importorskip("ray")
 from ray.cluster_utils import Cluster  # noqa: E402
 
 from fkmujoco.errors import UserError  # noqa: E402
-from fkmujoco.experiments.ray_backend import RAY_ENV, RayBackend, worker_versions  # noqa: E402
+from fkmujoco.experiments.ray_backend import RAY_ENV, RayBackend  # noqa: E402
 from fkmujoco.experiments.truth import TruthConfig, init_worker, kick_seed, play_kick  # noqa: E402
+from fkmujoco.provenance import worker_versions  # noqa: E402
 
 # the workers unpickle this module's functions by value (tests/ is not on their path)
 ray.cloudpickle.register_pickle_by_value(sys.modules[__name__])
@@ -224,14 +225,31 @@ def barrier_init(folder: str, workers: int) -> None:
     (Path(folder) / str(os.getpid())).write_text("")
 
 
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
 def versions_work(task: int) -> dict:
-    """The worker's MuJoCo, once every worker has been set up (so that each plays)."""
+    """The worker's MuJoCo, once every worker has been set up (so that each plays).
+
+    Only set-up workers that are still alive count (the cluster's nodes share this
+    machine, so a PID can be checked): an actor that died after its set-up, and the
+    backend's replacement for it, must not let the others through without the
+    replacement."""
     import time
     from importlib import metadata
 
     folder, workers = Path(os.environ[_MARKER]), int(os.environ[_KILL_AT])
     t0 = time.monotonic()
-    while len(list(folder.iterdir())) < workers and time.monotonic() - t0 < 300:
+    while time.monotonic() - t0 < 300:
+        if sum(_alive(int(f.name)) for f in folder.iterdir()) >= workers:
+            break
         time.sleep(0.05)
     return {"task": task, "mujoco": metadata.version("mujoco")}
 
@@ -258,7 +276,11 @@ def test_a_worker_of_another_physics_is_refused_or_recorded(mixed_node, tmp_path
     for r in rows:  # each row names the versions of the worker that played it
         assert r["worker_versions"].startswith(f"mujoco={r['mujoco']} dm-control=")
     # which environments played (seen once, 1 run in 7: no row from the 9.9.9 node)
-    seen = (backend.environments, sorted({(r["mujoco"], r["worker_versions"]) for r in rows}))
+    seen = (
+        backend.environments,
+        sorted({(r["mujoco"], r["worker_versions"]) for r in rows}),
+        f"restarts={backend.restarts} actors_started={backend.actors_started}",
+    )
     assert {r["mujoco"] for r in rows} == {"9.9.9", package_version("mujoco")}, seen
     assert len(backend.environments) == 2, seen
 

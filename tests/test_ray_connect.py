@@ -131,7 +131,7 @@ def test_sigterm_stops_a_command_waiting_for_a_cluster(silent_server, tmp_path):
     assert proc.returncode == Exit.TERMINATED and "Traceback" not in err
 
 
-def test_bad_timeouts_and_mixed_without_ray_are_refused(tmp_path):
+def test_bad_timeouts_are_refused(tmp_path):
     for extra, needle in (
         (["--connect-timeout", "0"], "--connect-timeout 0.0 must be > 0"),
         (["--connect-timeout", "x"], "--connect-timeout: 'x' is not a number"),
@@ -139,8 +139,3 @@ def test_bad_timeouts_and_mixed_without_ray_are_refused(tmp_path):
         r = subprocess.run(_truth(tmp_path / "s", "127.0.0.1:1", *extra), capture_output=True,
                            text=True)  # fmt: skip
         assert r.returncode == Exit.BAD_INPUT and needle in _one_line(r)
-    r = subprocess.run(
-        _cmd("truth", "--defense", "none", "--allow-mixed", "--out", str(tmp_path / "s")),
-        capture_output=True, text=True,
-    )  # fmt: skip
-    assert r.returncode == Exit.BAD_INPUT and "--allow-mixed needs --backend ray" in _one_line(r)

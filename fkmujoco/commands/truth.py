@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -28,6 +29,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "paths in --config are relative to the config file's folder.",
     )
     add_arguments(p, TruthConfig)
+    p.add_argument(
+        "--take-over", action="append", metavar="DIR", default=None,
+        help="start a new study with the kicks that the truth study DIR played of its plans "
+        "(the same game and seed; each plan's definition and the physics checked; "
+        "repeatable, the first DIR holding a plan gives it), then play the rest; on a "
+        "study composed so, resume it",
+    )  # fmt: skip
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
 
@@ -37,6 +45,12 @@ def run(args: argparse.Namespace) -> int:
 
     cfg = TruthConfig.from_args(args)
     out = cfg.out or f"runs/truth-{cfg.defense}"
+    if args.take_over:
+        from fkmujoco.experiments.truth_compose import compose_once
+
+        composed = compose_once(cfg, out, args.take_over)
+        for plan, t in (composed or {}).get("taken", {}).items():
+            print(f"took over {t['kicks']} kicks of {plan} from {t['from']}", file=sys.stderr)
     summary = run_truth(cfg, out, progress=not args.no_progress)
     if cfg.json:
         print(json.dumps(summary, indent=2))

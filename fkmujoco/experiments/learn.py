@@ -34,10 +34,13 @@ from fkmujoco.errors import UserError
 from fkmujoco.experiments.learn_config import BUILTIN_TRUTH, LearnConfig
 from fkmujoco.experiments.runner import Backend, LocalBackend
 from fkmujoco.experiments.store import (
+    EARLIER,
     FolderLock,
     Table,
     check_clean_tree,
     check_config,
+    check_physics,
+    earlier_environments,
     prepare_folder,
     record_of,
     write_config,
@@ -322,7 +325,7 @@ def run_learning(
             run_json, records = out / "run.json", out / "records.csv"
             if records.exists() and not run_json.exists():
                 raise UserError(f"--out {str(out)!r} holds records.csv but no run.json")
-            saved = check_config(run_json, record)
+            saved = check_config(run_json, record, growable=(EARLIER,))
             table = record_table(records, _parse_row)
             pairs = table.read() if saved is not None else []
             check_records(table, [rec for rec, _ in pairs], cfg.runs, cfg.kicks, built.plans)
@@ -330,6 +333,11 @@ def run_learning(
                 history.setdefault(rec.run, []).append(rec)
                 saved_rows.setdefault(rec.run, []).append(row)  # as written: worker_versions
         had = sum(len(v) for v in history.values())
+        mixed = ""
+        if out is not None and saved is not None and had < total:
+            mixed = check_physics(out / "run.json", saved, cfg.allow_mixed)
+        if mixed or (saved or {}).get(EARLIER):
+            record[EARLIER] = earlier_environments(saved, mixed)
         held = recording_held(cfg, conf, had, total) if cfg.record else None  # checked first
         if out is not None and (saved is None or had < total):
             write_config(out / "run.json", record)
@@ -349,7 +357,7 @@ def run_learning(
 
         def on_kick(rec: KickRecord, worker_versions: str = "") -> None:
             if table is not None:
-                table.append({**rec.as_dict(), "worker_versions": worker_versions})
+                table.append({**rec.as_dict(), "worker_versions": worker_versions or mixed})
             if log is not None:
                 log(rec)
             bar.update(1)

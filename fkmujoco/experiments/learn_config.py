@@ -197,7 +197,7 @@ class LearnConfig(Config):
     # ------------------------------------------------------------ checking it
     def check(self) -> None:
         """The rules between options (each was checked alone before)."""
-        check_address(self.backend, self.address, self.allow_mixed)
+        check_address(self.backend, self.address)
         if self.prior_map is not None and self.prior_mean is not None:
             raise UserError("give --prior-mean or --prior-map, not both")
         if self.source == "sim" and not self.defense:

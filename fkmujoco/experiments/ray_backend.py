@@ -54,7 +54,7 @@ from typing import Any
 
 from fkmujoco.errors import ClusterError, UserError, WorkerLost
 from fkmujoco.experiments.runner import CONNECT_TIMEOUT
-from fkmujoco.provenance import VALIDATED_PACKAGES, differences, environment, same_physics
+from fkmujoco.provenance import differences, environment, same_physics, worker_versions
 
 IN_FLIGHT_PER_WORKER = 2
 """Tasks queued at each actor: one playing, one waiting, so an actor never idles on
@@ -68,14 +68,6 @@ HTTP2_PREFACE = b"PRI * HTTP/2.0\r\n\r\nSM\r\n\r\n" + b"\x00\x00\x00\x04\x00\x00
 """What a gRPC client sends first (RFC 9113 3.4: the preface and an empty SETTINGS
 frame); a gRPC server, as Ray's GCS is, answers with a SETTINGS frame (type 4)."""
 SETTINGS_FRAME = 4
-
-
-def worker_versions(env: dict) -> str:
-    """An environment as a kick row's ``worker_versions`` cell: the validated packages'
-    versions and the CPU ("mujoco=4.2.0 dm-control=1.0.53 numba=0.68.1 cpu=AMD EPYC")."""
-    packages = env.get("packages") or {}
-    parts = [f"{n}={packages.get(n, '?')}" for n in VALIDATED_PACKAGES]
-    return " ".join([*parts, f"cpu={env.get('cpu', '?')}"])
 
 
 class _Worker:

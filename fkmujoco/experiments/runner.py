@@ -318,20 +318,19 @@ def connect_timeout_option() -> Any:
 
 
 def allow_mixed_option() -> Any:
-    """The ``--allow-mixed`` option: admit cluster workers of other versions or CPUs."""
+    """The ``--allow-mixed`` option: admit kicks of another physics into one study (cluster
+    workers of other versions or CPUs; a study resumed where it was not made)."""
     from fkmujoco.experiments.config import SWITCH, option
 
     return option(
-        False, SWITCH, "with --backend ray: admit workers whose MuJoCo, dm-control, numba "
-        "or CPU differ from this driver's (refused otherwise); every kick row then records "
-        "its worker's versions", record=None,
+        False, SWITCH, "admit kicks played under another physics than the study's: Ray "
+        "workers whose versions or CPU differ from this driver's, or a study resumed under "
+        "other versions or on another CPU than it was made with (refused otherwise); every "
+        "such kick row then records the versions that played it", record=None,
     )  # fmt: skip
 
 
-def check_address(backend: str, address: str | None, allow_mixed: bool = False) -> None:
-    """An ``--address`` (and ``--allow-mixed``) mean a Ray cluster: refused with any
-    other backend."""
+def check_address(backend: str, address: str | None) -> None:
+    """An ``--address`` means a Ray cluster: refused with any other backend."""
     if address is not None and backend != "ray":
         raise UserError(f"--address {address!r} needs --backend ray")
-    if allow_mixed and backend != "ray":
-        raise UserError("--allow-mixed needs --backend ray")

@@ -5,9 +5,10 @@ and a table that grows one finished result per line (``kicks.csv``,
 ``records.csv``). The store is the one place that
 
 * checks that a folder being resumed was written with the same options, and
-  names the first option that differs (the recorded ``environment``, the
-  package versions and CPU, is not an option: a study resumed under other
-  versions is warned about, not refused);
+  names the first option that differs; the recorded ``environment`` is not an
+  option, but kicks are added to a study only under the physics it was made with
+  (:func:`check_physics`: the same versions, CPU and C library), unless told to mix
+  them, and then each new kick says what played it;
 * reads a table back, dropping the last line if an interruption tore it (a
   line without its newline, or one that does not parse) and naming any other
   damage;
@@ -104,6 +105,52 @@ def write_config(path: Path, config: Mapping[str, Any], *, if_changed: bool = Fa
     """Write a configuration (or summary) file whole (:func:`~fkmujoco.files.write_atomic`);
     with ``if_changed``, not at all when it holds these bytes already. True if written."""
     return write_atomic(path, json.dumps(dict(config), indent=2) + "\n", if_changed=if_changed)
+
+
+EARLIER = "earlier_environments"
+"""A record's list of the environments the study was made under before its last run,
+kept when it was resumed under another physics with ``--allow-mixed``."""
+
+
+def check_physics(path: Path, saved: Mapping[str, Any] | None, allow_mixed: bool) -> str:
+    """Before kicks are added to the study saved in ``path``: whether this process plays
+    them with the physics its kicks were played with (:func:`~fkmujoco.provenance.
+    same_physics`: the Python, the package versions, the CPU model, the C library).
+
+    The same, or nothing recorded to compare: "". Another, refused in one line naming
+    what differs, since the study would mix two physics' kicks under one record (same
+    seeds give other episodes on another MuJoCo or CPU). With ``allow_mixed``: this
+    process's ``worker_versions`` cell, which every new kick row then carries (the rows
+    before keep theirs, or the study's earlier environment, :data:`EARLIER`)."""
+    from fkmujoco.provenance import differences, environment, same_physics, worker_versions
+
+    recorded = (saved or {}).get("environment")
+    if not isinstance(recorded, Mapping):
+        return ""
+    here = environment()
+    if same_physics(recorded, here):
+        return ""
+    if allow_mixed:
+        warn(f"{path} was made under another physics: the new kicks record their versions")
+        return worker_versions(here)
+    diff = [d for d in differences(recorded, here) if not d.startswith("platform:")]
+    shown = "; ".join(diff[:3]) + (f" and {len(diff) - 3} more" if len(diff) > 3 else "")
+    raise UserError(
+        f"{path} was made under another physics ({shown or 'another C library'}): its "
+        "kicks and kicks played here would be mixed in one study; play it where it was "
+        "made, check it here with fkmujoco replay, or give --allow-mixed (each kick row "
+        "then records the versions that played it)"
+    )
+
+
+def earlier_environments(saved: Mapping[str, Any] | None, mixed: str) -> list[dict]:
+    """The record's :data:`EARLIER` list for a run about to add kicks: the saved one,
+    and the saved environment too when this run mixes (``mixed``, from
+    :func:`check_physics`, is not empty)."""
+    earlier = list((saved or {}).get(EARLIER) or [])
+    if mixed and isinstance((saved or {}).get("environment"), Mapping):
+        earlier.append(dict(saved["environment"]))  # type: ignore[index]
+    return earlier
 
 
 class Table:

@@ -35,10 +35,13 @@ from fkmujoco.experiments.grids import FINE_STEP, image_grid
 from fkmujoco.experiments.progress import progress_bar
 from fkmujoco.experiments.runner import Backend, LocalBackend, default_workers, make_backend
 from fkmujoco.experiments.store import (
+    EARLIER,
     IGNORED,
     FolderLock,
     Table,
     check_clean_tree,
+    check_physics,
+    earlier_environments,
     prepare_folder,
     record_of,
     write_config,
@@ -78,8 +81,9 @@ KICK_FIELDS = (
     "wall_seconds",
     "worker_versions",
 )
-"""``worker_versions``: empty, or (a Ray study with ``--allow-mixed``) the versions and
-CPU of the worker that played the kick (``ray_backend.worker_versions``)."""
+"""``worker_versions``: empty, or (with ``--allow-mixed``: a Ray study, or a study
+resumed under another physics than it was made with) the versions and CPU of the
+process that played the kick (``provenance.worker_versions``)."""
 LEGACY_KICK_FIELDS = (
     tuple(f for f in KICK_FIELDS if f not in ("phase", "worker_versions")),
     tuple(f for f in KICK_FIELDS if f != "worker_versions"),
@@ -290,6 +294,9 @@ def run_truth(
             for si, s in enumerate(spots)
             if kick_key(p, s[0], s[1], rep) not in have
         ]
+        mixed = check_physics(conf_path, saved, cfg.allow_mixed) if tasks else ""
+        if mixed:
+            record[EARLIER] = earlier_environments(saved, mixed)
         if saved is not None and "plan_hashes" not in saved:
             if tasks:  # kicks would be added: the plans must be those of the kicks there
                 from fkmujoco.physics.simulator import Simulator
@@ -306,7 +313,7 @@ def run_truth(
             write_config(conf_path, record)
         rows = done
         if tasks:
-            rows = _play(cfg, tasks, table, done, len(have), progress, runner)
+            rows = _play(cfg, tasks, table, done, len(have), progress, runner, mixed)
             if made:
                 runner.close()  # its workers are not needed for the maps
         summary = None if tasks else _current_summary(out, rows, plans)
@@ -335,9 +342,11 @@ def _play(
     had: int,
     progress: bool,
     runner: Backend,
+    mixed: str = "",
 ) -> list[dict]:
     """Play ``tasks`` on ``runner`` into ``table`` (each row flushed as it comes); every
-    row after."""
+    row after. ``mixed``: the ``worker_versions`` of a row that has none, when the study
+    was made under another physics (:func:`~fkmujoco.experiments.store.check_physics`)."""
     table.open(done)  # a torn line is dropped before appending
     try:
         if cfg.record_dir:
@@ -346,6 +355,8 @@ def _play(
         try:
             init_args = (cfg.defense, cfg.plans_file, cfg.record_dir, cfg.pass_score)
             for row in runner.run(init_worker, init_args, play_kick, tasks):
+                if mixed and not row.get("worker_versions"):
+                    row = {**row, "worker_versions": mixed}
                 table.append(row)
                 bar.update(1)
         finally:

@@ -99,7 +99,7 @@ class TruthConfig(Config):
         for flag, (lo, hi) in (("--x-range", self.x_range), ("--y-range", self.y_range)):
             if lo > hi:
                 raise UserError(f"{flag} {lo!r} {hi!r}: LO must be <= HI")
-        check_address(self.backend, self.address, self.allow_mixed)
+        check_address(self.backend, self.address)
         if not len(self.spots()):
             raise UserError(
                 f"the grid (step {self.grid_step}, x {self.x_range}, y {self.y_range}) has no "

@@ -38,11 +38,13 @@ from typing import Any
 import numpy as np
 
 from fkmujoco.errors import UserError
-from fkmujoco.experiments.store import Table, check_config, warn
+from fkmujoco.experiments.store import EARLIER, Table, check_config, warn
 
 REPRODUCED = ("reward", "outcome", "kick_time", "end_time", "receiver", "violations")
 """The kick table's fields a kick played again must reproduce exactly (as replay's)."""
-GROWABLE = ("kicks_per_plan", "plan_hashes", "grown_from", "seed_plan_index")
+GROWABLE = (
+    "kicks_per_plan", "plan_hashes", "grown_from", "seed_plan_index", "taken_over", EARLIER,
+)  # fmt: skip
 """truth.json's entries checked here rather than by the store's equality check."""
 SEED_INDEX = "seed_plan_index"
 """truth.json's optional {plan id: index}: the plan index a plan's kick seeds are drawn
@@ -50,7 +52,12 @@ with where it is not the plan's place in ``--plans``. A study that takes over an
 study's kicks of a plan (a plan set built from studied plans) keeps those kicks' seeds,
 drawn with the plan's index in the other study's file; the entry says so, so the rows
 pass :func:`check_rows` and new kicks of that plan continue the same seed sequence.
-Written by hand when such a folder is composed; kept by every later run."""
+Written when such a folder is composed (:func:`~fkmujoco.experiments.truth_compose.
+compose_truth`, or by hand before it existed); kept by every later run."""
+TAKEN_OVER = "taken_over"
+"""truth.json's optional {plan id: source folder}: the study whose kicks of the plan a
+composed study took over (:mod:`fkmujoco.experiments.truth_compose`); kept by every
+later run."""
 
 
 def kick_seed(base: int, plan_index: int, spot_index: int, rep: int) -> int:
@@ -103,6 +110,9 @@ def check_record(
         keep["grown_from"] = grown
     if SEED_INDEX in saved:
         keep[SEED_INDEX] = seed_index(path, saved, record["plans"])
+    for entry in (EARLIER, TAKEN_OVER):
+        if saved.get(entry):
+            keep[entry] = saved[entry]
     old_hashes = saved.get("plan_hashes")
     if isinstance(old_hashes, dict):
         for plan, digest in record["plan_hashes"].items():
