@@ -136,3 +136,41 @@ def test_a_learning_run_of_another_physics_is_not_resumed(tmp_path):
     tags = [r["worker_versions"] for r in _rows(part / "records.csv")]
     assert tags == [""] * 6 + [worker_versions(environment())] * 4
     assert json.loads((part / "run.json").read_text())[EARLIER] == [old]
+
+
+def test_a_plan_search_of_another_physics_is_not_resumed(tmp_path):
+    """A search's trials are estimates from kicks: those of two physics in one store
+    would be compared as if of one game."""
+    from fkmujoco.experiments.design import run_design
+    from fkmujoco.experiments.design_config import DesignConfig
+
+    small = dict(defense="none", base="fk1", kicks=2, popsize=4, workers=1, parallel=1)
+    out = tmp_path / "search"
+    run_design(DesignConfig(**small, trials=2, out=str(out)), progress=False)
+    old = _elsewhere(out / "design.json")
+    before = _snapshot(out)
+    with pytest.raises(UserError, match=r"design\.json was made under another physics"):
+        run_design(DesignConfig(**small, trials=4, out=str(out)), progress=False)
+    assert _snapshot(out) == before
+    grown = DesignConfig(**small, trials=4, out=str(out), allow_mixed=True)
+    run_design(grown, progress=False)
+    assert len(_rows(out / "trials.csv")) == 4
+    assert json.loads((out / "design.json").read_text())[EARLIER] == [old]
+
+    # its held-out verdict: the same rule for the fresh kicks
+    from fkmujoco.experiments.design_config import HeldOutConfig
+    from fkmujoco.experiments.design_verdict import run_held_out
+
+    held = tmp_path / "held"
+    opts = dict(designs=str(out), cross_kicks=0, workers=1, out=str(held))
+    run_held_out(HeldOutConfig(**opts, kicks=4), progress=False)
+    lines = (held / "kicks.csv").read_text().splitlines(keepends=True)
+    (held / "kicks.csv").write_text("".join(lines[:3]))  # as if stopped after 2 kicks
+    old = _elsewhere(held / "held-out.json")
+    before = _snapshot(held)
+    with pytest.raises(UserError, match=r"held-out\.json was made under another physics"):
+        run_held_out(HeldOutConfig(**opts, kicks=4), progress=False)
+    assert _snapshot(held) == before
+    run_held_out(HeldOutConfig(**opts, kicks=4, allow_mixed=True), progress=False)
+    assert len(_rows(held / "kicks.csv")) == len(lines) - 1
+    assert json.loads((held / "held-out.json").read_text())[EARLIER] == [old]

@@ -51,11 +51,14 @@ from fkmujoco.experiments.design_store import (
 from fkmujoco.experiments.progress import progress_bar
 from fkmujoco.experiments.runner import Backend, default_workers, make_backend
 from fkmujoco.experiments.store import (
+    EARLIER,
     IGNORED,
     FolderLock,
     Table,
     check_clean_tree,
     check_config,
+    check_physics,
+    earlier_environments,
     prepare_folder,
     record_of,
     write_config,
@@ -283,8 +286,9 @@ def run_design(
     changes = check_clean_tree(cfg.allow_dirty, [out], "a plan search")
     old = check_config(
         out / "design.json", {**conf, "environment": record_of(changes)},
-        growable=("trials", "runner"),
+        growable=("trials", "runner", EARLIER),
     )  # fmt: skip
+    mixed = check_physics(out / "design.json", old, cfg.allow_mixed)  # the store's trials too
     probed = probe_storage(url, will_create=out)
     try:
         check_study(probed, name, settings)
@@ -297,6 +301,8 @@ def run_design(
     with FolderLock(out):
         runner_token = (old or {}).get("runner") or uuid.uuid4().hex
         record = {**conf, "runner": runner_token, "environment": record_of(changes)}
+        if (old or {}).get(EARLIER):
+            record[EARLIER] = old[EARLIER]  # type: ignore[index]
         study, made, storage = open_study(url, name, settings, space.rule)
         try:
             if made or not study.get_trials(deepcopy=False):
@@ -307,11 +313,15 @@ def run_design(
                     )
             search = _Search(cfg, objective, space, design, study, out, runner_token, workers)
             work = search.prepare()
+            if work and mixed:
+                record[EARLIER] = earlier_environments(old, mixed)
             if work or old is None or _options(old) != _options(record):
                 write_config(out / "design.json", record)
             if work:
                 owns = backend is None
-                runner = backend or make_backend(cfg.backend, workers, cfg.address)
+                runner = backend or make_backend(
+                    cfg.backend, workers, cfg.address, allow_mixed=cfg.allow_mixed
+                )
                 try:
                     search.run(runner, progress)
                 finally:

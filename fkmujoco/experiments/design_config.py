@@ -20,7 +20,13 @@ from typing import ClassVar
 
 from fkmujoco.errors import UserError
 from fkmujoco.experiments.config import NUMBER, PATH, PATHS, SWITCH, TEXT, WHOLE, Config, option
-from fkmujoco.experiments.runner import MAX_WORKERS, address_option, backend_option, check_address
+from fkmujoco.experiments.runner import (
+    MAX_WORKERS,
+    address_option,
+    allow_mixed_option,
+    backend_option,
+    check_address,
+)
 from fkmujoco.game.defenses.registry import DEFENSES
 from fkmujoco.game.pass_scores import HEURISTIC, PASS_SCORES
 from fkmujoco.game.plan_sets import PLAN_SETS
@@ -134,6 +140,7 @@ class DesignConfig(Config):
     address: str | None = address_option()
     json: bool = option(False, SWITCH, "print the report as JSON", record=None)
     allow_dirty: bool = _allow_dirty_option("design.json")
+    allow_mixed: bool = allow_mixed_option()
 
     def check(self) -> None:
         """The rules between options (each was checked alone before)."""
@@ -220,6 +227,7 @@ class HeldOutConfig(Config):
     address: str | None = address_option()
     json: bool = option(False, SWITCH, "print the verdicts as JSON", record=None)
     allow_dirty: bool = _allow_dirty_option("held-out.json")
+    allow_mixed: bool = allow_mixed_option()
 
     def check(self) -> None:
         """The rules between options (each was checked alone before)."""

@@ -44,10 +44,13 @@ from fkmujoco.experiments.design_config import HeldOutConfig
 from fkmujoco.experiments.progress import progress_bar
 from fkmujoco.experiments.runner import Backend, default_workers, make_backend
 from fkmujoco.experiments.store import (
+    EARLIER,
     FolderLock,
     Table,
     check_clean_tree,
     check_config,
+    check_physics,
+    earlier_environments,
     prepare_folder,
     record_of,
     write_config,
@@ -185,7 +188,9 @@ def run_held_out(
     out = Path(cfg.out)
     changes = check_clean_tree(cfg.allow_dirty, [out], "a held-out verdict")
     conf = held_out_record(cfg, searches, cells) | {"environment": record_of(changes)}
-    old = check_config(out / "held-out.json", conf)
+    old = check_config(out / "held-out.json", conf, growable=(EARLIER,))
+    if (old or {}).get(EARLIER):
+        conf[EARLIER] = old[EARLIER]  # type: ignore[index]
     out = prepare_folder(out)
     design = kick_design(cfg.seed, cfg.kicks, HELD_OUT_STREAM)
     with FolderLock(out):
@@ -199,6 +204,9 @@ def run_held_out(
             for c in cells
             if k < c.kicks and (c.plan.id, c.defense, k) not in have
         ]  # fmt: skip
+        mixed = check_physics(out / "held-out.json", old, cfg.allow_mixed) if tasks else ""
+        if mixed:
+            conf[EARLIER] = earlier_environments(old, mixed)
         if tasks or old is None:
             write_config(out / "held-out.json", conf)
         t0 = time.perf_counter()
@@ -269,7 +277,9 @@ def _play(
     """Play ``tasks`` into ``table`` (each row flushed as it comes); every row after."""
     table.open(done)
     try:
-        runner = backend or make_backend(cfg.backend, workers, cfg.address)
+        runner = backend or make_backend(
+            cfg.backend, workers, cfg.address, allow_mixed=cfg.allow_mixed
+        )
         total = sum(c.kicks for c in cells)
         bar = progress_bar(total, "held-out", "kick", progress, total - len(tasks))
         try:

@@ -131,7 +131,7 @@ def check_physics(path: Path, saved: Mapping[str, Any] | None, allow_mixed: bool
     if same_physics(recorded, here):
         return ""
     if allow_mixed:
-        warn(f"{path} was made under another physics: the new kicks record their versions")
+        warn(f"{path} was made under another physics: admitted (--allow-mixed)")
         return worker_versions(here)
     diff = [d for d in differences(recorded, here) if not d.startswith("platform:")]
     shown = "; ".join(diff[:3]) + (f" and {len(diff) - 3} more" if len(diff) > 3 else "")
