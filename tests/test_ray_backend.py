@@ -225,16 +225,6 @@ def barrier_init(folder: str, workers: int) -> None:
     (Path(folder) / str(os.getpid())).write_text("")
 
 
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    return True
-
-
 def versions_work(task: int) -> dict:
     """The worker's MuJoCo, once every worker has been set up (so that each plays).
 
@@ -245,10 +235,12 @@ def versions_work(task: int) -> dict:
     import time
     from importlib import metadata
 
+    from fkmujoco.experiments.store import process_alive
+
     folder, workers = Path(os.environ[_MARKER]), int(os.environ[_KILL_AT])
     t0 = time.monotonic()
     while time.monotonic() - t0 < 300:
-        if sum(_alive(int(f.name)) for f in folder.iterdir()) >= workers:
+        if sum(process_alive(int(f.name)) for f in folder.iterdir()) >= workers:
             break
         time.sleep(0.05)
     return {"task": task, "mujoco": metadata.version("mujoco")}

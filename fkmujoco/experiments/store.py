@@ -276,7 +276,8 @@ if hasattr(os, "register_at_fork"):
     os.register_at_fork(after_in_child=_close_locks_in_child)
 
 
-def _alive(pid: int) -> bool:
+def process_alive(pid: int) -> bool:
+    """Whether process ``pid`` exists on this machine (someone else's counts)."""
     try:
         os.kill(pid, 0)
     except ProcessLookupError:
@@ -323,7 +324,7 @@ class FolderLock:
         except OSError:
             owner = self._owner(fd)
             os.close(fd)
-            if owner is not None and not _alive(owner):
+            if owner is not None and not process_alive(owner):
                 held = ", ".join(map(str, _holders(path))) or "?"
                 raise UserError(
                     f"{self.folder} is locked by process {held}, left over from run {owner}, "
@@ -334,7 +335,7 @@ class FolderLock:
                 "wait for it to finish or use another --out"
             ) from None
         owner = self._owner(fd)
-        if owner is not None and owner != os.getpid() and not _alive(owner):
+        if owner is not None and owner != os.getpid() and not process_alive(owner):
             warn(
                 f"{self.folder}: run {owner} ended without releasing it (killed or "
                 "crashed); this run takes its lock over"
