@@ -42,6 +42,21 @@ def two_plans_file(tmp_path_factory):
     return path
 
 
+@pytest.fixture(scope="session")
+def folder_bytes():
+    """Read a study folder's files as {relative path: bytes} (its ``.lock`` left out), to
+    compare before and after a run that must write nothing."""
+
+    def read(folder):
+        return {
+            str(p.relative_to(folder)): p.read_bytes()
+            for p in sorted(folder.rglob("*"))
+            if p.is_file() and p.name != ".lock"
+        }
+
+    return read
+
+
 @pytest.fixture
 def one_line_error(capsys):
     """Call a study's ``main(argv)`` that must refuse its input: exit status 2 and one

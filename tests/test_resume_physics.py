@@ -23,14 +23,6 @@ from fkmujoco.provenance import environment, worker_versions
 GRID = dict(grid_step=1.0, x_range=(2.0, 3.0), y_range=(2.0, 2.0))
 
 
-def _snapshot(folder: Path) -> dict[str, bytes]:
-    return {
-        str(p.relative_to(folder)): p.read_bytes()
-        for p in sorted(folder.rglob("*"))
-        if p.is_file() and p.name != ".lock"
-    }
-
-
 def _elsewhere(record: Path) -> dict:
     """Make the study's record say it was made on another MuJoCo and CPU; that record."""
     saved = json.loads(record.read_text())
@@ -53,29 +45,29 @@ def truth_study(two_plans_file, tmp_path) -> tuple[TruthConfig, Path]:
     return cfg, out
 
 
-def test_a_truth_study_of_another_physics_is_not_grown(truth_study):
+def test_a_truth_study_of_another_physics_is_not_grown(truth_study, folder_bytes):
     cfg, out = truth_study
     _elsewhere(out / "truth.json")
-    before = _snapshot(out)
+    before = folder_bytes(out)
     with pytest.raises(UserError) as err:
         run_truth(replace(cfg, kicks_per_plan=4), out, workers=1, progress=False)
     line = str(err.value)
     assert "\n" not in line and "was made under another physics" in line
     assert re.search(r"mujoco: 9\.9\.9 -> .*; cpu: Another CPU -> ", line), line
     assert "--allow-mixed" in line
-    assert _snapshot(out) == before  # nothing written
+    assert folder_bytes(out) == before  # nothing written
 
 
-def test_a_finished_study_of_another_physics_is_still_read(truth_study):
+def test_a_finished_study_of_another_physics_is_still_read(truth_study, folder_bytes):
     """Nothing to add, nothing mixed: its maps are read as they are (a warning only)."""
     cfg, out = truth_study
     _elsewhere(out / "truth.json")
-    before = _snapshot(out)
+    before = folder_bytes(out)
     assert run_truth(cfg, out, workers=1, progress=False)["maps_written"] is False
-    assert _snapshot(out) == before
+    assert folder_bytes(out) == before
 
 
-def test_allow_mixed_grows_it_and_every_new_kick_says_what_played_it(truth_study):
+def test_allow_mixed_grows_it_and_every_new_kick_says_what_played_it(truth_study, folder_bytes):
     cfg, out = truth_study
     old = _elsewhere(out / "truth.json")
     mixed = replace(cfg, kicks_per_plan=4, allow_mixed=True)
@@ -88,11 +80,11 @@ def test_allow_mixed_grows_it_and_every_new_kick_says_what_played_it(truth_study
     assert record[EARLIER] == [old]  # the environment the first kicks were played under
     assert record["environment"]["packages"]["mujoco"] == environment()["packages"]["mujoco"]
     # resumed again here: the same physics as the record now, and the history is kept
-    before = _snapshot(out)
+    before = folder_bytes(out)
     assert run_truth(replace(cfg, kicks_per_plan=4), out, workers=1, progress=False)[
         "maps_written"
     ] is False  # fmt: skip
-    assert _snapshot(out) == before
+    assert folder_bytes(out) == before
     run_truth(replace(cfg, kicks_per_plan=6), out, workers=1, progress=False)
     record = json.loads((out / "truth.json").read_text())
     assert record[EARLIER] == [old]
@@ -119,7 +111,7 @@ def _learn(tmp_path: Path, name: str, **kw) -> LearnConfig:
     return LearnConfig(policy="gp-ucb", runs=2, kicks=5, seed=3, out=str(tmp_path / name), **kw)
 
 
-def test_a_learning_run_of_another_physics_is_not_resumed(tmp_path):
+def test_a_learning_run_of_another_physics_is_not_resumed(tmp_path, folder_bytes):
     whole = run_learning(_learn(tmp_path, "whole"))
     part = tmp_path / "part"
     run_learning(_learn(tmp_path, "part"))
@@ -127,10 +119,10 @@ def test_a_learning_run_of_another_physics_is_not_resumed(tmp_path):
     (part / "records.csv").write_text("".join(lines[:7]))  # as if stopped after 6 kicks
     (part / "results.json").unlink()
     old = _elsewhere(part / "run.json")
-    before = _snapshot(part)
+    before = folder_bytes(part)
     with pytest.raises(UserError, match=r"run\.json was made under another physics"):
         run_learning(_learn(tmp_path, "part"))
-    assert _snapshot(part) == before
+    assert folder_bytes(part) == before
     resumed = run_learning(_learn(tmp_path, "part", allow_mixed=True))
     assert resumed.result == whole.result  # (the physics did not really change here)
     tags = [r["worker_versions"] for r in _rows(part / "records.csv")]
@@ -138,7 +130,7 @@ def test_a_learning_run_of_another_physics_is_not_resumed(tmp_path):
     assert json.loads((part / "run.json").read_text())[EARLIER] == [old]
 
 
-def test_a_plan_search_of_another_physics_is_not_resumed(tmp_path):
+def test_a_plan_search_of_another_physics_is_not_resumed(tmp_path, folder_bytes):
     """A search's trials are estimates from kicks: those of two physics in one store
     would be compared as if of one game."""
     from fkmujoco.experiments.design import run_design
@@ -148,10 +140,10 @@ def test_a_plan_search_of_another_physics_is_not_resumed(tmp_path):
     out = tmp_path / "search"
     run_design(DesignConfig(**small, trials=2, out=str(out)), progress=False)
     old = _elsewhere(out / "design.json")
-    before = _snapshot(out)
+    before = folder_bytes(out)
     with pytest.raises(UserError, match=r"design\.json was made under another physics"):
         run_design(DesignConfig(**small, trials=4, out=str(out)), progress=False)
-    assert _snapshot(out) == before
+    assert folder_bytes(out) == before
     grown = DesignConfig(**small, trials=4, out=str(out), allow_mixed=True)
     run_design(grown, progress=False)
     assert len(_rows(out / "trials.csv")) == 4
@@ -167,10 +159,10 @@ def test_a_plan_search_of_another_physics_is_not_resumed(tmp_path):
     lines = (held / "kicks.csv").read_text().splitlines(keepends=True)
     (held / "kicks.csv").write_text("".join(lines[:3]))  # as if stopped after 2 kicks
     old = _elsewhere(held / "held-out.json")
-    before = _snapshot(held)
+    before = folder_bytes(held)
     with pytest.raises(UserError, match=r"held-out\.json was made under another physics"):
         run_held_out(HeldOutConfig(**opts, kicks=4), progress=False)
-    assert _snapshot(held) == before
+    assert folder_bytes(held) == before
     run_held_out(HeldOutConfig(**opts, kicks=4, allow_mixed=True), progress=False)
     assert len(_rows(held / "kicks.csv")) == len(lines) - 1
     assert json.loads((held / "held-out.json").read_text())[EARLIER] == [old]

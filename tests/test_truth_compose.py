@@ -31,10 +31,6 @@ def _cfg(plans_file: Path, **kw) -> TruthConfig:
     )
 
 
-def _files(folder: Path) -> dict[str, bytes]:
-    return {p.name: p.read_bytes() for p in sorted(folder.glob("*")) if p.name != ".lock"}
-
-
 @pytest.fixture(scope="module")
 def base(two_plans_file, tmp_path_factory) -> Path:
     """A finished study of the two plans, 2 spots x 2 repetitions (with plan hashes)."""
@@ -103,11 +99,13 @@ def test_an_edited_plan_is_refused(base, two_plans_file, tmp_path):
     assert not (tmp_path / "new").exists()
 
 
-def test_a_folder_with_a_study_and_sources_without_the_plans_are_refused(base, new_set, tmp_path):
-    before = _files(base)
+def test_a_folder_with_a_study_and_sources_without_the_plans_are_refused(
+    base, new_set, tmp_path, folder_bytes
+):
+    before = folder_bytes(base)
     with pytest.raises(UserError, match="holds a study already"):
         compose_truth(_cfg(new_set, kicks_per_plan=4), base, [base])
-    assert _files(base) == before
+    assert folder_bytes(base) == before
     alone = tmp_path / "alone.toml"
     alone.write_text(plans_toml([dataclasses.replace(load_plans(str(new_set))[1], id="x1")]))
     with pytest.raises(UserError, match=r"none of the study's plans \(x1\) is in"):

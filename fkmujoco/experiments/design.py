@@ -58,7 +58,7 @@ from fkmujoco.experiments.store import (
     check_clean_tree,
     check_config,
     check_physics,
-    earlier_environments,
+    keep_earlier,
     prepare_folder,
     record_of,
     write_config,
@@ -301,8 +301,6 @@ def run_design(
     with FolderLock(out):
         runner_token = (old or {}).get("runner") or uuid.uuid4().hex
         record = {**conf, "runner": runner_token, "environment": record_of(changes)}
-        if (old or {}).get(EARLIER):
-            record[EARLIER] = old[EARLIER]  # type: ignore[index]
         study, made, storage = open_study(url, name, settings, space.rule)
         try:
             if made or not study.get_trials(deepcopy=False):
@@ -313,8 +311,7 @@ def run_design(
                     )
             search = _Search(cfg, objective, space, design, study, out, runner_token, workers)
             work = search.prepare()
-            if work and mixed:
-                record[EARLIER] = earlier_environments(old, mixed)
+            keep_earlier(record, old, mixed if work else "")
             if work or old is None or _options(old) != _options(record):
                 write_config(out / "design.json", record)
             if work:

@@ -50,7 +50,7 @@ from fkmujoco.experiments.store import (
     check_clean_tree,
     check_config,
     check_physics,
-    earlier_environments,
+    keep_earlier,
     prepare_folder,
     record_of,
     write_config,
@@ -189,8 +189,6 @@ def run_held_out(
     changes = check_clean_tree(cfg.allow_dirty, [out], "a held-out verdict")
     conf = held_out_record(cfg, searches, cells) | {"environment": record_of(changes)}
     old = check_config(out / "held-out.json", conf, growable=(EARLIER,))
-    if (old or {}).get(EARLIER):
-        conf[EARLIER] = old[EARLIER]  # type: ignore[index]
     out = prepare_folder(out)
     design = kick_design(cfg.seed, cfg.kicks, HELD_OUT_STREAM)
     with FolderLock(out):
@@ -205,8 +203,7 @@ def run_held_out(
             if k < c.kicks and (c.plan.id, c.defense, k) not in have
         ]  # fmt: skip
         mixed = check_physics(out / "held-out.json", old, cfg.allow_mixed) if tasks else ""
-        if mixed:
-            conf[EARLIER] = earlier_environments(old, mixed)
+        keep_earlier(conf, old, mixed)
         if tasks or old is None:
             write_config(out / "held-out.json", conf)
         t0 = time.perf_counter()

@@ -40,7 +40,7 @@ from fkmujoco.experiments.store import (
     check_clean_tree,
     check_config,
     check_physics,
-    earlier_environments,
+    keep_earlier,
     prepare_folder,
     record_of,
     write_config,
@@ -336,8 +336,7 @@ def run_learning(
         mixed = ""
         if out is not None and saved is not None and had < total:
             mixed = check_physics(out / "run.json", saved, cfg.allow_mixed)
-        if mixed or (saved or {}).get(EARLIER):
-            record[EARLIER] = earlier_environments(saved, mixed)
+        keep_earlier(record, saved, mixed)
         held = recording_held(cfg, conf, had, total) if cfg.record else None  # checked first
         if out is not None and (saved is None or had < total):
             write_config(out / "run.json", record)

@@ -121,7 +121,7 @@ def check_physics(path: Path, saved: Mapping[str, Any] | None, allow_mixed: bool
     what differs, since the study would mix two physics' kicks under one record (same
     seeds give other episodes on another MuJoCo or CPU). With ``allow_mixed``: this
     process's ``worker_versions`` cell, which every new kick row then carries (the rows
-    before keep theirs, or the study's earlier environment, :data:`EARLIER`)."""
+    before keep theirs, or the study's earlier environment, :func:`keep_earlier`)."""
     from fkmujoco.provenance import differences, environment, same_physics, worker_versions
 
     recorded = (saved or {}).get("environment")
@@ -143,14 +143,15 @@ def check_physics(path: Path, saved: Mapping[str, Any] | None, allow_mixed: bool
     )
 
 
-def earlier_environments(saved: Mapping[str, Any] | None, mixed: str) -> list[dict]:
-    """The record's :data:`EARLIER` list for a run about to add kicks: the saved one,
-    and the saved environment too when this run mixes (``mixed``, from
-    :func:`check_physics`, is not empty)."""
+def keep_earlier(record: dict[str, Any], saved: Mapping[str, Any] | None, mixed: str) -> None:
+    """Set the :data:`EARLIER` list of ``record``, the record a run is about to write: the
+    saved one, and the saved environment too when this run adds kicks under another
+    physics (``mixed``, from :func:`check_physics`, is not empty); no entry if empty."""
     earlier = list((saved or {}).get(EARLIER) or [])
     if mixed and isinstance((saved or {}).get("environment"), Mapping):
         earlier.append(dict(saved["environment"]))  # type: ignore[index]
-    return earlier
+    if earlier:
+        record[EARLIER] = earlier
 
 
 class Table:

@@ -35,13 +35,12 @@ from fkmujoco.experiments.grids import FINE_STEP, image_grid
 from fkmujoco.experiments.progress import progress_bar
 from fkmujoco.experiments.runner import Backend, LocalBackend, default_workers, make_backend
 from fkmujoco.experiments.store import (
-    EARLIER,
     IGNORED,
     FolderLock,
     Table,
     check_clean_tree,
     check_physics,
-    earlier_environments,
+    keep_earlier,
     prepare_folder,
     record_of,
     write_config,
@@ -295,8 +294,7 @@ def run_truth(
             if kick_key(p, s[0], s[1], rep) not in have
         ]
         mixed = check_physics(conf_path, saved, cfg.allow_mixed) if tasks else ""
-        if mixed:
-            record[EARLIER] = earlier_environments(saved, mixed)
+        keep_earlier(record, saved, mixed)
         if saved is not None and "plan_hashes" not in saved:
             if tasks:  # kicks would be added: the plans must be those of the kicks there
                 from fkmujoco.physics.simulator import Simulator
