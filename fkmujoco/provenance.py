@@ -195,8 +195,14 @@ def validated_from_lock(lock_text: str) -> dict[str, str]:
 def write_validated(lock: str | Path, out: str | Path | None = None) -> Path:
     """Write ``fkmujoco/data/validated.json`` (or ``out``) from the lock file ``lock``."""
     path = Path(out) if out is not None else _SOURCE / "data" / "validated.json"
-    text = json.dumps({"packages": validated_from_lock(Path(lock).read_text())}, indent=2)
-    path.write_text(text + "\n")
+    return _write_packages(path, validated_from_lock(Path(lock).read_text()))
+
+
+def _write_packages(path: Path, packages: Mapping[str, str]) -> Path:
+    """A ``validated.json`` of ``packages`` at ``path``, written atomically."""
+    from fkmujoco.files import write_atomic
+
+    write_atomic(path, json.dumps({"packages": dict(packages)}, indent=2) + "\n")
     return path
 
 
@@ -225,10 +231,7 @@ def validated() -> dict[str, str]:
 def write_installed(out: str | Path) -> Path:
     """Write the installed versions of :data:`VALIDATED_PACKAGES` as a ``validated.json``
     at ``out`` (for :data:`VALIDATING_ENV`)."""
-    installed = {n: package_version(n) for n in VALIDATED_PACKAGES}
-    path = Path(out)
-    path.write_text(json.dumps({"packages": installed}, indent=2) + "\n")
-    return path
+    return _write_packages(Path(out), {n: package_version(n) for n in VALIDATED_PACKAGES})
 
 
 def unvalidated(installed: Mapping[str, str] | None = None) -> list[str]:
