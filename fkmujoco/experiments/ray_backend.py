@@ -373,7 +373,10 @@ class RayBackend:
                 start_actor()
             while queue or pending:
                 feed()
-                waiting = list(pending) + list(booting)
+                # actors that finished booting first: ray.wait answers in the list's
+                # order, so with quick tasks a busy actor's results would otherwise
+                # keep the others from ever being admitted and fed
+                waiting = list(booting) + list(pending)
                 timeout = None if pending else START_TIMEOUT
                 done, _ = ray.wait(waiting, num_returns=1, timeout=timeout)
                 if not done:
