@@ -222,22 +222,25 @@ def mixed_node(cluster, tmp_path):
 
 def barrier_init(folder: str, workers: int) -> None:
     os.environ[_MARKER], os.environ[_KILL_AT] = folder, str(workers)
-    (Path(folder) / str(os.getpid())).write_text("")
 
 
 def versions_work(task: int) -> dict:
-    """The worker's MuJoCo, once every worker has been set up (so that each plays).
+    """The worker's MuJoCo, once every worker has been handed a task (so that each plays).
 
-    Only set-up workers that are still alive count (the cluster's nodes share this
-    machine, so a PID can be checked): an actor that died after its set-up, and the
-    backend's replacement for it, must not let the others through without the
-    replacement."""
+    The barrier counts workers that have started a task, not workers that have been set
+    up: an actor is fed only once the driver has admitted it (its ``ready`` answered,
+    which reads its environment after the set-up), so a barrier released at set-up let
+    the first admitted actor play all 30 quick tasks while the others were still being
+    admitted. Only workers that are still alive count (the cluster's nodes share this
+    machine, so a PID can be checked): an actor that died, and the backend's replacement
+    for it, must not let the others through without the replacement."""
     import time
     from importlib import metadata
 
     from fkmujoco.experiments.store import process_alive
 
     folder, workers = Path(os.environ[_MARKER]), int(os.environ[_KILL_AT])
+    (folder / str(os.getpid())).touch()
     t0 = time.monotonic()
     while time.monotonic() - t0 < 300:
         if sum(process_alive(int(f.name)) for f in folder.iterdir()) >= workers:
@@ -267,7 +270,7 @@ def test_a_worker_of_another_physics_is_refused_or_recorded(mixed_node, tmp_path
     assert sorted(r["task"] for r in rows) == list(range(30))
     for r in rows:  # each row names the versions of the worker that played it
         assert r["worker_versions"].startswith(f"mujoco={r['mujoco']} dm-control=")
-    # which environments played (seen once, 1 run in 7: no row from the 9.9.9 node)
+    # which environments played (shown if a node played no row)
     seen = (
         backend.environments,
         sorted({(r["mujoco"], r["worker_versions"]) for r in rows}),
