@@ -85,6 +85,26 @@ def failing_work(task: int) -> dict:
     raise UserError(f"task {task} is bad")
 
 
+def barrier_init(folder: str, workers: int) -> None:
+    os.environ[_MARKER], os.environ[_KILL_AT] = folder, str(workers)
+
+
+def _wait_for_the_workers(limit: float = 300.0) -> None:
+    """Mark this worker as started and wait (at most ``limit`` s) until as many live
+    workers as ``barrier_init`` was given have done so (see ``versions_work``)."""
+    import time
+
+    from fkmujoco.experiments.store import process_alive
+
+    folder, workers = Path(os.environ[_MARKER]), int(os.environ[_KILL_AT])
+    (folder / str(os.getpid())).touch()
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < limit:
+        if sum(process_alive(int(f.name)) for f in folder.iterdir()) >= workers:
+            return
+        time.sleep(0.05)
+
+
 # ------------------------------------------------------------------ tests
 def _study_tasks(two_plans_file) -> list[tuple]:
     """The first kicks of a small truth study, seeded as run_truth seeds them."""
@@ -104,11 +124,24 @@ def _no_wall(rows: list[dict]) -> list[dict]:
     )
 
 
-def test_ray_kicks_equal_the_local_pools_field_for_field(cluster, two_plans_file):
+def barrier_kick_init(folder: str, workers: int, *init_args) -> None:
+    barrier_init(folder, workers)
+    init_worker(*init_args)
+
+
+def barrier_kick(task: tuple) -> dict:
+    """``play_kick(task)``, once every worker has started a task (so that each node
+    plays: a worker whose set-up is slow would otherwise find the six kicks played)."""
+    _wait_for_the_workers()
+    return play_kick(task)
+
+
+def test_ray_kicks_equal_the_local_pools_field_for_field(cluster, two_plans_file, tmp_path):
     tasks = _study_tasks(two_plans_file)
     init_args = ("combined", str(two_plans_file), None)
     with closing(RayBackend(workers=2)) as backend:
-        on_ray = list(backend.run(init_worker, init_args, play_kick, tasks))
+        args = (str(tmp_path), 2, *init_args)
+        on_ray = list(backend.run(barrier_kick_init, args, barrier_kick, tasks))
     with ProcessPoolExecutor(2, initializer=init_worker, initargs=init_args) as pool:
         local = list(pool.map(play_kick, tasks))
     assert len(on_ray) == len(tasks)
@@ -220,10 +253,6 @@ def mixed_node(cluster, tmp_path):
     cluster.remove_node(node)
 
 
-def barrier_init(folder: str, workers: int) -> None:
-    os.environ[_MARKER], os.environ[_KILL_AT] = folder, str(workers)
-
-
 def versions_work(task: int) -> dict:
     """The worker's MuJoCo, once every worker has been handed a task (so that each plays).
 
@@ -234,18 +263,9 @@ def versions_work(task: int) -> dict:
     admitted. Only workers that are still alive count (the cluster's nodes share this
     machine, so a PID can be checked): an actor that died, and the backend's replacement
     for it, must not let the others through without the replacement."""
-    import time
     from importlib import metadata
 
-    from fkmujoco.experiments.store import process_alive
-
-    folder, workers = Path(os.environ[_MARKER]), int(os.environ[_KILL_AT])
-    (folder / str(os.getpid())).touch()
-    t0 = time.monotonic()
-    while time.monotonic() - t0 < 300:
-        if sum(process_alive(int(f.name)) for f in folder.iterdir()) >= workers:
-            break
-        time.sleep(0.05)
+    _wait_for_the_workers()
     return {"task": task, "mujoco": metadata.version("mujoco")}
 
 
