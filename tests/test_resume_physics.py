@@ -141,6 +141,8 @@ def test_a_plan_search_of_another_physics_is_not_resumed(tmp_path, folder_bytes)
     run_design(DesignConfig(**small, trials=2, out=str(out)), progress=False)
     old = _elsewhere(out / "design.json")
     before = folder_bytes(out)
+    run_design(DesignConfig(**small, trials=2, out=str(out)), progress=False)  # nothing left
+    assert folder_bytes(out) == before  # not refused: it adds no kick (as truth and learn)
     with pytest.raises(UserError, match=r"design\.json was made under another physics"):
         run_design(DesignConfig(**small, trials=4, out=str(out)), progress=False)
     assert folder_bytes(out) == before

@@ -44,6 +44,7 @@ from fkmujoco.experiments.design_store import (
     START_ATTR,
     check_study,
     close_storage,
+    left_to_play,
     masked,
     open_study,
     probe_storage,
@@ -288,13 +289,15 @@ def run_design(
         out / "design.json", {**conf, "environment": record_of(changes)},
         growable=("trials", "runner", EARLIER),
     )  # fmt: skip
-    mixed = check_physics(out / "design.json", old, cfg.allow_mixed)  # the store's trials too
     probed = probe_storage(url, will_create=out)
     try:
         check_study(probed, name, settings)
+        left = left_to_play(probed, name, cfg.trials, (old or {}).get("runner"))
     finally:  # a connection left open would keep SQLite's journal files in the folder
         if probed is not None:
             close_storage(probed)
+    # the store's trials too; a search with nothing left adds no kick, as truth and learn
+    mixed = check_physics(out / "design.json", old, cfg.allow_mixed) if left else ""
     # ---- from here on, things may be written
     out = prepare_folder(out)
     design = kick_design(cfg.seed, cfg.kicks, SEARCH_STREAM)

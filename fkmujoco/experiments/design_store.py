@@ -165,6 +165,29 @@ def check_study(storage: Any | None, name: str, settings: Mapping[str, Any]) -> 
     return True
 
 
+def left_to_play(storage: Any | None, name: str, trials: int, runner: str | None) -> bool:
+    """Whether a search for ``trials`` finished trials of study ``name`` in ``storage``
+    (as :func:`probe_storage` opened it) has anything left to play: fewer finished
+    trials, or one of ``runner``'s interrupted (the trials a resume finishes first).
+    Reads only, so that a finished search is checked before anything is written, as a
+    resumed one is: a search with nothing left to play adds no kick of any physics."""
+    if storage is None:
+        return True
+    try:
+        study_id = storage.get_study_id_from_name(name)
+    except KeyError:
+        return True
+    states = (optuna.trial.TrialState.COMPLETE, optuna.trial.TrialState.RUNNING)
+    found = storage.get_all_trials(study_id, deepcopy=False, states=states)
+    complete = sum(t.state == optuna.trial.TrialState.COMPLETE for t in found)
+    if complete < trials:
+        return True
+    return runner is not None and any(
+        t.state == optuna.trial.TrialState.RUNNING and t.user_attrs.get(RUNNER_ATTR) == runner
+        for t in found
+    )
+
+
 MAX_RESAMPLES = 1000
 """Samples a sampler may draw for one trial before the search gives up on its space."""
 
