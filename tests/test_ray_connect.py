@@ -48,12 +48,18 @@ def http_server():
     server.server_close()
 
 
-@pytest.fixture
-def silent_server():
-    """A port that accepts connections and never says a word."""
+def _silent_socket() -> socket.socket:
+    """A listening socket that never says a word (the kernel completes the handshakes)."""
     sock = socket.socket()
     sock.bind(("127.0.0.1", 0))
     sock.listen(8)
+    return sock
+
+
+@pytest.fixture
+def silent_server():
+    """A port that accepts connections and never says a word."""
+    sock = _silent_socket()
     yield f"127.0.0.1:{sock.getsockname()[1]}"
     sock.close()
 
@@ -117,18 +123,27 @@ def test_learn_honours_the_backend_for_one_run(tmp_path):
     assert not out.exists()
 
 
-def test_sigterm_stops_a_command_waiting_for_a_cluster(silent_server, tmp_path):
+def test_sigterm_stops_a_command_waiting_for_a_cluster(tmp_path):
+    sock = _silent_socket()
+    address = f"127.0.0.1:{sock.getsockname()[1]}"
     proc = subprocess.Popen(
-        _truth(tmp_path / "study", silent_server, "--connect-timeout", "300"),
+        _truth(tmp_path / "study", address, "--connect-timeout", "300"),
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
     )  # fmt: skip
-    time.sleep(8)  # Python started, Ray imported, waiting on the silent port
-    assert proc.poll() is None
+    with sock:
+        # its probe has connected: Python started and Ray imported, however long that
+        # took on a loaded machine (a fixed sleep would have to guess it), and it now
+        # waits on the silent port for up to 300 s
+        sock.settimeout(120)
+        conn, _ = sock.accept()
+        time.sleep(0.5)  # the probe's preface sent, its read begun
+        assert proc.poll() is None
     proc.send_signal(signal.SIGTERM)
     t0 = time.monotonic()
     _, err = proc.communicate(timeout=30)
     assert time.monotonic() - t0 < 10
     assert proc.returncode == Exit.TERMINATED and "Traceback" not in err
+    conn.close()
 
 
 def test_bad_timeouts_are_refused(tmp_path):
