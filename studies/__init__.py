@@ -14,6 +14,7 @@ decision change a reward), ``compare_kickers`` (two kickers' truth maps side by 
 ``learn_surrogate`` (GP-UCB on another plan set's maps), ``receiver_marking`` (is the
 kicker's receiver marked, before the kick and in flight), ``ideal_bounds`` and
 ``positive_family`` (the ideal-learner bound beside every control, the positive-control
-family), ``design_learning`` (the learners on the plan set the simulator designed);
+family), ``design_learning`` (the learners on the plan set the simulator designed),
+``plan_sets`` (the largest-lead subsets of every mapped plan, and the learners there);
 ``stats``, ``window`` and ``_cli`` are what they share.
 """
