@@ -214,12 +214,18 @@ def run(root: Path = ROOT, out: Path = OUT, family: Path = FAMILY, runs: int = R
         "cpu_seconds": round(time.process_time() - t0, 1),
         "environment": environment(),
     }
+    write_outputs(out, arrays, result, plot)
+    return result
+
+
+def write_outputs(out: Path, arrays: Mapping[str, np.ndarray], result: Mapping, draw) -> None:
+    """A learning study's ``regret.npz`` (every learner's regret arrays),
+    ``learning.json`` and ``learning.png`` (``draw(arrays, result, path)``), each whole."""
     out.mkdir(parents=True, exist_ok=True)
     with atomic_path(out / "regret.npz") as tmp, open(tmp, "wb") as f:
         np.savez_compressed(f, **arrays)
     write_result(out / "learning.json", json.dumps(result, indent=1) + "\n")
-    plot(arrays, result, out / "learning.png")
-    return result
+    draw(arrays, result, out / "learning.png")
 
 
 def plot(arrays: Mapping[str, np.ndarray], result: Mapping, path: Path) -> Path:
@@ -259,14 +265,21 @@ def plot(arrays: Mapping[str, np.ndarray], result: Mapping, path: Path) -> Path:
     return path
 
 
-def build_parser() -> argparse.ArgumentParser:
-    p = study_parser("studies.design_learning", __doc__)
-    p.add_argument("out", nargs="?", type=Path, default=REPO / OUT, help="output folder")
-    p.add_argument("--root", type=Path, default=REPO / ROOT,
-                   help="the study whose truth-<defense>/map.csv the learners run on")  # fmt: skip
+def learning_parser(module: str, doc: str | None, out: Path) -> argparse.ArgumentParser:
+    """The options of a learning study on truth maps: OUT, ``--family`` and ``--runs``
+    (this study's, and :mod:`studies.plan_sets`')."""
+    p = study_parser(module, doc)
+    p.add_argument("out", nargs="?", type=Path, default=REPO / out, help="output folder")
     p.add_argument("--family", type=Path, default=REPO / FAMILY,
                    help="the positive-control family's family.json")  # fmt: skip
-    p.add_argument("--runs", type=whole(2), default=RUNS, help="runs per learner and defense")
+    p.add_argument("--runs", type=whole(2), default=RUNS, help="runs per learner and map")
+    return p
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = learning_parser("studies.design_learning", __doc__, OUT)
+    p.add_argument("--root", type=Path, default=REPO / ROOT,
+                   help="the study whose truth-<defense>/map.csv the learners run on")  # fmt: skip
     return p
 
 

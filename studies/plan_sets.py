@@ -30,10 +30,10 @@ import numpy as np
 from fkmujoco.constants import FIELD_2015, RULES
 from fkmujoco.errors import UserError
 from fkmujoco.experiments.figures import PLAN_COLOURS, pyplot
-from fkmujoco.files import atomic_path, save_figure
+from fkmujoco.files import save_figure
 from fkmujoco.learning.reward_map import RewardMap, load_reward_map
 from fkmujoco.provenance import environment
-from studies._cli import REPO, run_study, shown, study_parser, whole, write_result
+from studies._cli import REPO, run_study, shown, write_result
 from studies.controls import DEFENSES
 from studies.design_learning import (
     CHECKS,
@@ -46,7 +46,9 @@ from studies.design_learning import (
     factory,
     family_thresholds,
     leads,
+    learning_parser,
     verdict,
+    write_outputs,
 )
 from studies.ideal_bounds import regret
 from studies.window import difference, resamples
@@ -215,10 +217,7 @@ def run(
                for d, m in maps.items()}  # fmt: skip
     write_result(out / "sets.json", json.dumps({"spatial_means": spatial, "sets": sets},
                                                indent=1) + "\n")  # fmt: skip
-    with atomic_path(out / "regret.npz") as tmp, open(tmp, "wb") as f:
-        np.savez_compressed(f, **arrays)
-    write_result(out / "learning.json", json.dumps(result, indent=1) + "\n")
-    plot(arrays, result, out / "learning.png")
+    write_outputs(out, arrays, result, plot)
     return result
 
 
@@ -256,12 +255,7 @@ def plot(arrays: Mapping[str, np.ndarray], result: Mapping, path: Path) -> Path:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = study_parser("studies.plan_sets", __doc__)
-    p.add_argument("out", nargs="?", type=Path, default=REPO / OUT, help="output folder")
-    p.add_argument("--family", type=Path, default=REPO / FAMILY,
-                   help="the positive-control family's family.json")  # fmt: skip
-    p.add_argument("--runs", type=whole(2), default=RUNS, help="runs per learner and map")
-    return p
+    return learning_parser("studies.plan_sets", __doc__, OUT)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
