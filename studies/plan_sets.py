@@ -23,6 +23,7 @@ import itertools
 import json
 import time
 from collections.abc import Mapping, Sequence
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -33,7 +34,7 @@ from fkmujoco.experiments.figures import PLAN_COLOURS, pyplot
 from fkmujoco.files import save_figure
 from fkmujoco.learning.reward_map import RewardMap, load_reward_map
 from fkmujoco.provenance import environment
-from studies._cli import REPO, run_study, shown, write_result
+from studies._cli import REPO, run_study, shown, whole, write_result
 from studies.controls import DEFENSES
 from studies.design_learning import (
     CHECKS,
@@ -51,6 +52,8 @@ from studies.design_learning import (
     write_outputs,
 )
 from studies.ideal_bounds import regret
+from studies.positive_family import KICKS as FAMILY_KICKS
+from studies.positive_family import RUNS as FAMILY_RUNS
 from studies.window import difference, resamples
 from studies.window import window as window_of
 
@@ -148,45 +151,72 @@ def predicted_table(sets: Sequence[Mapping], results: Mapping, thresholds: Mappi
     return rows
 
 
+PROTOCOLS = {
+    "study": {"spots": SPOTS, "runs": RUNS, "kicks": KICKS},
+    "family": {"spots": "grid", "runs": FAMILY_RUNS, "kicks": FAMILY_KICKS},
+}
+"""The pre-registered protocol (the design study's learning protocol) and, by amendment
+1 of runs/plan-sets/README.md, the positive-control family's own."""
+
+
+def _pair(job: tuple) -> tuple[str, str, dict[str, np.ndarray], float]:
+    """Every learner's regret on one (set, defense): a pool worker's task."""
+    name, d, truth, spots, runs, kicks = job
+    t0 = time.process_time()
+    regs = {n: regret(factory(n, truth), truth, spots, SEED, runs, kicks)
+            for n in LEARNERS + CHECKS}  # fmt: skip
+    return name, d, regs, time.process_time() - t0
+
+
 def run(
     out: Path = REPO / OUT,
     family: Path = REPO / FAMILY,
-    runs: int = RUNS,
+    runs: int | None = None,
     root: Path = REPO,
     pool=POOL,
     sizes: Sequence[int] = SIZES,
+    protocol: str = "study",
+    workers: int = 1,
 ) -> dict:
-    """Choose the sets, run every learner on every (set, defense), write the results
-    (``root``, ``pool`` and ``sizes``: the pre-registration's unless a test says)."""
+    """Choose the sets, run every learner on every (set, defense) under ``protocol``
+    (:data:`PROTOCOLS`; ``runs``: its own unless given), on ``workers`` processes, and
+    write the results (``root``, ``pool`` and ``sizes``: the pre-registration's unless a
+    test says). Each (set, defense) is seeded alike, so the workers change no number."""
+    if protocol not in PROTOCOLS:
+        raise UserError(f"--protocol {protocol!r} must be one of {', '.join(PROTOCOLS)}")
+    spots, kicks = PROTOCOLS[protocol]["spots"], PROTOCOLS[protocol]["kicks"]
+    runs = PROTOCOLS[protocol]["runs"] if runs is None else runs
     maps = pool_maps(root, pool)
     if not family.is_file():
         raise UserError(f"--family {str(family)!r}: no such family.json")
     fam = json.loads(family.read_text())
     sets = choose_sets(maps, sizes)
-    t0 = time.process_time()
+    jobs = [(s["name"], d, subset(maps[d], s["plans"]), spots, runs, kicks)
+            for s in sets for d in s["against"]]  # fmt: skip
+    if workers > 1:
+        with ProcessPoolExecutor(workers) as ex:
+            done = list(ex.map(_pair, jobs))
+    else:
+        done = [_pair(j) for j in jobs]
     arrays: dict[str, np.ndarray] = {}
-    results: dict[str, dict] = {}
+    results: dict[str, dict] = {s["name"]: {} for s in sets}
     idx = resamples(runs)
-    for s in sets:
-        results[s["name"]] = {}
-        for d in s["against"]:
-            truth = subset(maps[d], s["plans"])
-            regs = {n: regret(factory(n, truth), truth, SPOTS, SEED, runs, KICKS)
-                    for n in LEARNERS + CHECKS}  # fmt: skip
-            for n, r in regs.items():
-                arrays[f"{s['name']}/{d}/{n}"] = r
-            results[s["name"]][d] = {
-                "leads": leads(truth),
-                "learners": {n: window_of(r, idx) for n, r in regs.items()},
-                "gp_ucb_minus_ideal": difference(regs["gp-ucb"], regs["ideal"], idx),
-                "regret_kicks31_40": {
-                    n: round(float(r[:, 30:40].mean()), 4) for n, r in regs.items()
-                },  # fmt: skip
+    lead_of = {s["name"]: s["leads"] for s in sets}
+    for (name, d, regs, _), job in zip(done, jobs, strict=True):
+        for n, r in regs.items():
+            arrays[f"{name}/{d}/{n}"] = r
+        results[name][d] = {
+            "leads": leads(job[2]),
+            "learners": {n: window_of(r, idx) for n, r in regs.items()},
+            "gp_ucb_minus_ideal": difference(regs["gp-ucb"], regs["ideal"], idx),
+        }
+        if kicks >= 40:
+            results[name][d]["regret_kicks31_40"] = {
+                n: round(float(r[:, 30:40].mean()), 4) for n, r in regs.items()
             }
-            g, i = results[s["name"]][d]["learners"]["gp-ucb"], results[s["name"]][d][
-                "learners"]["ideal"]  # fmt: skip
-            print(f"{s['name']:12s} {d:9s} lead {s['leads'][d]:.3f} gp-ucb {g['ratio']} "
-                  f"ideal {i['ratio']}", flush=True)  # fmt: skip
+        g, i = (results[name][d]["learners"][n] for n in ("gp-ucb", "ideal"))
+        print(f"{name:12s} {d:9s} lead {lead_of[name][d]:.3f} gp-ucb {g['ratio']} "
+              f"ideal {i['ratio']}", flush=True)  # fmt: skip
     thresholds = {k: family_thresholds(fam, k) for k in sizes}
     verdicts = {name: verdict(by_defense) for name, by_defense in results.items()}
     robust = [s["name"] for s in sets if s["kind"] == "robust"]
@@ -196,11 +226,15 @@ def run(
             "sizes": list(sizes),
             "learners": list(LEARNERS),
             "checks": list(CHECKS),
-            "spots": SPOTS,
+            "protocol": protocol,
+            "spots": spots,
             "seed": SEED,
             "runs": runs,
-            "kicks": KICKS,
-            "protocol": "runs/design/README.md, 'The learning study' (studies.design_learning)",
+            "kicks": kicks,
+            "protocol_of": {
+                "study": "runs/design/README.md, 'The learning study' (studies.design_learning)",
+                "family": "studies.positive_family (runs/plan-sets/README.md, amendment 1)",
+            }[protocol],
             "design": "runs/plan-sets/README.md",
         },  # fmt: skip
         "sets": sets,
@@ -209,7 +243,7 @@ def run(
         "question_1_curve_on_a_robust_set": any(verdicts[n]["curve_appears"] for n in robust),
         "prediction": predicted_table(sets, results, thresholds),
         "family": {"file": shown(family), "thresholds": thresholds},
-        "cpu_seconds": round(time.process_time() - t0, 1),
+        "cpu_seconds": round(sum(c for *_, c in done), 1),
         "environment": environment(),
     }
     out.mkdir(parents=True, exist_ok=True)
@@ -255,12 +289,22 @@ def plot(arrays: Mapping[str, np.ndarray], result: Mapping, path: Path) -> Path:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    return learning_parser("studies.plan_sets", __doc__, OUT)
+    p = learning_parser("studies.plan_sets", __doc__, OUT)
+    p.set_defaults(runs=None)  # the protocol's own
+    p.add_argument("--protocol", choices=tuple(PROTOCOLS), default="study",
+                   help="the design study's learning protocol, or the positive-control "
+                   "family's (grid spots, 20 kicks, 800 runs)")  # fmt: skip
+    p.add_argument("--workers", type=whole(1), default=1, help="processes")
+    return p
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """``python -m studies.plan_sets``: the sets and their learning study, into OUT."""
-    return run_study(build_parser(), lambda a: run(a.out, a.family, a.runs) and None, argv)
+    return run_study(
+        build_parser(),
+        lambda a: run(a.out, a.family, a.runs, protocol=a.protocol, workers=a.workers) and None,
+        argv,
+    )
 
 
 if __name__ == "__main__":

@@ -102,3 +102,17 @@ def test_a_run_writes_the_tables_and_the_predictions(tmp_path):
     arrays = np.load(out / "regret.npz")
     assert arrays["robust-2/time/gp-ucb"].shape == (2, 40)
     assert set(saved["verdicts"]["time-2"]["gp-ucb"]["halves"]) == {"time"}
+
+
+def test_the_familys_protocol_and_workers(tmp_path):
+    """Amendment 1: the family's protocol (grid spots, 20 kicks); two processes give the
+    numbers one gives (every (set, defense) is seeded alike)."""
+    _write_pool(tmp_path / "pool")
+    opts = dict(runs=2, root=tmp_path / "pool", pool=POOL, sizes=(2,), protocol="family")
+    one = run(tmp_path / "one", **opts)
+    two = run(tmp_path / "two", **opts, workers=2)
+    assert one["settings"]["spots"] == "grid" and one["settings"]["kicks"] == 20
+    assert one["results"] == two["results"] and one["prediction"] == two["prediction"]
+    assert np.load(tmp_path / "one" / "regret.npz")["time-2/time/gp-ucb"].shape == (2, 20)
+    with pytest.raises(UserError, match="--protocol 'other' must be one of study, family"):
+        run(tmp_path / "x", **{**opts, "protocol": "other"})
