@@ -280,8 +280,10 @@ def plot(arrays: Mapping[str, np.ndarray], result: Mapping, path: Path) -> Path:
         ax.legend(fontsize=5)
     for ax in axes[len(sets) :]:
         ax.axis("off")
-    fig.suptitle("Largest-lead plan sets: mean regret per kick (solid GP-UCB, dashed the "
-                 "ideal bound), 100 runs", fontsize=9)  # fmt: skip
+    st = result["settings"]
+    fig.suptitle(f"Largest-lead plan sets: mean regret per kick (solid GP-UCB, dashed the "
+                 f"ideal bound), {st['runs']} runs, {st['spots']} spots ({st['protocol']} "
+                 "protocol)", fontsize=9)  # fmt: skip
     fig.tight_layout()
     save_figure(fig, path, dpi=100)
     plt.close(fig)
