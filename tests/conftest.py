@@ -8,6 +8,11 @@ import pytest
 # it starts (in this process and in the commands it runs) do not refuse a dirty tree.
 # tests/test_robustness_dirty.py unsets it to test the refusal.
 os.environ["FKMUJOCO_ALLOW_DIRTY"] = "1"
+# Every Ray process the suite starts (the test cluster's nodes, private instances, the
+# commands' drivers) takes the loopback address for its node: tests talk to 127.0.0.1
+# only (fkmujoco.experiments.ray_backend.LOOPBACK_ENV says how; test_ray_backend.py
+# checks the nodes' addresses).
+os.environ.setdefault("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER", "0")
 
 TWO_PLANS = """
 schema = 1

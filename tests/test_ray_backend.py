@@ -56,7 +56,10 @@ def cluster():
     _start(lambda: c.add_node(**NODE))
     c.wait_for_nodes()
     ray.init(address=c.address, include_dashboard=False, log_to_driver=False)
-    assert len([n for n in ray.nodes() if n["Alive"]]) == 2
+    alive = [n for n in ray.nodes() if n["Alive"]]
+    assert len(alive) == 2
+    assert {n["NodeManagerAddress"] for n in alive} == {"127.0.0.1"}  # loopback only
+    assert c.address.startswith("127.0.0.1:")
     yield c
     ray.shutdown()
     c.shutdown()
@@ -318,3 +321,33 @@ def test_a_mixed_study_records_each_kicks_worker_versions(mixed_node, two_plans_
     summary = json.loads((tmp_path / "study" / "summary.json").read_text())
     recorded = {worker_versions(e) for e in summary["worker_environments"]}
     assert cells <= recorded  # every kick's worker is one the summary lists
+
+
+PRIVATE = """
+import sys
+if sys.argv[1] == "ray-first":
+    import ray
+from fkmujoco.experiments.ray_backend import RayBackend
+backend = RayBackend(workers=1)
+assert sorted(backend.run(int, (), abs, [-1, -2])) == [1, 2]
+import ray
+print(sorted({n["NodeManagerAddress"] for n in ray.nodes()}))
+backend.close()
+"""
+
+
+@pytest.mark.parametrize("order", ["backend-first", "ray-first"])
+def test_a_private_instance_takes_the_loopback_address(order):
+    """``RayBackend`` without an address starts Ray on 127.0.0.1 by itself (the suite's
+    own setting removed from the command's environment), not on the network interface;
+    a script that imported Ray first keeps Ray's own choice, and its sweep still runs."""
+    import subprocess
+
+    env = {k: v for k, v in os.environ.items() if k != "RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"}
+    r = subprocess.run(
+        [sys.executable, "-c", PRIVATE, order], capture_output=True, text=True, env=env,
+        timeout=300,
+    )  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    if order == "backend-first":
+        assert r.stdout.strip().splitlines()[-1] == "['127.0.0.1']"

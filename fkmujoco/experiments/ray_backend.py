@@ -20,8 +20,8 @@ good: the sweep then ends on the others). A task that raises ends the sweep with
 its error, as the local pool does.
 
 ``address=None`` starts a private single-machine Ray instance with ``workers``
-CPUs, without dashboard or usage statistics (nothing leaves the machine; on a
-machine whose only interface is the loopback Ray binds to it), and shuts it down
+CPUs, without dashboard or usage statistics, listening on 127.0.0.1 only
+(:data:`LOOPBACK_ENV`: nothing leaves the machine), and shuts it down
 at the end; an address joins an existing cluster (``ray start --head`` on
 one machine, ``ray start --address HEAD:6379`` on the others) and leaves it running.
 Ray is imported here only, so the package runs without it.
@@ -30,8 +30,9 @@ Ray is imported here only, so the package runs without it.
 (:meth:`RayBackend.connect`): the name must resolve, the port must answer, and answer
 as a gRPC server (Ray's GCS) does, each within ``connect_timeout`` seconds, and Ray
 must then join within it too; otherwise one line
-(:class:`~fkmujoco.errors.ClusterError`). Ray is joined from a helper thread, so that
-Ctrl-C and SIGTERM stop a command that waits for it.
+(:class:`~fkmujoco.errors.ClusterError`). A cluster is joined from a helper thread, so
+that Ctrl-C and SIGTERM stop a command that waits for it; a private instance is started
+in the calling thread (its processes die with the thread that started them).
 
 **One physics.** Every actor reports its environment (package versions, CPU,
 :func:`~fkmujoco.provenance.environment`) when its set-up is done, before its first
@@ -46,6 +47,7 @@ from __future__ import annotations
 import logging
 import os
 import socket
+import sys
 import threading
 import time
 from collections import deque
@@ -64,6 +66,14 @@ START_TIMEOUT = 600.0
 has no free CPU (or cannot start workers) and the sweep stops with an error."""
 RAY_ENV = {"RAY_USAGE_STATS_ENABLED": "0", "RAY_DISABLE_DOCKER_CPU_WARNING": "1"}
 """Set before Ray starts: no usage statistics (no network), no container warning."""
+LOOPBACK_ENV = {"RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER": "0"}
+"""Set for a private instance when Ray is not yet imported: its nodes then take the loopback
+address for their own (``ray._private.services.get_node_ip_address``), so a
+single-machine instance listens on 127.0.0.1 only, not on the machine's network
+interface. (Ray reads it as "no multi-machine cluster here", which a private instance
+is; ``_node_ip_address="127.0.0.1"`` is no way to ask, since Ray turns a loopback
+address into the network one.) Not set when joining a cluster, whose nodes must reach
+the driver."""
 HTTP2_PREFACE = b"PRI * HTTP/2.0\r\n\r\nSM\r\n\r\n" + b"\x00\x00\x00\x04\x00\x00\x00\x00\x00"
 """What a gRPC client sends first (RFC 9113 3.4: the preface and an empty SETTINGS
 frame); a gRPC server, as Ray's GCS is, answers with a SETTINGS frame (type 4)."""
@@ -231,7 +241,12 @@ class RayBackend:
 
     def _connect(self):
         """Ray, initialised; whether this backend started it (and must shut it down)."""
-        for k, v in RAY_ENV.items():
+        # only before Ray's constants are read: a driver that imported Ray itself keeps
+        # Ray's default address, since its own nodes would otherwise take another one
+        # than the driver and never find its GCS
+        fresh = "ray._private.ray_constants" not in sys.modules
+        private = LOOPBACK_ENV if self.address is None and fresh else {}
+        for k, v in {**RAY_ENV, **private}.items():
             os.environ.setdefault(k, v)
         try:
             import ray
@@ -243,15 +258,23 @@ class RayBackend:
             probe(self.address, self.connect_timeout)
         kw: dict[str, Any] = dict(include_dashboard=False, log_to_driver=False)
         if self.address is None:
-            kw["num_cpus"] = self.workers
+            # "local": a new instance even where a cluster started on this machine has
+            # left its address file (ray.init would join that one, and refuse num_cpus)
+            kw["address"], kw["num_cpus"] = "local", self.workers
         else:
             kw["address"] = self.address
         quiet = _NoThreadWarning()
         ray_log = logging.getLogger("ray._private.worker")
         ray_log.addFilter(quiet)
         try:
-            timeout = None if self.address is None else self.connect_timeout
-            done, _ = _in_time(lambda: ray.init(**kw), timeout)
+            if self.address is None:
+                # in this thread: Ray starts its GCS and raylet with PR_SET_PDEATHSIG, which
+                # Linux fires when the *thread* that started them ends, so a helper thread's
+                # end would kill the private instance a minute before its driver noticed
+                ray.init(**kw)
+                done = True
+            else:
+                done, _ = _in_time(lambda: ray.init(**kw), self.connect_timeout)
         except Exception as exc:  # Ray raises bare Exceptions (a node too slow to start)
             where = "a local Ray instance" if self.address is None else self.address
             first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
