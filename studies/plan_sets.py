@@ -54,7 +54,7 @@ from studies.design_learning import (
 from studies.ideal_bounds import regret
 from studies.positive_family import KICKS as FAMILY_KICKS
 from studies.positive_family import RUNS as FAMILY_RUNS
-from studies.window import difference, resamples
+from studies.window import FIRST, LATE, NEAR_ZERO, difference, resamples
 from studies.window import window as window_of
 
 OUT = Path("runs/plan-sets")
@@ -101,8 +101,9 @@ def lead(means: np.ndarray) -> float:
 
 
 def best_set(means: Mapping[str, np.ndarray], plans: Sequence[str], k: int, against) -> tuple:
-    """The k-plan subset (pool indices, in order) whose smallest lead over the defenses
-    ``against`` is largest; the first in ``itertools.combinations`` order on a tie."""
+    """The plan ids of the k-plan subset (in the pool's order) whose smallest lead over
+    the defenses ``against`` is largest; the first in ``itertools.combinations`` order on
+    a tie."""
     best, best_value = None, -np.inf
     for combo in itertools.combinations(range(len(plans)), k):
         value = min(lead(means[d][list(combo)]) for d in against)
@@ -271,9 +272,9 @@ def plot(arrays: Mapping[str, np.ndarray], result: Mapping, path: Path) -> Path:
                 m = arrays[f"{s['name']}/{d}/{name}"].mean(axis=0)
                 ax.plot(np.arange(1, len(m) + 1), m, ls, color=c, lw=1.2,
                         label=f"{d} {name}")  # fmt: skip
-        ax.axvspan(0.5, 3.5, color="0.88", zorder=0)
-        ax.axvspan(15.5, 20.5, color="0.88", zorder=0)
-        ax.axhline(0.05, color="k", lw=0.8, ls=":")
+        for sl in (FIRST, LATE):
+            ax.axvspan(sl.start + 0.5, sl.stop + 0.5, color="0.88", zorder=0)
+        ax.axhline(NEAR_ZERO, color="k", lw=0.8, ls=":")
         leads_ = ", ".join(f"{s['leads'][d]:.2f}" for d in s["against"])
         ax.set_title(f"{s['name']}: {', '.join(s['plans'])}\nlead {leads_}", fontsize=7)
         ax.grid(alpha=0.3)

@@ -4,6 +4,8 @@ import os
 
 import pytest
 
+from fkmujoco.experiments.ray_backend import LOOPBACK_ENV  # imports no Ray
+
 # The suite's studies are throwaway, and a checkout being edited is dirty: the studies
 # it starts (in this process and in the commands it runs) do not refuse a dirty tree.
 # tests/test_robustness_dirty.py unsets it to test the refusal.
@@ -12,7 +14,8 @@ os.environ["FKMUJOCO_ALLOW_DIRTY"] = "1"
 # commands' drivers) takes the loopback address for its node: tests talk to 127.0.0.1
 # only (fkmujoco.experiments.ray_backend.LOOPBACK_ENV says how; test_ray_backend.py
 # checks the nodes' addresses).
-os.environ.setdefault("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER", "0")
+for _key, _value in LOOPBACK_ENV.items():
+    os.environ.setdefault(_key, _value)
 
 TWO_PLANS = """
 schema = 1

@@ -19,7 +19,7 @@ ray = pytest.importorskip("ray")
 from ray.cluster_utils import Cluster  # noqa: E402
 
 from fkmujoco.errors import UserError  # noqa: E402
-from fkmujoco.experiments.ray_backend import RAY_ENV, RayBackend  # noqa: E402
+from fkmujoco.experiments.ray_backend import LOOPBACK_ENV, RAY_ENV, RayBackend  # noqa: E402
 from fkmujoco.experiments.truth import TruthConfig, init_worker, kick_seed, play_kick  # noqa: E402
 from fkmujoco.provenance import worker_versions  # noqa: E402
 
@@ -343,7 +343,7 @@ def test_a_private_instance_takes_the_loopback_address(order):
     a script that imported Ray first keeps Ray's own choice, and its sweep still runs."""
     import subprocess
 
-    env = {k: v for k, v in os.environ.items() if k != "RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"}
+    env = {k: v for k, v in os.environ.items() if k not in LOOPBACK_ENV}
     r = subprocess.run(
         [sys.executable, "-c", PRIVATE, order], capture_output=True, text=True, env=env,
         timeout=300,
